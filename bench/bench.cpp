@@ -1,0 +1,49 @@
+#include "bench/bench.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <thread>
+
+#ifndef QUADSIM_SOURCE_DIR
+#define QUADSIM_SOURCE_DIR "."
+#endif
+
+namespace quadsim::bench {
+namespace {
+
+std::string cpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
+}
+
+std::string commit() {
+  const std::string cmd = std::string("git -C '") + QUADSIM_SOURCE_DIR + "' rev-parse --short HEAD 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return "unknown";
+  char buf[64] = "";
+  const bool ok = std::fgets(buf, sizeof(buf), p) != nullptr;
+  pclose(p);
+  std::string s = ok ? buf : "unknown";
+  s.erase(std::remove(s.begin(), s.end(), '\n'), s.end());
+  return s;
+}
+
+}  // namespace
+
+nlohmann::json preamble(const std::string& name) {
+  return {{"benchmark", name},
+          {"machine", {{"cpu", cpuModel()}, {"cores", std::thread::hardware_concurrency()}}},
+          {"commit", commit()},
+#ifdef NDEBUG
+          {"build", "release"},
+#else
+          {"build", "debug (figures are not representative)"},
+#endif
+          };
+}
+
+}  // namespace quadsim::bench

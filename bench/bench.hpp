@@ -1,0 +1,18 @@
+#pragma once
+// The benchmark harness behind `quadsim bench ...`. Each benchmark writes JSON with the
+// machine, the commit and its figures.
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace quadsim::bench {
+
+/// Machine and build preamble: CPU model, cores, commit, build type.
+nlohmann::json preamble(const std::string& name);
+
+/// `quadsim bench sim`: real-time factor of physics + control (figure-8 flight in the default
+/// world, no camera, with and without FCL clearance sampling), and video frames per wall second
+/// at the configured size. Returns the process exit code.
+int runSimBenchmark(const std::string& json_path);
+
+}  // namespace quadsim::bench

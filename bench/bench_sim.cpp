@@ -1,0 +1,92 @@
+// quadsim bench sim: speed of the physics + control loop and of video rendering + encoding.
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include "bench/bench.hpp"
+#include "sim/flight.hpp"
+#include "sim/flight_video.hpp"
+#include "worlds/loader.hpp"
+
+#ifndef QUADSIM_SOURCE_DIR
+#define QUADSIM_SOURCE_DIR "."
+#endif
+
+namespace quadsim::bench {
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+int runSimBenchmark(const std::string& json_path) {
+  const std::string world_file = std::string(QUADSIM_SOURCE_DIR) + "/worlds/default.yaml";
+  sim::FlightSetup setup;
+  setup.world = worlds::loadWorld(world_file);
+  setup.reference = sim::ReferenceKind::kFigure8;
+
+  // warm-up, then repeated figure-8 flights: physics + control only, and with clearance sampling
+  auto rtf = [&](bool clearance, int runs, double* sim_time) {
+    std::vector<double> factors;
+    for (int i = 0; i < runs; ++i) {
+      setup.measure_clearance = clearance;
+      const sim::FlightResult r = sim::fly(setup);
+      factors.push_back(r.sim_time_s / r.wall_time_s);
+      *sim_time = r.sim_time_s;
+    }
+    return median(factors);
+  };
+  double sim_time = 0;
+  std::fprintf(stderr, "[bench sim] warm-up\n");
+  rtf(false, 1, &sim_time);
+  std::fprintf(stderr, "[bench sim] physics + control, 5 flights\n");
+  const double rtf_control = rtf(false, 5, &sim_time);
+  std::fprintf(stderr, "[bench sim] with FCL clearance sampling, 3 flights\n");
+  const double rtf_clearance = rtf(true, 3, &sim_time);
+
+  // video: a 4 s hover rendered and encoded at the configured size
+  std::fprintf(stderr, "[bench sim] video rendering + encoding\n");
+  const std::string video_path =
+      (std::filesystem::temp_directory_path() / "quadsim_bench_video.mp4").string();
+  sim::FlightSetup video_setup = setup;
+  video_setup.reference = sim::ReferenceKind::kHover;
+  video_setup.duration_s = 1.0;
+  video_setup.measure_clearance = false;
+  sim::FlightVideo video(video_path, video_setup.config.video, video_setup.world);
+  video_setup.frame_rate_hz = video_setup.config.video.fps;
+  video_setup.on_frame = [&](const sim::FrameContext& f) { video.onFrame(f); };
+  sim::fly(video_setup);
+  video.finish();
+  const double fps = video.frames() / video.renderSeconds();
+  std::filesystem::remove(video_path);
+
+  nlohmann::json j = preamble("sim");
+  j["world"] = world_file;
+  j["flight"] = "figure8 (take-off, 2 loops at up to 2 m/s, landing)";
+  j["sim_time_s_per_flight"] = sim_time;
+  j["physics_rate_hz"] = setup.config.loop.physics_rate_hz;
+  j["control_rate_hz"] = setup.config.loop.control_rate_hz;
+  j["real_time_factor"] = rtf_control;
+  j["real_time_factor_with_clearance"] = rtf_clearance;
+  j["video_width"] = setup.config.video.width;
+  j["video_height"] = setup.config.video.height;
+  j["video_frames"] = video.frames();
+  j["video_frames_per_wall_second"] = fps;
+  std::ofstream out(json_path);
+  out << j.dump(2) << "\n";
+  if (!out) {
+    std::fprintf(stderr, "quadsim: error: %s: write failed\n", json_path.c_str());
+    return 2;
+  }
+  std::printf("%s\n", j.dump(2).c_str());
+  return 0;
+}
+
+}  // namespace quadsim::bench

@@ -1,0 +1,200 @@
+#include "sim/config.hpp"
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <sstream>
+
+#include "worlds/yaml_util.hpp"
+
+namespace quadsim::sim {
+namespace {
+
+using worlds::InputError;
+using worlds::YamlContext;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// a field: how to read it from a YAML scalar and how to print it
+struct Field {
+  std::string key;
+  std::string description;
+  std::function<void(const YAML::Node&, const YamlContext&)> read;
+  std::function<std::string()> print;
+};
+
+Field number(std::string key, double* v, double lo, double hi, std::string desc) {
+  return Field{std::move(key), std::move(desc),
+               [=](const YAML::Node& n, const YamlContext& c) { *v = worlds::readNumber(n, c, lo, hi); },
+               [=] {
+                 std::ostringstream s;
+                 s << *v;
+                 return s.str();
+               }};
+}
+Field integer(std::string key, int* v, int lo, int hi, std::string desc) {
+  return Field{std::move(key), std::move(desc),
+               [=](const YAML::Node& n, const YamlContext& c) { *v = worlds::readInt(n, c, lo, hi); },
+               [=] { return std::to_string(*v); }};
+}
+Field boolean(std::string key, bool* v, std::string desc) {
+  return Field{std::move(key), std::move(desc),
+               [=](const YAML::Node& n, const YamlContext& c) { *v = worlds::readBool(n, c); },
+               [=] { return std::string(*v ? "true" : "false"); }};
+}
+Field choice(std::string key, std::string* v, std::vector<std::string> options, std::string desc) {
+  return Field{std::move(key), std::move(desc),
+               [=](const YAML::Node& n, const YamlContext& c) {
+                 const std::string s = worlds::readString(n, c);
+                 for (const auto& o : options)
+                   if (o == s) {
+                     *v = s;
+                     return;
+                   }
+                 std::string list;
+                 for (const auto& o : options) list += (list.empty() ? "" : ", ") + o;
+                 c.fail(n, "must be one of: " + list + " (got '" + s + "')");
+               },
+               [=] { return *v; }};
+}
+
+void addPid(std::vector<Field>& f, const std::string& k, controllers::PidGains* g, const std::string& unit) {
+  f.push_back(number(k + ".kp", &g->kp, 0, 1e4, "proportional gain, " + unit));
+  f.push_back(number(k + ".ki", &g->ki, 0, 1e4, "integral gain, " + unit + " per second"));
+  f.push_back(number(k + ".kd", &g->kd, 0, 1e4, "derivative gain, " + unit + " times seconds"));
+  f.push_back(number(k + ".integral_limit", &g->integral_limit, 0, 1e4,
+                     "bound on the integral term's output (anti-windup)"));
+  f.push_back(number(k + ".derivative_cutoff_hz", &g->derivative_cutoff_hz, 0.1, 1e4,
+                     "Hz, low-pass cutoff of the derivative"));
+}
+
+std::vector<Field> fields(Config& c) {
+  std::vector<Field> f;
+  LoopConfig& l = c.loop;
+  f.push_back(number("loop.physics_rate_hz", &l.physics_rate_hz, 100, 10000, "Hz, physics step rate"));
+  f.push_back(number("loop.control_rate_hz", &l.control_rate_hz, 10, 10000, "Hz, controller rate (divides the physics rate)"));
+  f.push_back(number("loop.timeline_rate_hz", &l.timeline_rate_hz, 1, 1000, "Hz, timeline.csv rows"));
+  f.push_back(number("loop.clearance_rate_hz", &l.clearance_rate_hz, 1, 1000, "Hz, FCL clearance samples"));
+  f.push_back(number("loop.takeoff_altitude_m", &l.takeoff_altitude_m, 0.3, 20, "m above the start"));
+  f.push_back(number("loop.takeoff_speed_mps", &l.takeoff_speed_mps, 0.1, 5, "m/s peak climb speed"));
+  f.push_back(number("loop.land_speed_mps", &l.land_speed_mps, 0.1, 3, "m/s peak descent speed"));
+  f.push_back(number("loop.hover_time_s", &l.hover_time_s, 0, 60, "s hover before and after the mission"));
+  f.push_back(number("loop.landed_speed_mps", &l.landed_speed_mps, 0.01, 1, "m/s, landed below this speed on the ground"));
+  f.push_back(number("loop.extra_time_s", &l.extra_time_s, 1, 3600, "s beyond the planned flight before a timeout"));
+  f.push_back(number("loop.safety.max_tilt_deg", &l.safety.max_tilt_deg, 10, 90, "deg, tilt that triggers Emergency"));
+  f.push_back(number("loop.safety.max_tracking_error_m", &l.safety.max_tracking_error_m, 0.1, 100, "m, tracking error that triggers Emergency"));
+  f.push_back(choice("loop.emergency_action", &l.emergency_action, {"descend", "hover"}, "reaction in Emergency"));
+  f.push_back(number("loop.disturbance_force_std_n", &l.disturbance_force_std_n, 0, 20, "N, std of the seeded random force (0: off)"));
+  f.push_back(number("loop.disturbance_time_constant_s", &l.disturbance_time_constant_s, 0.01, 100, "s, correlation time of the random force"));
+
+  controllers::CascadeParams& k = c.controller;
+  f.push_back(number("controller.position_kp_xy", &k.position_kp_xy, 0, 100, "1/s"));
+  f.push_back(number("controller.position_kp_z", &k.position_kp_z, 0, 100, "1/s"));
+  f.push_back(number("controller.max_velocity_correction_xy", &k.max_velocity_correction_xy, 0.01, 50, "m/s"));
+  f.push_back(number("controller.max_velocity_correction_z", &k.max_velocity_correction_z, 0.01, 50, "m/s"));
+  addPid(f, "controller.velocity_xy", &k.velocity_xy, "m/s² per m/s");
+  addPid(f, "controller.velocity_z", &k.velocity_z, "m/s² per m/s");
+  f.push_back(number("controller.max_tilt_deg", &k.max_tilt_deg, 1, 80, "deg, thrust tilt limit"));
+  f.push_back(number("controller.min_thrust_fraction", &k.min_thrust_fraction, 0, 0.99, "of hover thrust"));
+  f.push_back(number("controller.attitude_kp_roll_pitch", &k.attitude_kp_roll_pitch, 0, 200, "1/s"));
+  f.push_back(number("controller.attitude_kp_yaw", &k.attitude_kp_yaw, 0, 200, "1/s"));
+  f.push_back(number("controller.max_rate_roll_pitch", &k.max_rate_roll_pitch, 0.1, 50, "rad/s"));
+  f.push_back(number("controller.max_rate_yaw", &k.max_rate_yaw, 0.1, 50, "rad/s"));
+  addPid(f, "controller.rate_roll_pitch", &k.rate_roll_pitch, "rad/s² per rad/s");
+  addPid(f, "controller.rate_yaw", &k.rate_yaw, "rad/s² per rad/s");
+  f.push_back(boolean("controller.jerk_feedforward", &k.jerk_feedforward, "body-rate feedforward from the reference jerk"));
+
+  ReferenceConfig& r = c.reference;
+  f.push_back(number("reference.hover_duration_s", &r.hover_duration_s, 0.1, 3600, "s"));
+  f.push_back(number("reference.figure8_half_length_m", &r.figure8_half_length_m, 0.2, 100, "m"));
+  f.push_back(number("reference.figure8_half_width_m", &r.figure8_half_width_m, 0.1, 100, "m"));
+  f.push_back(number("reference.figure8_max_speed_mps", &r.figure8_max_speed_mps, 0.05, 20, "m/s"));
+  f.push_back(integer("reference.figure8_loops", &r.figure8_loops, 1, 100, "loops"));
+  f.push_back(number("reference.figure8_ramp_s", &r.figure8_ramp_s, 0.1, 60, "s"));
+  f.push_back(number("reference.waypoint_max_speed_mps", &r.waypoint_max_speed_mps, 0.05, 20, "m/s"));
+  f.push_back(number("reference.waypoint_max_accel_mps2", &r.waypoint_max_accel_mps2, 0.05, 50, "m/s²"));
+
+  VideoConfig& v = c.video;
+  f.push_back(integer("video.width", &v.width, 64, 3840, "px, even"));
+  f.push_back(integer("video.height", &v.height, 64, 2160, "px, even"));
+  f.push_back(number("video.fps", &v.fps, 1, 240, "frames per second of simulated time"));
+  f.push_back(integer("video.crf", &v.crf, 0, 51, "H.264 quality (lower is better)"));
+  f.push_back(boolean("video.top_view", &v.top_view, "top-view inset"));
+  return f;
+}
+
+// walks a YAML map, calling `leaf` with the dotted key of every scalar
+void flatten(const YAML::Node& node, const YamlContext& ctx,
+             const std::function<void(const YAML::Node&, const YamlContext&)>& leaf) {
+  if (node.IsMap()) {
+    for (const auto& kv : node) flatten(kv.second, ctx.child(kv.first.as<std::string>()), leaf);
+  } else {
+    leaf(node, ctx);
+  }
+}
+
+}  // namespace
+
+void applyConfigText(Config& config, const std::string& text, const std::string& file) {
+  const YAML::Node root = worlds::parseYaml(text, file);
+  if (!root.IsDefined() || root.IsNull()) return;  // an empty config changes nothing
+  const YamlContext top{file, ""};
+  if (!root.IsMap()) top.fail(root, "expected a map of settings");
+  std::vector<Field> all = fields(config);
+  flatten(root, top, [&](const YAML::Node& n, const YamlContext& c) {
+    for (Field& f : all)
+      if (f.key == c.key) return f.read(n, c);
+    c.fail(n, "unknown key (see `quadsim config` for the list)");
+  });
+  validate(config);
+}
+
+void applyConfigFile(Config& config, const std::string& path) {
+  applyConfigText(config, worlds::readFile(path), path);
+}
+
+void applySet(Config& config, const std::string& assignment) {
+  const size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set " + assignment + ": expected key.path=value");
+  const std::string key = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  const YamlContext ctx{"--set", key};
+  YAML::Node node;
+  try {
+    node = YAML::Load(value);
+  } catch (const YAML::Exception&) {
+    throw InputError("--set " + key + ": cannot parse value '" + value + "'");
+  }
+  if (!node.IsScalar()) throw InputError("--set " + key + ": expected a single value, got '" + value + "'");
+  for (Field& f : fields(config)) {
+    if (f.key == key) {
+      f.read(node, ctx);
+      validate(config);
+      return;
+    }
+  }
+  throw InputError("--set " + key + ": unknown key (see `quadsim config` for the list)");
+}
+
+void validate(const Config& c) {
+  const double ratio = c.loop.physics_rate_hz / c.loop.control_rate_hz;
+  if (ratio < 1 || std::abs(ratio - std::round(ratio)) > 1e-9)
+    throw InputError("loop.control_rate_hz: must divide loop.physics_rate_hz (got " +
+                     std::to_string(c.loop.control_rate_hz) + " and " +
+                     std::to_string(c.loop.physics_rate_hz) + ")");
+  if (c.video.width % 2 || c.video.height % 2)
+    throw InputError("video.width/video.height: must be even for yuv420p");
+  try {
+    controllers::validate(c.controller);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+}
+
+std::vector<ConfigField> listFields(Config& config) {
+  std::vector<ConfigField> out;
+  for (const Field& f : fields(config)) out.push_back({f.key, f.print(), f.description});
+  return out;
+}
+
+}  // namespace quadsim::sim

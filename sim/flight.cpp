@@ -1,0 +1,349 @@
+#include "sim/flight.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <random>
+
+#include "controllers/cascade.hpp"
+#include "sim/reference.hpp"
+#include "worlds/clearance.hpp"
+#include "worlds/yaml_util.hpp"
+
+namespace quadsim::sim {
+namespace {
+
+using controllers::FlightState;
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+Eigen::Vector3d rollPitchYawDeg(const Eigen::Quaterniond& q) {
+  const double w = q.w(), x = q.x(), y = q.y(), z = q.z();
+  const double roll = std::atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y));
+  const double pitch = std::asin(std::clamp(2 * (w * y - z * x), -1.0, 1.0));
+  const double yaw = std::atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
+  return Eigen::Vector3d(roll, pitch, yaw) * kRadToDeg;
+}
+
+bool finite(const controllers::VehicleState& s) {
+  return s.position.allFinite() && s.velocity.allFinite() && s.attitude.coeffs().allFinite() &&
+         s.body_rates.allFinite();
+}
+
+std::unique_ptr<Reference> makeMission(const FlightSetup& s, const Eigen::Vector3d& hover_point,
+                                       double yaw) {
+  const ReferenceConfig& r = s.config.reference;
+  switch (s.reference) {
+    case ReferenceKind::kHover:
+      return makeHold(hover_point, yaw, s.duration_s > 0 ? s.duration_s : r.hover_duration_s);
+    case ReferenceKind::kFigure8:
+      return makeFigure8(hover_point, r.figure8_half_length_m, r.figure8_half_width_m,
+                         r.figure8_max_speed_mps, r.figure8_loops, r.figure8_ramp_s, yaw);
+    case ReferenceKind::kWaypoints: {
+      std::vector<Eigen::Vector3d> points{hover_point};
+      for (const auto& p : worlds::missionPoints(s.world)) points.push_back(p);
+      if (points.size() < 2)
+        throw worlds::InputError("--reference waypoints: world '" + s.world.name +
+                                 "' has neither waypoints nor a goal");
+      return makeRestToRest(points, yaw, r.waypoint_max_speed_mps, r.waypoint_max_accel_mps2);
+    }
+  }
+  throw std::logic_error("unknown reference kind");
+}
+
+void appendSamples(std::vector<Eigen::Vector3d>& path, const Reference& ref) {
+  for (double t = 0; t < ref.duration(); t += 0.05) path.push_back(ref.sample(t).position);
+  path.push_back(ref.sample(ref.duration()).position);
+}
+
+}  // namespace
+
+const char* toString(ReferenceKind kind) {
+  switch (kind) {
+    case ReferenceKind::kHover: return "hover";
+    case ReferenceKind::kFigure8: return "figure8";
+    case ReferenceKind::kWaypoints: return "waypoints";
+  }
+  return "unknown";
+}
+
+ReferenceKind parseReferenceKind(const std::string& text) {
+  if (text == "hover") return ReferenceKind::kHover;
+  if (text == "figure8") return ReferenceKind::kFigure8;
+  if (text == "waypoints") return ReferenceKind::kWaypoints;
+  throw worlds::InputError("--reference: must be hover, figure8 or waypoints (got '" + text + "')");
+}
+
+FlightResult fly(const FlightSetup& s) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const Config& cfg = s.config;
+  const LoopConfig& loop = cfg.loop;
+  validate(cfg);
+
+  // the model, controller and ground-truth geometry
+  MujocoWorld mw(s.world, s.model_path, loop.physics_rate_hz);
+  const controllers::VehicleParams vehicle = mw.vehicleParams();
+  controllers::CascadeController controller(vehicle, cfg.controller,
+                                            controllers::Mixer(mw.rotors()));
+  std::unique_ptr<worlds::ClearanceQuery> clearance;
+  if (s.measure_clearance) clearance = std::make_unique<worlds::ClearanceQuery>(s.world);
+  controllers::FlightStateMachine fsm;
+
+  // the plan: take-off, mission, landing
+  const double dt = mw.model()->opt.timestep;
+  const int control_every = static_cast<int>(std::lround(loop.physics_rate_hz / loop.control_rate_hz));
+  const double control_dt = dt * control_every;
+  const double yaw = s.world.start_yaw_deg * std::numbers::pi / 180.0;
+  const Eigen::Vector3d start = mw.state().position;
+  const Eigen::Vector3d hover_point = start + Eigen::Vector3d(0, 0, loop.takeoff_altitude_m);
+  const double ground_z = mw.restHeight() - 0.1;  // aim slightly below the ground to touch down
+  auto takeoff = makeRestToRest({start, hover_point}, yaw, loop.takeoff_speed_mps, 2.0);
+  auto mission = makeMission(s, hover_point, yaw);
+  const Eigen::Vector3d mission_end = mission->sample(mission->duration()).position;
+  auto landing = makeRestToRest({mission_end, Eigen::Vector3d(mission_end.x(), mission_end.y(), ground_z)},
+                                yaw, loop.land_speed_mps, 1.0);
+  const double planned_end = takeoff->duration() + 0.5 + 2 * loop.hover_time_s +
+                             mission->duration() + landing->duration() + 1.0;
+  const double time_limit = std::min(planned_end + loop.extra_time_s,
+                                     std::max(s.world.time_limit_s, planned_end + 5.0));
+
+  FlightResult result;
+  appendSamples(result.reference_path, *takeoff);
+  appendSamples(result.reference_path, *mission);
+  appendSamples(result.reference_path, *landing);
+
+  // loop state
+  std::unique_ptr<Reference> held;   // hold or emergency references created on the way
+  const Reference* active = nullptr;
+  double phase_start = 0, hover_until = 0, slow_on_ground_since = -1, landed_time = -1;
+  double takeoff_time = -1;
+  bool mission_done = false, emergency = false;
+  std::string emergency_reason;
+  double error_sq_sum = 0;
+  long error_count = 0;
+  std::vector<double> thrusts(mw.model()->nu, 0.0);
+  controllers::Setpoint setpoint;
+  setpoint.position = start;
+  setpoint.yaw = yaw;
+  result.min_clearance_m = std::numeric_limits<double>::infinity();
+  double last_clearance = std::numeric_limits<double>::infinity();
+  std::mt19937_64 rng(s.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::Vector3d disturbance = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last_position = start;
+
+  auto enter = [&](FlightState to, double t, const std::string& why, const Reference* ref) {
+    if (fsm.request(to, t, why)) {
+      active = ref;
+      phase_start = t;
+      controller.reset();
+    }
+  };
+  auto enterEmergency = [&](double t, const std::string& why, const controllers::VehicleState& st) {
+    emergency = true;
+    emergency_reason = why;
+    const Eigen::Vector3d p = st.position.allFinite() ? st.position : setpoint.position;
+    if (loop.emergency_action == "hover") {
+      held = makeHold(p, yaw, loop.hover_time_s);
+    } else {
+      held = makeRestToRest({p, Eigen::Vector3d(p.x(), p.y(), ground_z)}, yaw, loop.land_speed_mps, 1.0);
+    }
+    enter(FlightState::kEmergency, t, why, held.get());
+  };
+
+  const long max_steps = static_cast<long>(std::ceil(time_limit / dt));
+  double next_timeline = 0, next_clearance = 0, next_frame = 0, next_progress = 0;
+  long step = 0;
+  for (; step <= max_steps; ++step) {
+    const double t = step * dt;
+    const controllers::VehicleState st = mw.state();
+
+    // control tick: state machine, setpoint, cascade
+    if (step % control_every == 0) {
+      const FlightState state = fsm.state();
+      const bool airborne = state == FlightState::kTakeOff || state == FlightState::kHover ||
+                            state == FlightState::kMission || state == FlightState::kLand;
+      const double tracking_error = (setpoint.position - st.position).norm();
+      const double tilt = std::acos(std::clamp(st.attitude.toRotationMatrix()(2, 2), -1.0, 1.0)) * kRadToDeg;
+      if (!finite(st)) {
+        if (airborne) enterEmergency(t, "nonfinite_state", st);
+        break;  // the physics cannot continue from a non-finite state
+      } else if (airborne && tilt > loop.safety.max_tilt_deg) {
+        enterEmergency(t, "tilt", st);
+      } else if (airborne && state != FlightState::kLand &&
+                 tracking_error > loop.safety.max_tracking_error_m) {
+        enterEmergency(t, "tracking_error", st);
+      }
+
+      const double speed = st.velocity.norm();
+      const bool slow_on_ground = mw.legsOnGround() && speed < loop.landed_speed_mps;
+      switch (fsm.state()) {
+        case FlightState::kStart: {
+          const double hover_fraction =
+              vehicle.mass * vehicle.gravity /
+              (controller.mixer().rotors().size() * controller.mixer().rotors()[0].max_thrust);
+          const std::string problem = controllers::selfCheck(finite(st), vehicle.mass, hover_fraction);
+          if (problem.empty()) {
+            enter(FlightState::kTakeOff, t, "self-check passed", takeoff.get());
+            takeoff_time = t;
+          } else {
+            result.failure_reason = "self_check_failed";
+            fsm.request(FlightState::kTakeOff, t, "self-check failed: " + problem);
+          }
+          break;
+        }
+        case FlightState::kTakeOff:
+          if (t - phase_start >= takeoff->duration() + 0.5 && tracking_error < 0.15) {
+            held = makeHold(hover_point, yaw, loop.hover_time_s);
+            enter(FlightState::kHover, t, "take-off altitude reached", held.get());
+            hover_until = t + loop.hover_time_s;
+          }
+          break;
+        case FlightState::kHover:
+          if (t >= hover_until && !mission_done) {
+            enter(FlightState::kMission, t, std::string("start ") + toString(s.reference), mission.get());
+          } else if (t >= hover_until && mission_done) {
+            enter(FlightState::kLand, t, "mission complete", landing.get());
+          }
+          break;
+        case FlightState::kMission:
+          if (t - phase_start >= mission->duration()) {
+            mission_done = true;
+            held = makeHold(mission_end, yaw, loop.hover_time_s);
+            enter(FlightState::kHover, t, "reference finished", held.get());
+            hover_until = t + loop.hover_time_s;
+          }
+          break;
+        case FlightState::kLand:
+        case FlightState::kEmergency:
+          if (fsm.state() == FlightState::kEmergency && loop.emergency_action == "hover" &&
+              t - phase_start >= loop.hover_time_s && !mw.legsOnGround()) {
+            // emergency hover done: land where we are
+            held = makeRestToRest({st.position, Eigen::Vector3d(st.position.x(), st.position.y(), ground_z)},
+                                  yaw, loop.land_speed_mps, 1.0);
+            enter(FlightState::kLand, t, "emergency hover finished", held.get());
+            break;
+          }
+          if (slow_on_ground) {
+            if (slow_on_ground_since < 0) slow_on_ground_since = t;
+            if (t - slow_on_ground_since >= 0.3) {
+              enter(FlightState::kLanded, t, "touched down", nullptr);
+              landed_time = t;
+            }
+          } else {
+            slow_on_ground_since = -1;
+          }
+          break;
+        case FlightState::kLanded:
+          break;
+      }
+
+      // setpoint and control
+      if (active) setpoint = active->sample(t - phase_start);
+      if (fsm.state() == FlightState::kStart || fsm.state() == FlightState::kLanded) {
+        std::fill(thrusts.begin(), thrusts.end(), 0.0);
+      } else {
+        thrusts = controller.update(st, setpoint, control_dt).rotor_thrusts;
+      }
+      mw.setThrusts(thrusts);
+
+      // seeded random disturbance force (Ornstein-Uhlenbeck), acting once off the ground (on the
+      // ground, friction and the legs would hold the vehicle against it)
+      if (loop.disturbance_force_std_n > 0) {
+        const double decay = std::exp(-control_dt / loop.disturbance_time_constant_s);
+        const double kick = loop.disturbance_force_std_n * std::sqrt(1 - decay * decay);
+        for (int i = 0; i < 3; ++i) disturbance[i] = decay * disturbance[i] + kick * normal(rng);
+        mw.setExternalForce(mw.legsOnGround() ? Eigen::Vector3d::Zero() : disturbance);
+      }
+
+      // metrics
+      if (fsm.state() == FlightState::kMission) {
+        const double e = (setpoint.position - st.position).norm();
+        error_sq_sum += e * e;
+        ++error_count;
+        result.tracking_max_m = std::max(result.tracking_max_m, e);
+      }
+      if (airborne) {
+        result.path_length_m += (st.position - last_position).norm();
+        result.max_speed_mps = std::max(result.max_speed_mps, speed);
+      }
+      last_position = st.position;
+    }
+
+    // ground-truth clearance, timeline, frames, progress
+    if (clearance && t >= next_clearance) {
+      const worlds::ClearanceResult c = clearance->vehicle(st.position, st.attitude);
+      last_clearance = c.distance;
+      if (c.distance < result.min_clearance_m) {
+        result.min_clearance_m = c.distance;
+        result.min_clearance_obstacle = c.nearest;
+      }
+      next_clearance += 1.0 / loop.clearance_rate_hz;
+    }
+    if (t >= next_timeline) {
+      TimelineRow row;
+      row.time = t;
+      row.state = fsm.state();
+      row.position = st.position;
+      row.velocity = st.velocity;
+      row.reference = setpoint.position;
+      row.rpy_deg = rollPitchYawDeg(st.attitude);
+      row.tracking_error = (setpoint.position - st.position).norm();
+      row.clearance = last_clearance;
+      row.thrusts = thrusts;
+      result.timeline.push_back(row);
+      if (fsm.state() != FlightState::kStart && fsm.state() != FlightState::kLanded)
+        result.flown_path.push_back(st.position);
+      next_timeline += 1.0 / loop.timeline_rate_hz;
+    }
+    if (s.on_frame && s.frame_rate_hz > 0 && t >= next_frame) {
+      s.on_frame(FrameContext{&mw, t, fsm.state(), &result.reference_path, &result.flown_path});
+      next_frame += 1.0 / s.frame_rate_hz;
+    }
+    if (s.on_progress && t >= next_progress) {
+      s.on_progress(t, planned_end, fsm.state());
+      next_progress += 1.0;
+    }
+
+    // end of the run: landed, or a collision
+    if (landed_time >= 0 && t >= landed_time + 0.5) break;
+    if (!result.failure_reason.empty()) break;
+
+    mj_step(mw.model(), mw.data());
+
+    if (auto c = mw.collision()) {
+      result.collided = true;
+      result.collision_with = c->obstacle;
+      result.collision_time_s = (step + 1) * dt;
+      fsm.request(FlightState::kEmergency, result.collision_time_s,
+                  "collision of " + c->vehicle_geom + " with " + c->obstacle);
+      break;
+    }
+  }
+
+  // outcome
+  const controllers::VehicleState final_state = mw.state();
+  result.sim_time_s = std::min(step, max_steps) * dt;
+  result.final_position = final_state.position;
+  result.events = fsm.events();
+  result.tracking_rms_m = error_count ? std::sqrt(error_sq_sum / error_count) : 0.0;
+  if (takeoff_time >= 0)
+    result.flight_time_s = (landed_time >= 0 ? landed_time : result.sim_time_s) - takeoff_time;
+  result.avg_speed_mps = result.flight_time_s > 0 ? result.path_length_m / result.flight_time_s : 0;
+  if (result.collided) {
+    result.failure_reason = "collision";
+  } else if (emergency) {
+    result.failure_reason = "emergency_" + emergency_reason;
+  } else if (result.failure_reason.empty() && fsm.state() != FlightState::kLanded) {
+    result.failure_reason = "timeout";
+  } else if (result.failure_reason.empty()) {
+    const Eigen::Vector2d landed_xy = final_state.position.head<2>();
+    if ((landed_xy - mission_end.head<2>()).norm() > 0.5) result.failure_reason = "not_at_goal";
+  }
+  result.success = result.failure_reason.empty();
+  result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace quadsim::sim

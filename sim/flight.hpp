@@ -1,0 +1,86 @@
+#pragma once
+// One simulated flight: Start -> TakeOff -> Hover -> Mission -> Hover -> Land -> Landed under the
+// flight state machine, with the PID cascade inside the physics loop.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "controllers/flight_state_machine.hpp"
+#include "sim/config.hpp"
+#include "sim/mujoco_world.hpp"
+#include "worlds/world.hpp"
+
+namespace quadsim::sim {
+
+/// Which reference the Mission state tracks.
+enum class ReferenceKind { kHover, kFigure8, kWaypoints };
+const char* toString(ReferenceKind kind);
+/// Parses "hover", "figure8" or "waypoints"; throws worlds::InputError otherwise.
+ReferenceKind parseReferenceKind(const std::string& text);
+
+/// One row of timeline.csv.
+struct TimelineRow {
+  double time = 0;
+  controllers::FlightState state = controllers::FlightState::kStart;
+  Eigen::Vector3d position, velocity, reference;
+  Eigen::Vector3d rpy_deg;  ///< roll, pitch, yaw of the vehicle, deg
+  double tracking_error = 0;
+  double clearance = 0;
+  std::vector<double> thrusts;
+};
+
+/// What a frame callback sees (for video rendering).
+struct FrameContext {
+  const MujocoWorld* world = nullptr;
+  double time = 0;
+  controllers::FlightState state = controllers::FlightState::kStart;
+  const std::vector<Eigen::Vector3d>* reference_path = nullptr;  ///< whole planned path
+  const std::vector<Eigen::Vector3d>* flown_path = nullptr;      ///< flown so far
+};
+
+/// Everything a flight needs.
+struct FlightSetup {
+  worlds::World world;
+  Config config;
+  ReferenceKind reference = ReferenceKind::kFigure8;
+  double duration_s = 0;  ///< s, mission duration for hover; <= 0: from the config
+  std::uint64_t seed = 1;
+  std::string model_path = defaultModelPath();
+  bool measure_clearance = true;  ///< FCL clearance sampling (off only in benchmarks)
+  double frame_rate_hz = 0;       ///< calls of on_frame per simulated second (0: none)
+  std::function<void(const FrameContext&)> on_frame;
+  /// called about once per simulated second with (time, planned end time, state)
+  std::function<void(double, double, controllers::FlightState)> on_progress;
+};
+
+/// Outcome and metrics of a flight.
+struct FlightResult {
+  bool success = false;
+  std::string failure_reason;  ///< "" on success; collision, timeout, emergency_<why>, not_at_goal
+  double sim_time_s = 0;       ///< simulated time until the run ended
+  double flight_time_s = 0;    ///< take-off to landed
+  double tracking_rms_m = 0;   ///< position error during Mission, RMS
+  double tracking_max_m = 0;   ///< position error during Mission, max
+  double min_clearance_m = 0;  ///< FCL distance of the vehicle envelope to any obstacle, min
+  std::string min_clearance_obstacle;
+  bool collided = false;
+  std::string collision_with;  ///< obstacle source of the first collision
+  double collision_time_s = -1;
+  double max_speed_mps = 0;
+  double path_length_m = 0;  ///< flown while airborne
+  double avg_speed_mps = 0;  ///< path length / flight time
+  Eigen::Vector3d final_position = Eigen::Vector3d::Zero();
+  double wall_time_s = 0;    ///< wall-clock time of the run (not part of summary.json)
+  std::vector<TimelineRow> timeline;
+  std::vector<controllers::FlightEvent> events;
+  std::vector<Eigen::Vector3d> reference_path;
+  std::vector<Eigen::Vector3d> flown_path;
+};
+
+/// Flies the mission. Throws worlds::InputError for setups that cannot be flown (waypoints
+/// reference without waypoints or goal), std::runtime_error for model errors.
+FlightResult fly(const FlightSetup& setup);
+
+}  // namespace quadsim::sim

@@ -1,0 +1,58 @@
+#include "sim/flight_video.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+#include "render/gl_context.hpp"
+#include "render/scene_renderer.hpp"
+#include "render/video_encoder.hpp"
+
+namespace quadsim::sim {
+
+FlightVideo::FlightVideo(const std::string& path, const VideoConfig& config,
+                         const worlds::World& world)
+    : config_(config), world_(world) {
+  gl_ = std::make_unique<render::GlContext>(config.width, config.height);
+  encoder_ = std::make_unique<render::VideoEncoder>(path, config.width, config.height, config.fps,
+                                                    config.crf);
+}
+
+FlightVideo::~FlightVideo() = default;
+
+void FlightVideo::onFrame(const FrameContext& frame) {
+  const auto start = std::chrono::steady_clock::now();
+  mjModel* model = frame.world->model();
+  // the renderer is bound to the model of the flight, made on its first frame
+  if (model != model_) {
+    renderer_ = std::make_unique<render::SceneRenderer>(model, config_.width, config_.height);
+    model_ = model;
+    chase_camera_ = mj_name2id(model, mjOBJ_CAMERA, "chase");
+    if (chase_camera_ < 0) throw std::runtime_error("video: the model has no camera named 'chase'");
+  }
+  std::vector<render::Polyline> overlays;
+  overlays.push_back(render::Polyline{*frame.reference_path, {0.15f, 0.45f, 1.0f, 0.9f}, 0.015});
+  overlays.push_back(render::Polyline{*frame.flown_path, {1.0f, 0.55f, 0.1f, 1.0f}, 0.02});
+
+  // chase view over the whole frame, top view as an inset in the top-right corner
+  const int w = config_.width, h = config_.height;
+  render::View chase;
+  chase.camera_id = chase_camera_;
+  renderer_->render(frame.world->data(), chase, overlays, 0, 0, w, h);
+  if (config_.top_view) {
+    render::View top;
+    top.kind = render::View::Kind::kTop;
+    top.region_min = world_.bounds_min;
+    top.region_max = world_.bounds_max;
+    const int iw = w * 2 / 5, ih = h * 2 / 5;
+    overlays[0].width = overlays[1].width = 0.06;  // thicker lines: the top view is zoomed out
+    renderer_->render(frame.world->data(), top, overlays, w - iw - 8, h - ih - 8, iw, ih);
+  }
+  encoder_->addFrame(renderer_->read());
+  render_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void FlightVideo::finish() { encoder_->finish(); }
+
+long FlightVideo::frames() const { return encoder_->frames(); }
+
+}  // namespace quadsim::sim

@@ -1,0 +1,200 @@
+// quadsim: the command-line program. Exit codes (DESIGN.md): 0 success, 2 bad input,
+// 3 the mission ran but failed, 1 internal error.
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+#include "bench/bench.hpp"
+#include "sim/config.hpp"
+#include "sim/flight.hpp"
+#include "sim/flight_video.hpp"
+#include "sim/outputs.hpp"
+#include "worlds/clearance.hpp"
+#include "worlds/forest.hpp"
+#include "worlds/loader.hpp"
+
+namespace {
+
+using namespace quadsim;
+namespace fs = std::filesystem;
+
+constexpr int kExitOk = 0, kExitInternal = 1, kExitBadInput = 2, kExitMissionFailed = 3;
+
+struct FlyOptions {
+  std::string world, reference = "waypoints", video, out = "out/fly", config, model;
+  std::vector<std::string> sets;
+  double duration = 0;
+  std::uint64_t seed = 1;
+  bool quiet = false;
+};
+
+sim::Config loadConfig(const std::string& file, const std::vector<std::string>& sets) {
+  sim::Config config;
+  if (!file.empty()) sim::applyConfigFile(config, file);
+  for (const std::string& s : sets) sim::applySet(config, s);
+  return config;
+}
+
+void makeDirectory(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw worlds::InputError(dir + ": cannot create directory: " + ec.message());
+}
+
+int runFly(const FlyOptions& o) {
+  sim::FlightSetup setup;
+  setup.world = worlds::loadWorld(o.world);
+  if (const std::string problem = worlds::startGoalProblem(setup.world); !problem.empty())
+    throw worlds::InputError(o.world + ": " + problem);
+  setup.config = loadConfig(o.config, o.sets);
+  setup.reference = sim::parseReferenceKind(o.reference);
+  if (o.duration < 0) throw worlds::InputError("--duration: must be >= 0");
+  setup.duration_s = o.duration;
+  setup.seed = o.seed;
+  if (!o.model.empty()) setup.model_path = o.model;
+  makeDirectory(o.out);
+
+  std::optional<sim::FlightVideo> video;
+  if (!o.video.empty()) {
+    if (fs::path(o.video).has_parent_path()) makeDirectory(fs::path(o.video).parent_path().string());
+    video.emplace(o.video, setup.config.video, setup.world);
+    setup.frame_rate_hz = setup.config.video.fps;
+    setup.on_frame = [&](const sim::FrameContext& f) { video->onFrame(f); };
+  }
+  if (!o.quiet) {
+    setup.on_progress = [](double t, double planned, controllers::FlightState s) {
+      std::fprintf(stderr, "\r[fly] t = %5.1f s of ~%.0f s  state %-9s", t, planned,
+                   controllers::toString(s));
+      std::fflush(stderr);
+    };
+  }
+
+  const sim::FlightResult result = sim::fly(setup);
+  if (video) video->finish();
+  if (!o.quiet) std::fprintf(stderr, "\n");
+
+  const sim::RunInfo info{o.world, o.reference, o.seed};
+  sim::writeJson(o.out + "/summary.json", sim::summaryJson(result, info));
+  nlohmann::json timing = sim::timingJson(result);
+  if (video) {
+    timing["video_frames"] = video->frames();
+    timing["video_render_encode_s"] = video->renderSeconds();
+  }
+  sim::writeJson(o.out + "/timing.json", timing);
+  sim::writeTimeline(o.out + "/timeline.csv", result);
+  sim::writeEvents(o.out + "/events.jsonl", result);
+
+  std::printf("%s: %s%s  flight %.1f s  tracking rms %.3f m max %.3f m  min clearance %.2f m  "
+              "max speed %.2f m/s\n",
+              o.world.c_str(), result.success ? "success" : "FAILED ",
+              result.success ? "" : ("(" + result.failure_reason + ")").c_str(),
+              result.flight_time_s, result.tracking_rms_m, result.tracking_max_m,
+              result.min_clearance_m, result.max_speed_mps);
+  std::printf("outputs in %s/%s\n", o.out.c_str(), video ? (" and " + o.video).c_str() : "");
+  return result.success ? kExitOk : kExitMissionFailed;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"quadsim: M-JPS + gradient-descent B-spline planner and its MuJoCo testbed"};
+  app.require_subcommand(1);
+
+  // quadsim fly
+  FlyOptions fly;
+  CLI::App* fly_cmd = app.add_subcommand("fly", "fly a mission in a world");
+  fly_cmd->add_option("--world", fly.world, "world YAML file")->required();
+  fly_cmd->add_option("--reference", fly.reference, "hover | figure8 | waypoints")->capture_default_str();
+  fly_cmd->add_option("--duration", fly.duration, "mission duration for hover, s (0: config)");
+  fly_cmd->add_option("--video", fly.video, "write an MP4 video to this file");
+  fly_cmd->add_option("--out", fly.out, "output directory")->capture_default_str();
+  fly_cmd->add_option("--seed", fly.seed, "random seed")->capture_default_str();
+  fly_cmd->add_option("--config", fly.config, "YAML config file (see `quadsim config`)");
+  fly_cmd->add_option("--set", fly.sets, "override a config key: key.path=value (repeatable)");
+  fly_cmd->add_option("--model", fly.model, "vehicle MJCF (default: models/quadrotor.xml)");
+  fly_cmd->add_flag("--quiet", fly.quiet, "no progress line");
+
+  // quadsim world random | check
+  CLI::App* world_cmd = app.add_subcommand("world", "make or check worlds");
+  world_cmd->require_subcommand(1);
+  worlds::ForestParams forest;
+  std::string world_type = "forest", world_out;
+  CLI::App* random_cmd = world_cmd->add_subcommand("random", "generate a seeded random world");
+  random_cmd->add_option("--type", world_type, "world type (forest)")->capture_default_str();
+  random_cmd->add_option("--seed", forest.seed, "random seed")->capture_default_str();
+  random_cmd->add_option("--density", forest.density, "pillars per m²")->capture_default_str();
+  random_cmd->add_option("--length", forest.length, "forest length along x, m")->capture_default_str();
+  random_cmd->add_option("--width", forest.width, "forest width along y, m")->capture_default_str();
+  random_cmd->add_option("--out", world_out, "write to this file instead of standard output");
+  std::string check_file;
+  CLI::App* check_cmd = world_cmd->add_subcommand("check", "validate a world file");
+  check_cmd->add_option("file", check_file, "world YAML file")->required();
+
+  // quadsim config
+  std::string config_file;
+  std::vector<std::string> config_sets;
+  CLI::App* config_cmd = app.add_subcommand("config", "print every config key with its value");
+  config_cmd->add_option("--config", config_file, "YAML config file to apply first");
+  config_cmd->add_option("--set", config_sets, "override: key.path=value");
+
+  // quadsim bench
+  CLI::App* bench_cmd = app.add_subcommand("bench", "benchmarks (JSON output)");
+  bench_cmd->require_subcommand(1);
+  std::string bench_json;
+  CLI::App* bench_sim = bench_cmd->add_subcommand("sim", "physics + control speed, video fps");
+  bench_sim->add_option("--json", bench_json, "write results to this JSON file")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+
+  try {
+    if (fly_cmd->parsed()) return runFly(fly);
+    if (random_cmd->parsed()) {
+      if (world_type != "forest") throw worlds::InputError("--type: only 'forest' is available");
+      try {
+        worlds::validate(forest);
+      } catch (const std::invalid_argument& e) {
+        throw worlds::InputError(e.what());
+      }
+      const std::string yaml = worlds::toYaml(worlds::randomForest(forest));
+      if (world_out.empty()) {
+        std::cout << yaml;
+      } else {
+        std::ofstream out(world_out);
+        out << yaml;
+        if (!out) throw std::runtime_error(world_out + ": write failed");
+        std::printf("wrote %s\n", world_out.c_str());
+      }
+      return kExitOk;
+    }
+    if (check_cmd->parsed()) {
+      const worlds::World w = worlds::loadWorld(check_file);
+      if (const std::string problem = worlds::startGoalProblem(w); !problem.empty())
+        throw worlds::InputError(check_file + ": " + problem);
+      std::printf("%s: ok (%zu obstacle primitives)\n", check_file.c_str(), worlds::primitives(w).size());
+      return kExitOk;
+    }
+    if (config_cmd->parsed()) {
+      sim::Config config = loadConfig(config_file, config_sets);
+      for (const sim::ConfigField& f : sim::listFields(config))
+        std::printf("%-45s %-10s %s\n", f.key.c_str(), f.value.c_str(), f.description.c_str());
+      return kExitOk;
+    }
+    if (bench_sim->parsed()) return bench::runSimBenchmark(bench_json);
+  } catch (const worlds::InputError& e) {
+    std::fprintf(stderr, "\nquadsim: error: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\nquadsim: internal error: %s\n", e.what());
+    return kExitInternal;
+  }
+  return kExitInternal;
+}

@@ -1,0 +1,99 @@
+#include "sim/outputs.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <stdexcept>
+
+namespace quadsim::sim {
+namespace {
+
+// JSON has no infinity: a clearance with no obstacle in the world is written as null
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+std::ofstream openOut(const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  return out;
+}
+
+void closeOut(std::ofstream& out, const std::string& path) {
+  out.close();
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+}  // namespace
+
+nlohmann::json summaryJson(const FlightResult& r, const RunInfo& info) {
+  nlohmann::json j;
+  j["success"] = r.success;
+  j["failure_reason"] = r.failure_reason;
+  j["world"] = info.world_file;
+  j["reference"] = info.reference;
+  j["seed"] = info.seed;
+  j["sim_time_s"] = r.sim_time_s;
+  j["flight_time_s"] = r.flight_time_s;
+  j["tracking_rms_m"] = r.tracking_rms_m;
+  j["tracking_max_m"] = r.tracking_max_m;
+  j["min_clearance_m"] = number(r.min_clearance_m);
+  j["min_clearance_obstacle"] = r.min_clearance_obstacle;
+  j["collided"] = r.collided;
+  j["collision_with"] = r.collision_with;
+  j["collision_time_s"] = r.collided ? nlohmann::json(r.collision_time_s) : nlohmann::json();
+  j["max_speed_mps"] = r.max_speed_mps;
+  j["avg_speed_mps"] = r.avg_speed_mps;
+  j["path_length_m"] = r.path_length_m;
+  j["final_position"] = {r.final_position.x(), r.final_position.y(), r.final_position.z()};
+  j["events"] = r.events.size();
+  return j;
+}
+
+nlohmann::json timingJson(const FlightResult& r) {
+  return {{"wall_time_s", r.wall_time_s},
+          {"sim_time_s", r.sim_time_s},
+          {"real_time_factor", r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0}};
+}
+
+void writeJson(const std::string& path, const nlohmann::json& json) {
+  std::ofstream out = openOut(path);
+  out << json.dump(2) << "\n";
+  closeOut(out, path);
+}
+
+void writeTimeline(const std::string& path, const FlightResult& r) {
+  std::ofstream out = openOut(path);
+  out << "t,state,x,y,z,vx,vy,vz,ref_x,ref_y,ref_z,roll_deg,pitch_deg,yaw_deg,tracking_error_m,"
+         "clearance_m";
+  const size_t rotors = r.timeline.empty() ? 0 : r.timeline.front().thrusts.size();
+  for (size_t i = 0; i < rotors; ++i) out << ",thrust" << i << "_n";
+  out << "\n" << std::setprecision(6) << std::fixed;
+  for (const TimelineRow& row : r.timeline) {
+    out << row.time << "," << controllers::toString(row.state);
+    for (const auto* v : {&row.position, &row.velocity, &row.reference, &row.rpy_deg})
+      out << "," << v->x() << "," << v->y() << "," << v->z();
+    out << "," << row.tracking_error << ",";
+    if (std::isfinite(row.clearance)) out << row.clearance;
+    for (double f : row.thrusts) out << "," << f;
+    out << "\n";
+  }
+  closeOut(out, path);
+}
+
+void writeEvents(const std::string& path, const FlightResult& r) {
+  std::ofstream out = openOut(path);
+  for (const controllers::FlightEvent& e : r.events) {
+    nlohmann::json j{{"t", e.time},
+                     {"type", e.accepted ? "transition" : "refused_transition"},
+                     {"from", controllers::toString(e.from)},
+                     {"to", controllers::toString(e.to)},
+                     {"reason", e.reason}};
+    out << j.dump() << "\n";
+  }
+  if (r.collided) {
+    out << nlohmann::json{{"t", r.collision_time_s}, {"type", "collision"}, {"with", r.collision_with}}.dump()
+        << "\n";
+  }
+  closeOut(out, path);
+}
+
+}  // namespace quadsim::sim

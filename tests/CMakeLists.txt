@@ -1,0 +1,25 @@
+include(GoogleTest)
+
+# one test program per room; tests/<room>/<topic>_test.cpp mirrors <room>/<topic>.cpp
+function(quadsim_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE QUADSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             QUADSIM_BINARY="$<TARGET_FILE:quadsim>")
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+quadsim_test(controllers_tests
+  SOURCES controllers/pid_test.cpp controllers/mixer_test.cpp controllers/flight_state_machine_test.cpp
+  LIBS quadsim_controllers)
+quadsim_test(worlds_tests
+  SOURCES worlds/loader_test.cpp worlds/forest_test.cpp worlds/clearance_test.cpp worlds/mjcf_test.cpp
+  LIBS quadsim_worlds)
+quadsim_test(models_tests SOURCES models/quadrotor_model_test.cpp LIBS quadsim_sim)
+quadsim_test(render_tests SOURCES render/video_encoder_test.cpp LIBS quadsim_sim PkgConfig::FFMPEG)
+quadsim_test(sim_tests
+  SOURCES sim/config_test.cpp sim/reference_test.cpp sim/flight_test.cpp sim/step_response_test.cpp
+          sim/cli_test.cpp sim/flight_video_test.cpp
+  LIBS quadsim_sim PkgConfig::FFMPEG)
+add_dependencies(sim_tests quadsim)

@@ -1,0 +1,122 @@
+// The quadsim program: exit codes and messages for bad input (DESIGN.md: 0 success, 2 bad
+// input, 3 mission failed, 1 internal error).
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code = -1;
+  std::string output;  // stdout and stderr
+};
+
+CliRun quadsim(const std::string& args) {
+  const std::string cmd = std::string(QUADSIM_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  CliRun r;
+  char buf[4096];
+  while (p && std::fgets(buf, sizeof(buf), p)) r.output += buf;
+  const int status = p ? pclose(p) : -1;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("quadsim_cli_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  std::string world(const std::string& name) { return std::string(QUADSIM_SOURCE_DIR) + "/worlds/" + name; }
+  fs::path dir_;
+};
+
+TEST_F(Cli, MissingWorldFileIsBadInput) {
+  const CliRun r = quadsim("fly --world /nonexistent.yaml --quiet");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("/nonexistent.yaml: cannot open file"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, MalformedWorldNamesFileLineAndKey) {
+  const std::string w = write("bad.yaml", "name: bad\ncylinders:\n  - {center: [1, 2], radius: 0.3, hieght: 2}\n");
+  const CliRun r = quadsim("fly --world " + w + " --quiet");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("bad.yaml:3:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("cylinders[0].hieght: unknown key"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, StartInsideAnObstacleIsBadInput) {
+  const std::string w = write("blocked.yaml", "goal: [3, 0, 1]\ncylinders: [{center: [0, 0], radius: 0.5}]\n");
+  const CliRun r = quadsim("fly --world " + w + " --quiet");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("start pose overlaps obstacle cylinders[0]"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, BadConfigAndSetAreBadInput) {
+  const std::string c = write("cfg.yaml", "controller:\n  max_tilt_deg: 120\n");
+  CliRun r = quadsim("fly --world " + world("empty.yaml") + " --config " + c + " --quiet");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("cfg.yaml:2:17: controller.max_tilt_deg: must be in [1, 80]"), std::string::npos)
+      << r.output;
+  r = quadsim("fly --world " + world("empty.yaml") + " --set loop.nothing=1 --quiet");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--set loop.nothing: unknown key"), std::string::npos) << r.output;
+  r = quadsim("fly --world " + world("empty.yaml") + " --reference circle --quiet");
+  EXPECT_EQ(r.code, 2);
+}
+
+TEST_F(Cli, UnknownOptionIsBadInput) {
+  EXPECT_EQ(quadsim("fly --wrold x.yaml").code, 2);
+  EXPECT_EQ(quadsim("teleport").code, 2);
+  EXPECT_EQ(quadsim("--help").code, 0);
+}
+
+TEST_F(Cli, SuccessfulFlightWritesOutputs) {
+  const std::string out = (dir_ / "run").string();
+  const CliRun r = quadsim("fly --world " + world("empty.yaml") + " --reference hover --duration 2 --out " + out +
+                        " --quiet");
+  EXPECT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"summary.json", "timeline.csv", "events.jsonl", "timing.json"})
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  std::ifstream in(fs::path(out) / "summary.json");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find("\"success\": true"), std::string::npos);
+}
+
+TEST_F(Cli, FailedMissionExitsWith3) {
+  const std::string out = (dir_ / "crash").string();
+  const CliRun r = quadsim("fly --world " + world("wall.yaml") + " --reference waypoints --out " + out + " --quiet");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("collision"), std::string::npos);
+}
+
+TEST_F(Cli, RandomWorldIsValidAndSeeded) {
+  const std::string a = (dir_ / "a.yaml").string(), b = (dir_ / "b.yaml").string();
+  ASSERT_EQ(quadsim("world random --type forest --seed 5 --density 0.3 --out " + a).code, 0);
+  ASSERT_EQ(quadsim("world random --type forest --seed 5 --density 0.3 --out " + b).code, 0);
+  EXPECT_EQ(quadsim("world check " + a).code, 0);
+  std::ifstream ia(a), ib(b);
+  std::stringstream sa, sb;
+  sa << ia.rdbuf();
+  sb << ib.rdbuf();
+  EXPECT_EQ(sa.str(), sb.str());
+  EXPECT_EQ(quadsim("world random --type forest --density -1").code, 2);
+  EXPECT_EQ(quadsim("world random --type maze").code, 2);
+}
+
+}  // namespace

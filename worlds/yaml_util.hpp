@@ -1,0 +1,50 @@
+#pragma once
+// Strict YAML reading: every error names the file, line, column and key.
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Dense>
+#include <initializer_list>
+#include <stdexcept>
+#include <string>
+
+namespace quadsim::worlds {
+
+/// Bad input in a YAML file. what() reads "FILE:LINE:COL: KEY: problem".
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A YAML node with the file it came from and the dotted key path that leads to it.
+struct YamlContext {
+  std::string file;
+  std::string key;  ///< dotted path, e.g. "cylinders[2].radius"
+
+  /// Throws InputError located at `node` (or at the file when the node has no mark).
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& problem) const;
+  YamlContext child(const std::string& name) const;
+  YamlContext index(size_t i) const;
+};
+
+/// Parses YAML text; a syntax error becomes an InputError with the parser's line and column.
+YAML::Node parseYaml(const std::string& text, const std::string& file);
+
+/// Reads a whole file; a missing or unreadable file becomes an InputError.
+std::string readFile(const std::string& path);
+
+/// Requires `node` to be a map whose keys are all in `allowed`.
+void requireMap(const YAML::Node& node, const YamlContext& ctx,
+                std::initializer_list<const char*> allowed);
+
+/// Finite number (NaN and infinity are errors).
+double readNumber(const YAML::Node& node, const YamlContext& ctx);
+/// Number within [lo, hi]; `what` describes the range in the message.
+double readNumber(const YAML::Node& node, const YamlContext& ctx, double lo, double hi);
+int readInt(const YAML::Node& node, const YamlContext& ctx, int lo, int hi);
+bool readBool(const YAML::Node& node, const YamlContext& ctx);
+std::string readString(const YAML::Node& node, const YamlContext& ctx);
+Eigen::Vector3d readVector3(const YAML::Node& node, const YamlContext& ctx);
+Eigen::Vector2d readVector2(const YAML::Node& node, const YamlContext& ctx);
+
+}  // namespace quadsim::worlds
