@@ -21,7 +21,8 @@ std::string cpuModel() {
 }
 
 std::string commit() {
-  const std::string cmd = std::string("git -C '") + QUADSIM_SOURCE_DIR + "' rev-parse --short HEAD 2>/dev/null";
+  const std::string cmd =
+      std::string("git -C '") + QUADSIM_SOURCE_DIR + "' rev-parse --short HEAD 2>/dev/null";
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return "unknown";
   char buf[64] = "";
@@ -35,15 +36,16 @@ std::string commit() {
 }  // namespace
 
 nlohmann::json preamble(const std::string& name) {
-  return {{"benchmark", name},
-          {"machine", {{"cpu", cpuModel()}, {"cores", std::thread::hardware_concurrency()}}},
-          {"commit", commit()},
+  return {
+      {"benchmark", name},
+      {"machine", {{"cpu", cpuModel()}, {"cores", std::thread::hardware_concurrency()}}},
+      {"commit", commit()},
 #ifdef NDEBUG
-          {"build", "release"},
+      {"build", "release"},
 #else
-          {"build", "debug (figures are not representative)"},
+      {"build", "debug (figures are not representative)"},
 #endif
-          };
+  };
 }
 
 }  // namespace quadsim::bench

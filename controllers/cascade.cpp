@@ -69,8 +69,7 @@ void CascadeController::reset() {
   rate_saturated_ = false;
 }
 
-ControlOutput CascadeController::update(const VehicleState& state, const Setpoint& sp,
-                                        double dt) {
+ControlOutput CascadeController::update(const VehicleState& state, const Setpoint& sp, double dt) {
   ControlOutput out;
   const double m = vehicle_.mass;
   const double g = vehicle_.gravity;
@@ -83,7 +82,8 @@ ControlOutput CascadeController::update(const VehicleState& state, const Setpoin
                              params_.position_kp_xy * position_error.y(),
                              params_.position_kp_z * position_error.z());
   const Eigen::Vector2d correction_xy =
-      clampNorm(Eigen::Vector3d(correction.x(), correction.y(), 0), params_.max_velocity_correction_xy)
+      clampNorm(Eigen::Vector3d(correction.x(), correction.y(), 0),
+                params_.max_velocity_correction_xy)
           .head<2>();
   correction.head<2>() = correction_xy;
   correction.z() = std::clamp(correction.z(), -params_.max_velocity_correction_z,
@@ -146,9 +146,9 @@ ControlOutput CascadeController::update(const VehicleState& state, const Setpoin
     // the feedforward is expressed in the desired frame; rotate it into the current body frame
     rate_command += rotation.transpose() * rotation_d * rates_ff_desired;
   }
-  rate_command.head<2>() = clampNorm(Eigen::Vector3d(rate_command.x(), rate_command.y(), 0),
-                                     params_.max_rate_roll_pitch)
-                               .head<2>();
+  rate_command.head<2>() =
+      clampNorm(Eigen::Vector3d(rate_command.x(), rate_command.y(), 0), params_.max_rate_roll_pitch)
+          .head<2>();
   rate_command.z() = std::clamp(rate_command.z(), -params_.max_rate_yaw, params_.max_rate_yaw);
 
   // body-rate PID -> angular acceleration -> torque (with gyroscopic compensation)

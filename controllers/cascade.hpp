@@ -13,10 +13,10 @@ namespace quadsim::controllers {
 
 /// Measured vehicle state. World frame z-up; body frame x forward, y left, z up.
 struct VehicleState {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< m, world
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< m/s, world
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();            ///< m, world
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();            ///< m/s, world
   Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();  ///< body -> world
-  Eigen::Vector3d body_rates = Eigen::Vector3d::Zero();  ///< rad/s, body frame
+  Eigen::Vector3d body_rates = Eigen::Vector3d::Zero();          ///< rad/s, body frame
 };
 
 /// Reference to track (flat outputs of the quadrotor and their derivatives).
@@ -31,15 +31,15 @@ struct Setpoint {
 
 /// Rigid-body parameters of the vehicle, read from the model by the simulator.
 struct VehicleParams {
-  double mass = 1.302;  ///< kg (> 0)
+  double mass = 1.302;                                                             ///< kg (> 0)
   Eigen::Matrix3d inertia = Eigen::Vector3d(0.0026, 0.0036, 0.0056).asDiagonal();  ///< kg·m², body
-  double gravity = 9.81;  ///< m/s² (> 0)
+  double gravity = 9.81;                                                           ///< m/s² (> 0)
 };
 
 /// Gains and limits of the cascade. Defaults were tuned on models/quadrotor.xml at 500 Hz.
 struct CascadeParams {
-  double position_kp_xy = 3.0;  ///< 1/s: velocity command per metre of horizontal error
-  double position_kp_z = 3.0;   ///< 1/s: velocity command per metre of vertical error
+  double position_kp_xy = 3.0;              ///< 1/s: velocity command per metre of horizontal error
+  double position_kp_z = 3.0;               ///< 1/s: velocity command per metre of vertical error
   double max_velocity_correction_xy = 3.0;  ///< m/s: bound on the position loop's output
   double max_velocity_correction_z = 2.0;   ///< m/s
 
@@ -47,7 +47,7 @@ struct CascadeParams {
   PidGains velocity_xy{.kp = 5.0, .ki = 2.0, .kd = 0.0, .integral_limit = 2.0};
   PidGains velocity_z{.kp = 6.0, .ki = 3.0, .kd = 0.0, .integral_limit = 3.0};
 
-  double max_tilt_deg = 40.0;       ///< deg, (0, 80]: limit on the thrust vector's tilt
+  double max_tilt_deg = 40.0;        ///< deg, (0, 80]: limit on the thrust vector's tilt
   double min_thrust_fraction = 0.1;  ///< of hover thrust: the thrust vector never drops below
 
   double attitude_kp_roll_pitch = 9.0;  ///< 1/s: body-rate command per radian of tilt error

@@ -4,13 +4,20 @@ namespace quadsim::controllers {
 
 const char* toString(FlightState state) {
   switch (state) {
-    case FlightState::kStart: return "start";
-    case FlightState::kTakeOff: return "takeoff";
-    case FlightState::kHover: return "hover";
-    case FlightState::kMission: return "mission";
-    case FlightState::kLand: return "land";
-    case FlightState::kLanded: return "landed";
-    case FlightState::kEmergency: return "emergency";
+    case FlightState::kStart:
+      return "start";
+    case FlightState::kTakeOff:
+      return "takeoff";
+    case FlightState::kHover:
+      return "hover";
+    case FlightState::kMission:
+      return "mission";
+    case FlightState::kLand:
+      return "land";
+    case FlightState::kLanded:
+      return "landed";
+    case FlightState::kEmergency:
+      return "emergency";
   }
   return "unknown";
 }
@@ -21,13 +28,20 @@ bool FlightStateMachine::allowed(FlightState from, FlightState to) {
       from == S::kTakeOff || from == S::kHover || from == S::kMission || from == S::kLand;
   if (to == S::kEmergency) return airborne;
   switch (from) {
-    case S::kStart: return to == S::kTakeOff;
-    case S::kTakeOff: return to == S::kHover;
-    case S::kHover: return to == S::kMission || to == S::kLand;
-    case S::kMission: return to == S::kHover || to == S::kLand;
-    case S::kLand: return to == S::kLanded;
-    case S::kLanded: return to == S::kTakeOff;
-    case S::kEmergency: return to == S::kHover || to == S::kLand || to == S::kLanded;
+    case S::kStart:
+      return to == S::kTakeOff;
+    case S::kTakeOff:
+      return to == S::kHover;
+    case S::kHover:
+      return to == S::kMission || to == S::kLand;
+    case S::kMission:
+      return to == S::kHover || to == S::kLand;
+    case S::kLand:
+      return to == S::kLanded;
+    case S::kLanded:
+      return to == S::kTakeOff;
+    case S::kEmergency:
+      return to == S::kHover || to == S::kLand || to == S::kLanded;
   }
   return false;
 }

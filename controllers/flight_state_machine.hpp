@@ -24,8 +24,8 @@ struct FlightEvent {
 
 /// Limits that trigger Emergency from any airborne state.
 struct SafetyLimits {
-  double max_tilt_deg = 60.0;           ///< deg: tilt beyond this is an emergency
-  double max_tracking_error_m = 1.5;    ///< m: position error beyond this is an emergency
+  double max_tilt_deg = 60.0;         ///< deg: tilt beyond this is an emergency
+  double max_tracking_error_m = 1.5;  ///< m: position error beyond this is an emergency
 };
 
 /// Emergency reaction once Emergency is entered.

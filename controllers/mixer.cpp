@@ -35,8 +35,7 @@ MixerOutput Mixer::allocate(const Wrench& wrench) const {
 
   // split the request into collective, roll/pitch and yaw parts
   const Eigen::Vector4d f_thrust = inverse_ * Eigen::Vector4d(wrench.thrust, 0, 0, 0);
-  Eigen::Vector4d f_rp =
-      inverse_ * Eigen::Vector4d(0, wrench.torque.x(), wrench.torque.y(), 0);
+  Eigen::Vector4d f_rp = inverse_ * Eigen::Vector4d(0, wrench.torque.x(), wrench.torque.y(), 0);
   const Eigen::Vector4d f_yaw = inverse_ * Eigen::Vector4d(0, 0, 0, wrench.torque.z());
   bool saturated = false;
 

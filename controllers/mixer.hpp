@@ -15,7 +15,7 @@ struct Rotor {
 
 /// Body wrench requested from the rotors: collective thrust along body z and body torques.
 struct Wrench {
-  double thrust = 0.0;                              ///< N, along body +z
+  double thrust = 0.0;                               ///< N, along body +z
   Eigen::Vector3d torque = Eigen::Vector3d::Zero();  ///< N·m, body frame
 };
 

@@ -5,10 +5,10 @@ namespace quadsim::controllers {
 
 /// Gains and limits of one PID channel. Units depend on the loop it serves.
 struct PidGains {
-  double kp = 0.0;              ///< proportional gain
-  double ki = 0.0;              ///< integral gain
-  double kd = 0.0;              ///< derivative gain (acts on the error, low-pass filtered)
-  double integral_limit = 0.0;  ///< |ki * integral| never exceeds this (output units); >= 0
+  double kp = 0.0;                     ///< proportional gain
+  double ki = 0.0;                     ///< integral gain
+  double kd = 0.0;                     ///< derivative gain (acts on the error, low-pass filtered)
+  double integral_limit = 0.0;         ///< |ki * integral| never exceeds this (output units); >= 0
   double derivative_cutoff_hz = 30.0;  ///< first-order low-pass on the derivative term; > 0
 };
 

@@ -24,7 +24,8 @@ SceneRenderer::SceneRenderer(mjModel* model, int width, int height, int max_over
   mjr_setBuffer(mjFB_OFFSCREEN, &context_);
   if (context_.currentBuffer != mjFB_OFFSCREEN || context_.offWidth < width ||
       context_.offHeight < height)
-    throw std::runtime_error("MuJoCo: offscreen framebuffer unavailable (is a GL context current?)");
+    throw std::runtime_error(
+        "MuJoCo: offscreen framebuffer unavailable (is a GL context current?)");
   // no site, joint or frame decorations in videos
   option_.sitegroup[0] = 0;
   buffer_.resize(static_cast<size_t>(width) * height * 3);
@@ -60,7 +61,8 @@ void SceneRenderer::render(mjData* data, const View& view, const std::vector<Pol
   // overlays as capsule connectors, subsampled to fit the scene's geom budget
   int budget = std::min(max_overlay_geoms_, scene_.maxgeom - scene_.ngeom);
   size_t total_segments = 0;
-  for (const Polyline& p : overlays) total_segments += p.points.size() > 1 ? p.points.size() - 1 : 0;
+  for (const Polyline& p : overlays)
+    total_segments += p.points.size() > 1 ? p.points.size() - 1 : 0;
   const size_t stride = std::max<size_t>(1, (total_segments + budget - 1) / std::max(budget, 1));
   for (const Polyline& p : overlays) {
     for (size_t i = 0; i + 1 < p.points.size() && budget > 0; i += stride) {

@@ -74,7 +74,8 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, doubl
   if (!(fps > 0)) throw std::invalid_argument("video: fps must be positive");
 
   // container and H.264 encoder
-  check(avformat_alloc_output_context2(&m.format, nullptr, "mp4", path.c_str()), "creating " + path);
+  check(avformat_alloc_output_context2(&m.format, nullptr, "mp4", path.c_str()),
+        "creating " + path);
   const AVCodec* h264 = avcodec_find_encoder_by_name("libx264");
   if (!h264) h264 = avcodec_find_encoder(AV_CODEC_ID_H264);
   if (!h264) throw std::runtime_error("video: no H.264 encoder in this FFmpeg build");

@@ -23,18 +23,20 @@ struct Field {
 };
 
 Field number(std::string key, double* v, double lo, double hi, std::string desc) {
-  return Field{std::move(key), std::move(desc),
-               [=](const YAML::Node& n, const YamlContext& c) { *v = worlds::readNumber(n, c, lo, hi); },
-               [=] {
-                 std::ostringstream s;
-                 s << *v;
-                 return s.str();
-               }};
+  return Field{
+      std::move(key), std::move(desc),
+      [=](const YAML::Node& n, const YamlContext& c) { *v = worlds::readNumber(n, c, lo, hi); },
+      [=] {
+        std::ostringstream s;
+        s << *v;
+        return s.str();
+      }};
 }
 Field integer(std::string key, int* v, int lo, int hi, std::string desc) {
-  return Field{std::move(key), std::move(desc),
-               [=](const YAML::Node& n, const YamlContext& c) { *v = worlds::readInt(n, c, lo, hi); },
-               [=] { return std::to_string(*v); }};
+  return Field{
+      std::move(key), std::move(desc),
+      [=](const YAML::Node& n, const YamlContext& c) { *v = worlds::readInt(n, c, lo, hi); },
+      [=] { return std::to_string(*v); }};
 }
 Field boolean(std::string key, bool* v, std::string desc) {
   return Field{std::move(key), std::move(desc),
@@ -57,7 +59,8 @@ Field choice(std::string key, std::string* v, std::vector<std::string> options, 
                [=] { return *v; }};
 }
 
-void addPid(std::vector<Field>& f, const std::string& k, controllers::PidGains* g, const std::string& unit) {
+void addPid(std::vector<Field>& f, const std::string& k, controllers::PidGains* g,
+            const std::string& unit) {
   f.push_back(number(k + ".kp", &g->kp, 0, 1e4, "proportional gain, " + unit));
   f.push_back(number(k + ".ki", &g->ki, 0, 1e4, "integral gain, " + unit + " per second"));
   f.push_back(number(k + ".kd", &g->kd, 0, 1e4, "derivative gain, " + unit + " times seconds"));
@@ -70,38 +73,57 @@ void addPid(std::vector<Field>& f, const std::string& k, controllers::PidGains* 
 std::vector<Field> fields(Config& c) {
   std::vector<Field> f;
   LoopConfig& l = c.loop;
-  f.push_back(number("loop.physics_rate_hz", &l.physics_rate_hz, 100, 10000, "Hz, physics step rate"));
-  f.push_back(number("loop.control_rate_hz", &l.control_rate_hz, 10, 10000, "Hz, controller rate (divides the physics rate)"));
-  f.push_back(number("loop.timeline_rate_hz", &l.timeline_rate_hz, 1, 1000, "Hz, timeline.csv rows"));
-  f.push_back(number("loop.clearance_rate_hz", &l.clearance_rate_hz, 1, 1000, "Hz, FCL clearance samples"));
-  f.push_back(number("loop.takeoff_altitude_m", &l.takeoff_altitude_m, 0.3, 20, "m above the start"));
-  f.push_back(number("loop.takeoff_speed_mps", &l.takeoff_speed_mps, 0.1, 5, "m/s peak climb speed"));
+  f.push_back(
+      number("loop.physics_rate_hz", &l.physics_rate_hz, 100, 10000, "Hz, physics step rate"));
+  f.push_back(number("loop.control_rate_hz", &l.control_rate_hz, 10, 10000,
+                     "Hz, controller rate (divides the physics rate)"));
+  f.push_back(
+      number("loop.timeline_rate_hz", &l.timeline_rate_hz, 1, 1000, "Hz, timeline.csv rows"));
+  f.push_back(
+      number("loop.clearance_rate_hz", &l.clearance_rate_hz, 1, 1000, "Hz, FCL clearance samples"));
+  f.push_back(
+      number("loop.takeoff_altitude_m", &l.takeoff_altitude_m, 0.3, 20, "m above the start"));
+  f.push_back(
+      number("loop.takeoff_speed_mps", &l.takeoff_speed_mps, 0.1, 5, "m/s peak climb speed"));
   f.push_back(number("loop.land_speed_mps", &l.land_speed_mps, 0.1, 3, "m/s peak descent speed"));
-  f.push_back(number("loop.hover_time_s", &l.hover_time_s, 0, 60, "s hover before and after the mission"));
-  f.push_back(number("loop.landed_speed_mps", &l.landed_speed_mps, 0.01, 1, "m/s, landed below this speed on the ground"));
-  f.push_back(number("loop.extra_time_s", &l.extra_time_s, 1, 3600, "s beyond the planned flight before a timeout"));
-  f.push_back(number("loop.safety.max_tilt_deg", &l.safety.max_tilt_deg, 10, 90, "deg, tilt that triggers Emergency"));
-  f.push_back(number("loop.safety.max_tracking_error_m", &l.safety.max_tracking_error_m, 0.1, 100, "m, tracking error that triggers Emergency"));
-  f.push_back(choice("loop.emergency_action", &l.emergency_action, {"descend", "hover"}, "reaction in Emergency"));
-  f.push_back(number("loop.disturbance_force_std_n", &l.disturbance_force_std_n, 0, 20, "N, std of the seeded random force (0: off)"));
-  f.push_back(number("loop.disturbance_time_constant_s", &l.disturbance_time_constant_s, 0.01, 100, "s, correlation time of the random force"));
+  f.push_back(
+      number("loop.hover_time_s", &l.hover_time_s, 0, 60, "s hover before and after the mission"));
+  f.push_back(number("loop.landed_speed_mps", &l.landed_speed_mps, 0.01, 1,
+                     "m/s, landed below this speed on the ground"));
+  f.push_back(number("loop.extra_time_s", &l.extra_time_s, 1, 3600,
+                     "s beyond the planned flight before a timeout"));
+  f.push_back(number("loop.safety.max_tilt_deg", &l.safety.max_tilt_deg, 10, 90,
+                     "deg, tilt that triggers Emergency"));
+  f.push_back(number("loop.safety.max_tracking_error_m", &l.safety.max_tracking_error_m, 0.1, 100,
+                     "m, tracking error that triggers Emergency"));
+  f.push_back(choice("loop.emergency_action", &l.emergency_action, {"descend", "hover"},
+                     "reaction in Emergency"));
+  f.push_back(number("loop.disturbance_force_std_n", &l.disturbance_force_std_n, 0, 20,
+                     "N, std of the seeded random force (0: off)"));
+  f.push_back(number("loop.disturbance_time_constant_s", &l.disturbance_time_constant_s, 0.01, 100,
+                     "s, correlation time of the random force"));
 
   controllers::CascadeParams& k = c.controller;
   f.push_back(number("controller.position_kp_xy", &k.position_kp_xy, 0, 100, "1/s"));
   f.push_back(number("controller.position_kp_z", &k.position_kp_z, 0, 100, "1/s"));
-  f.push_back(number("controller.max_velocity_correction_xy", &k.max_velocity_correction_xy, 0.01, 50, "m/s"));
-  f.push_back(number("controller.max_velocity_correction_z", &k.max_velocity_correction_z, 0.01, 50, "m/s"));
+  f.push_back(number("controller.max_velocity_correction_xy", &k.max_velocity_correction_xy, 0.01,
+                     50, "m/s"));
+  f.push_back(number("controller.max_velocity_correction_z", &k.max_velocity_correction_z, 0.01, 50,
+                     "m/s"));
   addPid(f, "controller.velocity_xy", &k.velocity_xy, "m/s² per m/s");
   addPid(f, "controller.velocity_z", &k.velocity_z, "m/s² per m/s");
   f.push_back(number("controller.max_tilt_deg", &k.max_tilt_deg, 1, 80, "deg, thrust tilt limit"));
-  f.push_back(number("controller.min_thrust_fraction", &k.min_thrust_fraction, 0, 0.99, "of hover thrust"));
-  f.push_back(number("controller.attitude_kp_roll_pitch", &k.attitude_kp_roll_pitch, 0, 200, "1/s"));
+  f.push_back(
+      number("controller.min_thrust_fraction", &k.min_thrust_fraction, 0, 0.99, "of hover thrust"));
+  f.push_back(
+      number("controller.attitude_kp_roll_pitch", &k.attitude_kp_roll_pitch, 0, 200, "1/s"));
   f.push_back(number("controller.attitude_kp_yaw", &k.attitude_kp_yaw, 0, 200, "1/s"));
   f.push_back(number("controller.max_rate_roll_pitch", &k.max_rate_roll_pitch, 0.1, 50, "rad/s"));
   f.push_back(number("controller.max_rate_yaw", &k.max_rate_yaw, 0.1, 50, "rad/s"));
   addPid(f, "controller.rate_roll_pitch", &k.rate_roll_pitch, "rad/s² per rad/s");
   addPid(f, "controller.rate_yaw", &k.rate_yaw, "rad/s² per rad/s");
-  f.push_back(boolean("controller.jerk_feedforward", &k.jerk_feedforward, "body-rate feedforward from the reference jerk"));
+  f.push_back(boolean("controller.jerk_feedforward", &k.jerk_feedforward,
+                      "body-rate feedforward from the reference jerk"));
 
   ReferenceConfig& r = c.reference;
   f.push_back(number("reference.hover_duration_s", &r.hover_duration_s, 0.1, 3600, "s"));
@@ -110,8 +132,10 @@ std::vector<Field> fields(Config& c) {
   f.push_back(number("reference.figure8_max_speed_mps", &r.figure8_max_speed_mps, 0.05, 20, "m/s"));
   f.push_back(integer("reference.figure8_loops", &r.figure8_loops, 1, 100, "loops"));
   f.push_back(number("reference.figure8_ramp_s", &r.figure8_ramp_s, 0.1, 60, "s"));
-  f.push_back(number("reference.waypoint_max_speed_mps", &r.waypoint_max_speed_mps, 0.05, 20, "m/s"));
-  f.push_back(number("reference.waypoint_max_accel_mps2", &r.waypoint_max_accel_mps2, 0.05, 50, "m/s²"));
+  f.push_back(
+      number("reference.waypoint_max_speed_mps", &r.waypoint_max_speed_mps, 0.05, 20, "m/s"));
+  f.push_back(
+      number("reference.waypoint_max_accel_mps2", &r.waypoint_max_accel_mps2, 0.05, 50, "m/s²"));
 
   VideoConfig& v = c.video;
   f.push_back(integer("video.width", &v.width, 64, 3840, "px, even"));
@@ -165,7 +189,8 @@ void applySet(Config& config, const std::string& assignment) {
   } catch (const YAML::Exception&) {
     throw InputError("--set " + key + ": cannot parse value '" + value + "'");
   }
-  if (!node.IsScalar()) throw InputError("--set " + key + ": expected a single value, got '" + value + "'");
+  if (!node.IsScalar())
+    throw InputError("--set " + key + ": expected a single value, got '" + value + "'");
   for (Field& f : fields(config)) {
     if (f.key == key) {
       f.read(node, ctx);

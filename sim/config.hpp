@@ -14,17 +14,17 @@ namespace quadsim::sim {
 
 /// Simulation loop and mission phases.
 struct LoopConfig {
-  double physics_rate_hz = 1000.0;   ///< Hz, physics step rate [100, 10000]
-  double control_rate_hz = 500.0;    ///< Hz, cascade rate; must divide the physics rate
-  double timeline_rate_hz = 50.0;    ///< Hz, rows of timeline.csv
-  double clearance_rate_hz = 100.0;  ///< Hz, FCL clearance samples
-  double takeoff_altitude_m = 1.2;   ///< m above the start position
-  double takeoff_speed_mps = 0.8;    ///< m/s, peak climb speed
-  double land_speed_mps = 0.5;       ///< m/s, peak descent speed
-  double hover_time_s = 1.5;         ///< s, hover before and after the mission
-  double landed_speed_mps = 0.1;     ///< m/s: on the ground and slower than this = landed
-  double extra_time_s = 30.0;        ///< s beyond the planned flight before a timeout
-  controllers::SafetyLimits safety;  ///< emergency triggers
+  double physics_rate_hz = 1000.0;           ///< Hz, physics step rate [100, 10000]
+  double control_rate_hz = 500.0;            ///< Hz, cascade rate; must divide the physics rate
+  double timeline_rate_hz = 50.0;            ///< Hz, rows of timeline.csv
+  double clearance_rate_hz = 100.0;          ///< Hz, FCL clearance samples
+  double takeoff_altitude_m = 1.2;           ///< m above the start position
+  double takeoff_speed_mps = 0.8;            ///< m/s, peak climb speed
+  double land_speed_mps = 0.5;               ///< m/s, peak descent speed
+  double hover_time_s = 1.5;                 ///< s, hover before and after the mission
+  double landed_speed_mps = 0.1;             ///< m/s: on the ground and slower than this = landed
+  double extra_time_s = 30.0;                ///< s beyond the planned flight before a timeout
+  controllers::SafetyLimits safety;          ///< emergency triggers
   std::string emergency_action = "descend";  ///< "descend" (controlled descent) or "hover"
   double disturbance_force_std_n = 0.0;  ///< N, std of a seeded Ornstein-Uhlenbeck force (0: off)
   double disturbance_time_constant_s = 1.0;  ///< s, correlation time of that force
@@ -32,22 +32,22 @@ struct LoopConfig {
 
 /// Reference trajectories for `quadsim fly --reference`.
 struct ReferenceConfig {
-  double hover_duration_s = 10.0;   ///< s, mission length of the hover reference
-  double figure8_half_length_m = 3.0;  ///< m, half the figure-8's extent along x
-  double figure8_half_width_m = 2.0;   ///< m, parameter B of x=A sin s, y=B sin s cos s
-  double figure8_max_speed_mps = 2.0;  ///< m/s, speed at the crossing point
-  int figure8_loops = 2;               ///< loops flown
-  double figure8_ramp_s = 3.0;         ///< s, smooth speed-up and slow-down at the ends
-  double waypoint_max_speed_mps = 2.0;  ///< m/s, speed limit of the waypoint reference
+  double hover_duration_s = 10.0;        ///< s, mission length of the hover reference
+  double figure8_half_length_m = 3.0;    ///< m, half the figure-8's extent along x
+  double figure8_half_width_m = 2.0;     ///< m, parameter B of x=A sin s, y=B sin s cos s
+  double figure8_max_speed_mps = 2.0;    ///< m/s, speed at the crossing point
+  int figure8_loops = 2;                 ///< loops flown
+  double figure8_ramp_s = 3.0;           ///< s, smooth speed-up and slow-down at the ends
+  double waypoint_max_speed_mps = 2.0;   ///< m/s, speed limit of the waypoint reference
   double waypoint_max_accel_mps2 = 3.0;  ///< m/s², acceleration limit of the waypoint reference
 };
 
 /// Video and rendering.
 struct VideoConfig {
-  int width = 1280;    ///< px, even, [64, 3840]
-  int height = 720;    ///< px, even, [64, 2160]
-  double fps = 30.0;   ///< frames per second of simulated time
-  int crf = 23;        ///< H.264 constant rate factor [0, 51]: lower is better quality
+  int width = 1280;      ///< px, even, [64, 3840]
+  int height = 720;      ///< px, even, [64, 2160]
+  double fps = 30.0;     ///< frames per second of simulated time
+  int crf = 23;          ///< H.264 constant rate factor [0, 51]: lower is better quality
   bool top_view = true;  ///< draw a top-view inset in the corner of the chase view
 };
 

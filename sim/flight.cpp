@@ -60,9 +60,12 @@ void appendSamples(std::vector<Eigen::Vector3d>& path, const Reference& ref) {
 
 const char* toString(ReferenceKind kind) {
   switch (kind) {
-    case ReferenceKind::kHover: return "hover";
-    case ReferenceKind::kFigure8: return "figure8";
-    case ReferenceKind::kWaypoints: return "waypoints";
+    case ReferenceKind::kHover:
+      return "hover";
+    case ReferenceKind::kFigure8:
+      return "figure8";
+    case ReferenceKind::kWaypoints:
+      return "waypoints";
   }
   return "unknown";
 }
@@ -91,7 +94,8 @@ FlightResult fly(const FlightSetup& s) {
 
   // the plan: take-off, mission, landing
   const double dt = mw.model()->opt.timestep;
-  const int control_every = static_cast<int>(std::lround(loop.physics_rate_hz / loop.control_rate_hz));
+  const int control_every =
+      static_cast<int>(std::lround(loop.physics_rate_hz / loop.control_rate_hz));
   const double control_dt = dt * control_every;
   const double yaw = s.world.start_yaw_deg * std::numbers::pi / 180.0;
   const Eigen::Vector3d start = mw.state().position;
@@ -100,12 +104,13 @@ FlightResult fly(const FlightSetup& s) {
   auto takeoff = makeRestToRest({start, hover_point}, yaw, loop.takeoff_speed_mps, 2.0);
   auto mission = makeMission(s, hover_point, yaw);
   const Eigen::Vector3d mission_end = mission->sample(mission->duration()).position;
-  auto landing = makeRestToRest({mission_end, Eigen::Vector3d(mission_end.x(), mission_end.y(), ground_z)},
-                                yaw, loop.land_speed_mps, 1.0);
+  auto landing =
+      makeRestToRest({mission_end, Eigen::Vector3d(mission_end.x(), mission_end.y(), ground_z)},
+                     yaw, loop.land_speed_mps, 1.0);
   const double planned_end = takeoff->duration() + 0.5 + 2 * loop.hover_time_s +
                              mission->duration() + landing->duration() + 1.0;
-  const double time_limit = std::min(planned_end + loop.extra_time_s,
-                                     std::max(s.world.time_limit_s, planned_end + 5.0));
+  const double time_limit =
+      std::min(planned_end + loop.extra_time_s, std::max(s.world.time_limit_s, planned_end + 5.0));
 
   FlightResult result;
   appendSamples(result.reference_path, *takeoff);
@@ -113,7 +118,7 @@ FlightResult fly(const FlightSetup& s) {
   appendSamples(result.reference_path, *landing);
 
   // loop state
-  std::unique_ptr<Reference> held;   // hold or emergency references created on the way
+  std::unique_ptr<Reference> held;  // hold or emergency references created on the way
   const Reference* active = nullptr;
   double phase_start = 0, hover_until = 0, slow_on_ground_since = -1, landed_time = -1;
   double takeoff_time = -1;
@@ -146,7 +151,8 @@ FlightResult fly(const FlightSetup& s) {
     if (loop.emergency_action == "hover") {
       held = makeHold(p, yaw, loop.hover_time_s);
     } else {
-      held = makeRestToRest({p, Eigen::Vector3d(p.x(), p.y(), ground_z)}, yaw, loop.land_speed_mps, 1.0);
+      held = makeRestToRest({p, Eigen::Vector3d(p.x(), p.y(), ground_z)}, yaw, loop.land_speed_mps,
+                            1.0);
     }
     enter(FlightState::kEmergency, t, why, held.get());
   };
@@ -164,7 +170,8 @@ FlightResult fly(const FlightSetup& s) {
       const bool airborne = state == FlightState::kTakeOff || state == FlightState::kHover ||
                             state == FlightState::kMission || state == FlightState::kLand;
       const double tracking_error = (setpoint.position - st.position).norm();
-      const double tilt = std::acos(std::clamp(st.attitude.toRotationMatrix()(2, 2), -1.0, 1.0)) * kRadToDeg;
+      const double tilt =
+          std::acos(std::clamp(st.attitude.toRotationMatrix()(2, 2), -1.0, 1.0)) * kRadToDeg;
       if (!finite(st)) {
         if (airborne) enterEmergency(t, "nonfinite_state", st);
         break;  // the physics cannot continue from a non-finite state
@@ -182,7 +189,8 @@ FlightResult fly(const FlightSetup& s) {
           const double hover_fraction =
               vehicle.mass * vehicle.gravity /
               (controller.mixer().rotors().size() * controller.mixer().rotors()[0].max_thrust);
-          const std::string problem = controllers::selfCheck(finite(st), vehicle.mass, hover_fraction);
+          const std::string problem =
+              controllers::selfCheck(finite(st), vehicle.mass, hover_fraction);
           if (problem.empty()) {
             enter(FlightState::kTakeOff, t, "self-check passed", takeoff.get());
             takeoff_time = t;
@@ -201,7 +209,8 @@ FlightResult fly(const FlightSetup& s) {
           break;
         case FlightState::kHover:
           if (t >= hover_until && !mission_done) {
-            enter(FlightState::kMission, t, std::string("start ") + toString(s.reference), mission.get());
+            enter(FlightState::kMission, t, std::string("start ") + toString(s.reference),
+                  mission.get());
           } else if (t >= hover_until && mission_done) {
             enter(FlightState::kLand, t, "mission complete", landing.get());
           }
@@ -219,8 +228,9 @@ FlightResult fly(const FlightSetup& s) {
           if (fsm.state() == FlightState::kEmergency && loop.emergency_action == "hover" &&
               t - phase_start >= loop.hover_time_s && !mw.legsOnGround()) {
             // emergency hover done: land where we are
-            held = makeRestToRest({st.position, Eigen::Vector3d(st.position.x(), st.position.y(), ground_z)},
-                                  yaw, loop.land_speed_mps, 1.0);
+            held = makeRestToRest(
+                {st.position, Eigen::Vector3d(st.position.x(), st.position.y(), ground_z)}, yaw,
+                loop.land_speed_mps, 1.0);
             enter(FlightState::kLand, t, "emergency hover finished", held.get());
             break;
           }

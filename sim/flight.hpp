@@ -72,7 +72,7 @@ struct FlightResult {
   double path_length_m = 0;  ///< flown while airborne
   double avg_speed_mps = 0;  ///< path length / flight time
   Eigen::Vector3d final_position = Eigen::Vector3d::Zero();
-  double wall_time_s = 0;    ///< wall-clock time of the run (not part of summary.json)
+  double wall_time_s = 0;  ///< wall-clock time of the run (not part of summary.json)
   std::vector<TimelineRow> timeline;
   std::vector<controllers::FlightEvent> events;
   std::vector<Eigen::Vector3d> reference_path;

@@ -48,7 +48,8 @@ void FlightVideo::onFrame(const FrameContext& frame) {
     renderer_->render(frame.world->data(), top, overlays, w - iw - 8, h - ih - 8, iw, ih);
   }
   encoder_->addFrame(renderer_->read());
-  render_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  render_seconds_ +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 void FlightVideo::finish() { encoder_->finish(); }

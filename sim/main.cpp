@@ -60,7 +60,8 @@ int runFly(const FlyOptions& o) {
 
   std::optional<sim::FlightVideo> video;
   if (!o.video.empty()) {
-    if (fs::path(o.video).has_parent_path()) makeDirectory(fs::path(o.video).parent_path().string());
+    if (fs::path(o.video).has_parent_path())
+      makeDirectory(fs::path(o.video).parent_path().string());
     video.emplace(o.video, setup.config.video, setup.world);
     setup.frame_rate_hz = setup.config.video.fps;
     setup.on_frame = [&](const sim::FrameContext& f) { video->onFrame(f); };
@@ -88,12 +89,12 @@ int runFly(const FlyOptions& o) {
   sim::writeTimeline(o.out + "/timeline.csv", result);
   sim::writeEvents(o.out + "/events.jsonl", result);
 
-  std::printf("%s: %s%s  flight %.1f s  tracking rms %.3f m max %.3f m  min clearance %.2f m  "
-              "max speed %.2f m/s\n",
-              o.world.c_str(), result.success ? "success" : "FAILED ",
-              result.success ? "" : ("(" + result.failure_reason + ")").c_str(),
-              result.flight_time_s, result.tracking_rms_m, result.tracking_max_m,
-              result.min_clearance_m, result.max_speed_mps);
+  std::printf(
+      "%s: %s%s  flight %.1f s  tracking rms %.3f m max %.3f m  min clearance %.2f m  "
+      "max speed %.2f m/s\n",
+      o.world.c_str(), result.success ? "success" : "FAILED ",
+      result.success ? "" : ("(" + result.failure_reason + ")").c_str(), result.flight_time_s,
+      result.tracking_rms_m, result.tracking_max_m, result.min_clearance_m, result.max_speed_mps);
   std::printf("outputs in %s/%s\n", o.out.c_str(), video ? (" and " + o.video).c_str() : "");
   return result.success ? kExitOk : kExitMissionFailed;
 }
@@ -108,7 +109,8 @@ int main(int argc, char** argv) {
   FlyOptions fly;
   CLI::App* fly_cmd = app.add_subcommand("fly", "fly a mission in a world");
   fly_cmd->add_option("--world", fly.world, "world YAML file")->required();
-  fly_cmd->add_option("--reference", fly.reference, "hover | figure8 | waypoints")->capture_default_str();
+  fly_cmd->add_option("--reference", fly.reference, "hover | figure8 | waypoints")
+      ->capture_default_str();
   fly_cmd->add_option("--duration", fly.duration, "mission duration for hover, s (0: config)");
   fly_cmd->add_option("--video", fly.video, "write an MP4 video to this file");
   fly_cmd->add_option("--out", fly.out, "output directory")->capture_default_str();
@@ -127,7 +129,8 @@ int main(int argc, char** argv) {
   random_cmd->add_option("--type", world_type, "world type (forest)")->capture_default_str();
   random_cmd->add_option("--seed", forest.seed, "random seed")->capture_default_str();
   random_cmd->add_option("--density", forest.density, "pillars per m²")->capture_default_str();
-  random_cmd->add_option("--length", forest.length, "forest length along x, m")->capture_default_str();
+  random_cmd->add_option("--length", forest.length, "forest length along x, m")
+      ->capture_default_str();
   random_cmd->add_option("--width", forest.width, "forest width along y, m")->capture_default_str();
   random_cmd->add_option("--out", world_out, "write to this file instead of standard output");
   std::string check_file;
@@ -179,7 +182,8 @@ int main(int argc, char** argv) {
       const worlds::World w = worlds::loadWorld(check_file);
       if (const std::string problem = worlds::startGoalProblem(w); !problem.empty())
         throw worlds::InputError(check_file + ": " + problem);
-      std::printf("%s: ok (%zu obstacle primitives)\n", check_file.c_str(), worlds::primitives(w).size());
+      std::printf("%s: ok (%zu obstacle primitives)\n", check_file.c_str(),
+                  worlds::primitives(w).size());
       return kExitOk;
     }
     if (config_cmd->parsed()) {

@@ -19,8 +19,7 @@ std::string defaultModelPath() { return std::string(QUADSIM_SOURCE_DIR) + "/mode
 MujocoWorld::MujocoWorld(const worlds::World& world, const std::string& vehicle_model_path,
                          double physics_rate_hz) {
   // compose the vehicle model with the world and compile it from a virtual file
-  const std::string xml =
-      worlds::composeModelXml(worlds::readFile(vehicle_model_path), world);
+  const std::string xml = worlds::composeModelXml(worlds::readFile(vehicle_model_path), world);
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
   const char* name = "quadsim_composed.xml";
@@ -106,7 +105,8 @@ controllers::VehicleParams MujocoWorld::vehicleParams() const {
 
 std::vector<controllers::Rotor> MujocoWorld::rotors() const {
   std::vector<controllers::Rotor> out;
-  const Eigen::Vector3d com(model_->body_ipos[3 * vehicle_body_], model_->body_ipos[3 * vehicle_body_ + 1],
+  const Eigen::Vector3d com(model_->body_ipos[3 * vehicle_body_],
+                            model_->body_ipos[3 * vehicle_body_ + 1],
                             model_->body_ipos[3 * vehicle_body_ + 2]);
   for (int a = 0; a < model_->nu; ++a) {
     if (model_->actuator_trntype[a] != mjTRN_SITE)
@@ -122,9 +122,11 @@ std::vector<controllers::Rotor> MujocoWorld::rotors() const {
                                " must thrust along the +z axis of an unrotated vehicle site");
     controllers::Rotor r;
     r.position = Eigen::Vector3d(model_->site_pos[3 * site], model_->site_pos[3 * site + 1],
-                                 model_->site_pos[3 * site + 2]) - com;
+                                 model_->site_pos[3 * site + 2]) -
+                 com;
     r.yaw_coefficient = gear[5] / gear[2];
-    r.max_thrust = model_->actuator_ctrlrange[2 * a + 1] * model_->actuator_gainprm[mjNGAIN * a] * gear[2];
+    r.max_thrust =
+        model_->actuator_ctrlrange[2 * a + 1] * model_->actuator_gainprm[mjNGAIN * a] * gear[2];
     out.push_back(r);
   }
   return out;
@@ -149,7 +151,8 @@ std::optional<Collision> MujocoWorld::collision() const {
     const mjContact& c = data_->contact[i];
     int vg = c.geom1, wg = c.geom2;
     if (model_->geom_bodyid[vg] != vehicle_body_) std::swap(vg, wg);
-    if (model_->geom_bodyid[vg] != vehicle_body_ || model_->geom_bodyid[wg] == vehicle_body_) continue;
+    if (model_->geom_bodyid[vg] != vehicle_body_ || model_->geom_bodyid[wg] == vehicle_body_)
+      continue;
     if (wg == ground_geom_ && is_leg_[vg]) continue;  // standing on the legs
     auto name = [&](int g) {
       const char* n = mj_id2name(model_, mjOBJ_GEOM, g);
@@ -163,7 +166,8 @@ std::optional<Collision> MujocoWorld::collision() const {
 bool MujocoWorld::legsOnGround() const {
   for (int i = 0; i < data_->ncon; ++i) {
     const mjContact& c = data_->contact[i];
-    if ((c.geom1 == ground_geom_ && is_leg_[c.geom2]) || (c.geom2 == ground_geom_ && is_leg_[c.geom1]))
+    if ((c.geom1 == ground_geom_ && is_leg_[c.geom2]) ||
+        (c.geom2 == ground_geom_ && is_leg_[c.geom1]))
       return true;
   }
   return false;

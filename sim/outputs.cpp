@@ -90,7 +90,10 @@ void writeEvents(const std::string& path, const FlightResult& r) {
     out << j.dump() << "\n";
   }
   if (r.collided) {
-    out << nlohmann::json{{"t", r.collision_time_s}, {"type", "collision"}, {"with", r.collision_with}}.dump()
+    out << nlohmann::json{{"t", r.collision_time_s},
+                          {"type", "collision"},
+                          {"with", r.collision_with}}
+               .dump()
         << "\n";
   }
   closeOut(out, path);

@@ -72,7 +72,8 @@ class RestToRest final : public Reference {
 
 class Figure8 final : public Reference {
  public:
-  Figure8(const Eigen::Vector3d& c, double a, double b, double vmax, int loops, double ramp, double yaw)
+  Figure8(const Eigen::Vector3d& c, double a, double b, double vmax, int loops, double ramp,
+          double yaw)
       : center_(c), a_(a), b_(b), ramp_(ramp), yaw_(yaw) {
     if (!(a > 0) || !(b > 0) || !(vmax > 0) || loops < 1 || !(ramp > 0))
       throw std::invalid_argument("figure-8: sizes, speed, loops and ramp must be positive");

@@ -32,9 +32,8 @@ struct ClearanceQuery::Impl {
     data.result.min_distance = std::numeric_limits<double>::max();
     manager.distance(&probe, &data, fcl::DefaultDistanceFunction<double>);
     out.distance = data.result.min_distance;
-    const fcl::CollisionGeometryd* nearest = data.result.o1 == probe.collisionGeometry().get()
-                                                 ? data.result.o2
-                                                 : data.result.o1;
+    const fcl::CollisionGeometryd* nearest =
+        data.result.o1 == probe.collisionGeometry().get() ? data.result.o2 : data.result.o1;
     for (size_t i = 0; i < objects.size(); ++i) {
       if (objects[i]->collisionGeometry().get() == nearest) out.nearest = primitives[i].source;
     }
@@ -45,7 +44,8 @@ struct ClearanceQuery::Impl {
 ClearanceQuery::ClearanceQuery(const World& world, const VehicleEnvelope& envelope)
     : impl_(std::make_unique<Impl>()) {
   impl_->envelope = envelope;
-  impl_->vehicle_shape = std::make_shared<fcl::Cylinderd>(envelope.radius, 2 * envelope.half_height);
+  impl_->vehicle_shape =
+      std::make_shared<fcl::Cylinderd>(envelope.radius, 2 * envelope.half_height);
   impl_->primitives = primitives(world);
   // one FCL object per primitive, registered in a dynamic AABB tree
   for (const Primitive& p : impl_->primitives) {
@@ -116,11 +116,13 @@ std::string startGoalProblem(const World& world, const VehicleEnvelope& envelope
   for (size_t i = 0; i < world.waypoints.size(); ++i) {
     const ClearanceResult r = q.sphere(world.waypoints[i], 0.0);
     if (r.distance <= 0)
-      return "waypoint " + std::to_string(i) + " " + fmt(world.waypoints[i]) + " lies inside obstacle " + r.nearest;
+      return "waypoint " + std::to_string(i) + " " + fmt(world.waypoints[i]) +
+             " lies inside obstacle " + r.nearest;
   }
   if (world.goal) {
     const ClearanceResult r = q.sphere(*world.goal, 0.0);
-    if (r.distance <= 0) return "the goal " + fmt(*world.goal) + " lies inside obstacle " + r.nearest;
+    if (r.distance <= 0)
+      return "the goal " + fmt(*world.goal) + " lies inside obstacle " + r.nearest;
   }
   return "";
 }

@@ -34,7 +34,8 @@ class ClearanceQuery {
   ClearanceQuery& operator=(const ClearanceQuery&) = delete;
 
   /// Clearance of the vehicle envelope at `position` (body origin) and `attitude`.
-  ClearanceResult vehicle(const Eigen::Vector3d& position, const Eigen::Quaterniond& attitude) const;
+  ClearanceResult vehicle(const Eigen::Vector3d& position,
+                          const Eigen::Quaterniond& attitude) const;
 
   /// Clearance of a sphere of `radius` (>= 0) at `point`.
   ClearanceResult sphere(const Eigen::Vector3d& point, double radius) const;

@@ -15,7 +15,8 @@ void validate(const ForestParams& p) {
           "density must be in [0, 2] pillars per m²");
   require(p.length >= 4 && p.length <= 500, "length must be in [4, 500] m");
   require(p.width >= 2 && p.width <= 500, "width must be in [2, 500] m");
-  require(p.min_diameter > 0 && p.max_diameter >= p.min_diameter, "need 0 < min_diameter <= max_diameter");
+  require(p.min_diameter > 0 && p.max_diameter >= p.min_diameter,
+          "need 0 < min_diameter <= max_diameter");
   require(p.ring_fraction >= 0 && p.ring_fraction <= 1, "ring_fraction must be in [0, 1]");
   require(p.free_radius >= 0.5, "free_radius must be >= 0.5 m");
   require(p.flight_altitude > 0.5 && p.ceiling > p.flight_altitude + 0.5,

@@ -11,16 +11,16 @@ namespace quadsim::worlds {
 /// random_forest map (200 pillars on 36 m x 20 m).
 struct ForestParams {
   std::uint64_t seed = 1;
-  double density = 0.28;        ///< pillars per m² of the forest area, [0, 2]
-  double length = 30.0;         ///< m, forest extent along x (start at x = 0, goal at x = length)
-  double width = 16.0;          ///< m, forest extent along y, centred on y = 0
-  double min_diameter = 0.25;   ///< m, pillar diameter range
-  double max_diameter = 1.0;    ///< m
-  double pillar_height = 4.0;   ///< m: pillars reach above the flight volume's ceiling
-  double ring_fraction = 0.05;  ///< rings per pillar (EGO-style circles), [0, 1]
-  double free_radius = 1.5;     ///< m: obstacle-free radius around start and goal
-  double flight_altitude = 1.2; ///< m: goal altitude and centre of the rings
-  double ceiling = 3.0;         ///< m: top of the flight volume
+  double density = 0.28;         ///< pillars per m² of the forest area, [0, 2]
+  double length = 30.0;          ///< m, forest extent along x (start at x = 0, goal at x = length)
+  double width = 16.0;           ///< m, forest extent along y, centred on y = 0
+  double min_diameter = 0.25;    ///< m, pillar diameter range
+  double max_diameter = 1.0;     ///< m
+  double pillar_height = 4.0;    ///< m: pillars reach above the flight volume's ceiling
+  double ring_fraction = 0.05;   ///< rings per pillar (EGO-style circles), [0, 1]
+  double free_radius = 1.5;      ///< m: obstacle-free radius around start and goal
+  double flight_altitude = 1.2;  ///< m: goal altitude and centre of the rings
+  double ceiling = 3.0;          ///< m: top of the flight volume
 };
 
 /// Throws std::invalid_argument for out-of-range parameters.

@@ -140,25 +140,30 @@ World parseWorld(const std::string& text, const std::string& file) {
 
   // obstacles
   if (root["boxes"])
-    forEachItem(root["boxes"], top.child("boxes"),
-                [&](const YAML::Node& n, const YamlContext& c) { w.boxes.push_back(readBox(n, c)); });
+    forEachItem(root["boxes"], top.child("boxes"), [&](const YAML::Node& n, const YamlContext& c) {
+      w.boxes.push_back(readBox(n, c));
+    });
   if (root["cylinders"])
-    forEachItem(root["cylinders"], top.child("cylinders"), [&](const YAML::Node& n, const YamlContext& c) {
-      w.cylinders.push_back(readCylinder(n, c));
-    });
+    forEachItem(root["cylinders"], top.child("cylinders"),
+                [&](const YAML::Node& n, const YamlContext& c) {
+                  w.cylinders.push_back(readCylinder(n, c));
+                });
   if (root["spheres"])
-    forEachItem(root["spheres"], top.child("spheres"), [&](const YAML::Node& n, const YamlContext& c) {
-      w.spheres.push_back(readSphere(n, c));
-    });
+    forEachItem(
+        root["spheres"], top.child("spheres"),
+        [&](const YAML::Node& n, const YamlContext& c) { w.spheres.push_back(readSphere(n, c)); });
   if (root["rings"])
-    forEachItem(root["rings"], top.child("rings"),
-                [&](const YAML::Node& n, const YamlContext& c) { w.rings.push_back(readRing(n, c)); });
+    forEachItem(root["rings"], top.child("rings"), [&](const YAML::Node& n, const YamlContext& c) {
+      w.rings.push_back(readRing(n, c));
+    });
   if (root["gates"])
-    forEachItem(root["gates"], top.child("gates"),
-                [&](const YAML::Node& n, const YamlContext& c) { w.gates.push_back(readGate(n, c)); });
+    forEachItem(root["gates"], top.child("gates"), [&](const YAML::Node& n, const YamlContext& c) {
+      w.gates.push_back(readGate(n, c));
+    });
   if (root["walls"])
-    forEachItem(root["walls"], top.child("walls"),
-                [&](const YAML::Node& n, const YamlContext& c) { w.walls.push_back(readWall(n, c)); });
+    forEachItem(root["walls"], top.child("walls"), [&](const YAML::Node& n, const YamlContext& c) {
+      w.walls.push_back(readWall(n, c));
+    });
   return w;
 }
 
@@ -200,8 +205,9 @@ std::string toYaml(const World& w) {
     s << "  - {center: " << vec(p.center) << ", radius: " << p.radius << "}\n";
   if (!w.rings.empty()) s << "rings:\n";
   for (const Ring& r : w.rings)
-    s << "  - {center: " << vec(r.center) << ", radius: " << r.radius << ", thickness: "
-      << r.thickness << ", yaw_deg: " << r.yaw_deg << ", segments: " << r.segments << "}\n";
+    s << "  - {center: " << vec(r.center) << ", radius: " << r.radius
+      << ", thickness: " << r.thickness << ", yaw_deg: " << r.yaw_deg
+      << ", segments: " << r.segments << "}\n";
   if (!w.gates.empty()) s << "gates:\n";
   for (const Gate& g : w.gates)
     s << "  - {center: " << vec(g.center) << ", width: " << g.width << ", height: " << g.height

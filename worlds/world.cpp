@@ -88,8 +88,10 @@ std::vector<Primitive> primitives(const World& w) {
                                Eigen::Vector3d(t, half_w + t, t), q, src));
     out.push_back(boxPrimitive(g.center - half_h * Eigen::Vector3d::UnitZ(),
                                Eigen::Vector3d(t, half_w + t, t), q, src));
-    out.push_back(boxPrimitive(g.center + half_w * lateral, Eigen::Vector3d(t, t, half_h - t), q, src));
-    out.push_back(boxPrimitive(g.center - half_w * lateral, Eigen::Vector3d(t, t, half_h - t), q, src));
+    out.push_back(
+        boxPrimitive(g.center + half_w * lateral, Eigen::Vector3d(t, t, half_h - t), q, src));
+    out.push_back(
+        boxPrimitive(g.center - half_w * lateral, Eigen::Vector3d(t, t, half_h - t), q, src));
   }
   for (size_t i = 0; i < w.walls.size(); ++i) {
     const Wall& wl = w.walls[i];

@@ -71,7 +71,7 @@ struct Primitive {
 /// A world. Units SI, frame ENU z-up.
 struct World {
   std::string name = "world";
-  bool ground = true;  ///< a ground plane at z = 0
+  bool ground = true;                     ///< a ground plane at z = 0
   Eigen::Vector3d bounds_min{-5, -5, 0};  ///< m: the flight volume, for planning and drawing
   Eigen::Vector3d bounds_max{5, 5, 3};
   Eigen::Vector3d start_position{0, 0, 0};  ///< m: where the vehicle rests at start (z of its feet)

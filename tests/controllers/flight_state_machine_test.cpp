@@ -29,7 +29,8 @@ TEST(FlightStateMachine, InvalidTransitionsAreRefusedAndLogged) {
 }
 
 TEST(FlightStateMachine, EmergencyFromEveryAirborneState) {
-  for (FlightState s : {FlightState::kTakeOff, FlightState::kHover, FlightState::kMission, FlightState::kLand})
+  for (FlightState s :
+       {FlightState::kTakeOff, FlightState::kHover, FlightState::kMission, FlightState::kLand})
     EXPECT_TRUE(FlightStateMachine::allowed(s, FlightState::kEmergency)) << toString(s);
   for (FlightState s : {FlightState::kStart, FlightState::kLanded, FlightState::kEmergency})
     EXPECT_FALSE(FlightStateMachine::allowed(s, FlightState::kEmergency)) << toString(s);

@@ -11,8 +11,10 @@ namespace {
 std::vector<Rotor> xGeometry() {
   const double a = 0.0884, c = 0.016, f = 9.6;
   const Eigen::Vector3d com(0.004, 0, 0.0007);
-  return {Rotor{Eigen::Vector3d(a, a, 0.022) - com, -c, f}, Rotor{Eigen::Vector3d(a, -a, 0.022) - com, c, f},
-          Rotor{Eigen::Vector3d(-a, -a, 0.022) - com, -c, f}, Rotor{Eigen::Vector3d(-a, a, 0.022) - com, c, f}};
+  return {Rotor{Eigen::Vector3d(a, a, 0.022) - com, -c, f},
+          Rotor{Eigen::Vector3d(a, -a, 0.022) - com, c, f},
+          Rotor{Eigen::Vector3d(-a, -a, 0.022) - com, -c, f},
+          Rotor{Eigen::Vector3d(-a, a, 0.022) - com, c, f}};
 }
 
 TEST(Mixer, RecoversTheCommandedWrenchWithinLimits) {

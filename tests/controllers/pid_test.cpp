@@ -31,7 +31,8 @@ TEST(Pid, NoIntegrationIntoSaturation) {
 }
 
 TEST(Pid, DerivativeTracksARamp) {
-  Pid pid(PidGains{.kp = 0.0, .ki = 0.0, .kd = 1.0, .integral_limit = 0.0, .derivative_cutoff_hz = 50});
+  Pid pid(
+      PidGains{.kp = 0.0, .ki = 0.0, .kd = 1.0, .integral_limit = 0.0, .derivative_cutoff_hz = 50});
   double out = 0;
   for (int i = 0; i < 500; ++i) out = pid.update(0.5 * i * 0.002, 0.002);
   EXPECT_NEAR(out, 0.5, 1e-6);

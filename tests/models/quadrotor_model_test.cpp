@@ -40,8 +40,8 @@ TEST_F(QuadrotorModel, RotorsGiveThrustToWeightNearThreeAndPairedYawTorques) {
   }
   EXPECT_NEAR(max_thrust / (1.302 * 9.81), 3.0, 0.1);
   // fl & br share a sign, fr & bl the other (order: fl, fr, br, bl)
-  const double yaw[4] = {model_->actuator_gear[5], model_->actuator_gear[11], model_->actuator_gear[17],
-                         model_->actuator_gear[23]};
+  const double yaw[4] = {model_->actuator_gear[5], model_->actuator_gear[11],
+                         model_->actuator_gear[17], model_->actuator_gear[23]};
   EXPECT_EQ(yaw[0], yaw[2]);
   EXPECT_EQ(yaw[1], yaw[3]);
   EXPECT_EQ(yaw[0], -yaw[1]);

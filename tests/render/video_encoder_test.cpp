@@ -27,7 +27,8 @@ Image gradient(int w, int h, int shift) {
 }
 
 TEST(VideoEncoder, WritesH264Yuv420pThatDecodesToEveryFrame) {
-  const std::string path = (std::filesystem::temp_directory_path() / "quadsim_encoder_test.mp4").string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "quadsim_encoder_test.mp4").string();
   {
     VideoEncoder enc(path, 320, 240, 30.0);
     for (int i = 0; i < 45; ++i) enc.addFrame(gradient(320, 240, i));
@@ -47,7 +48,8 @@ TEST(VideoEncoder, WritesH264Yuv420pThatDecodesToEveryFrame) {
 TEST(VideoEncoder, ReportsFailures) {
   EXPECT_THROW(VideoEncoder("/nonexistent-dir/x.mp4", 320, 240, 30.0), std::runtime_error);
   EXPECT_THROW(VideoEncoder("/tmp/x.mp4", 321, 240, 30.0), std::invalid_argument);
-  const std::string path = (std::filesystem::temp_directory_path() / "quadsim_encoder_size.mp4").string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "quadsim_encoder_size.mp4").string();
   VideoEncoder enc(path, 320, 240, 30.0);
   EXPECT_THROW(enc.addFrame(gradient(160, 120, 0)), std::invalid_argument);
   enc.finish();

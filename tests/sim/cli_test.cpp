@@ -41,7 +41,9 @@ class Cli : public ::testing::Test {
     std::ofstream(p) << text;
     return p.string();
   }
-  std::string world(const std::string& name) { return std::string(QUADSIM_SOURCE_DIR) + "/worlds/" + name; }
+  std::string world(const std::string& name) {
+    return std::string(QUADSIM_SOURCE_DIR) + "/worlds/" + name;
+  }
   fs::path dir_;
 };
 
@@ -52,7 +54,8 @@ TEST_F(Cli, MissingWorldFileIsBadInput) {
 }
 
 TEST_F(Cli, MalformedWorldNamesFileLineAndKey) {
-  const std::string w = write("bad.yaml", "name: bad\ncylinders:\n  - {center: [1, 2], radius: 0.3, hieght: 2}\n");
+  const std::string w =
+      write("bad.yaml", "name: bad\ncylinders:\n  - {center: [1, 2], radius: 0.3, hieght: 2}\n");
   const CliRun r = quadsim("fly --world " + w + " --quiet");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("bad.yaml:3:"), std::string::npos) << r.output;
@@ -60,17 +63,20 @@ TEST_F(Cli, MalformedWorldNamesFileLineAndKey) {
 }
 
 TEST_F(Cli, StartInsideAnObstacleIsBadInput) {
-  const std::string w = write("blocked.yaml", "goal: [3, 0, 1]\ncylinders: [{center: [0, 0], radius: 0.5}]\n");
+  const std::string w =
+      write("blocked.yaml", "goal: [3, 0, 1]\ncylinders: [{center: [0, 0], radius: 0.5}]\n");
   const CliRun r = quadsim("fly --world " + w + " --quiet");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("start pose overlaps obstacle cylinders[0]"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("start pose overlaps obstacle cylinders[0]"), std::string::npos)
+      << r.output;
 }
 
 TEST_F(Cli, BadConfigAndSetAreBadInput) {
   const std::string c = write("cfg.yaml", "controller:\n  max_tilt_deg: 120\n");
   CliRun r = quadsim("fly --world " + world("empty.yaml") + " --config " + c + " --quiet");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("cfg.yaml:2:17: controller.max_tilt_deg: must be in [1, 80]"), std::string::npos)
+  EXPECT_NE(r.output.find("cfg.yaml:2:17: controller.max_tilt_deg: must be in [1, 80]"),
+            std::string::npos)
       << r.output;
   r = quadsim("fly --world " + world("empty.yaml") + " --set loop.nothing=1 --quiet");
   EXPECT_EQ(r.code, 2);
@@ -87,8 +93,8 @@ TEST_F(Cli, UnknownOptionIsBadInput) {
 
 TEST_F(Cli, SuccessfulFlightWritesOutputs) {
   const std::string out = (dir_ / "run").string();
-  const CliRun r = quadsim("fly --world " + world("empty.yaml") + " --reference hover --duration 2 --out " + out +
-                        " --quiet");
+  const CliRun r = quadsim("fly --world " + world("empty.yaml") +
+                           " --reference hover --duration 2 --out " + out + " --quiet");
   EXPECT_EQ(r.code, 0) << r.output;
   for (const char* f : {"summary.json", "timeline.csv", "events.jsonl", "timing.json"})
     EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
@@ -100,7 +106,8 @@ TEST_F(Cli, SuccessfulFlightWritesOutputs) {
 
 TEST_F(Cli, FailedMissionExitsWith3) {
   const std::string out = (dir_ / "crash").string();
-  const CliRun r = quadsim("fly --world " + world("wall.yaml") + " --reference waypoints --out " + out + " --quiet");
+  const CliRun r = quadsim("fly --world " + world("wall.yaml") + " --reference waypoints --out " +
+                           out + " --quiet");
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_NE(r.output.find("collision"), std::string::npos);
 }

@@ -29,7 +29,9 @@ std::string setError(const std::string& assignment) {
 
 TEST(Config, FileOverridesDefaults) {
   Config c;
-  applyConfigText(c, "controller:\n  position_kp_xy: 1.5\n  velocity_xy: {ki: 0.5}\nvideo: {width: 640, height: 360}\n",
+  applyConfigText(c,
+                  "controller:\n  position_kp_xy: 1.5\n  velocity_xy: {ki: 0.5}\nvideo: {width: "
+                  "640, height: 360}\n",
                   "cfg.yaml");
   EXPECT_DOUBLE_EQ(c.controller.position_kp_xy, 1.5);
   EXPECT_DOUBLE_EQ(c.controller.velocity_xy.ki, 0.5);
@@ -52,27 +54,35 @@ TEST(ConfigErrors, UnknownKeyNamesLineAndKey) {
 
 TEST(ConfigErrors, WrongType) {
   const std::string e = errorOf("video:\n  width: wide\n");
-  EXPECT_NE(e.find("cfg.yaml:2:10: video.width: expected an integer, got 'wide'"), std::string::npos) << e;
+  EXPECT_NE(e.find("cfg.yaml:2:10: video.width: expected an integer, got 'wide'"),
+            std::string::npos)
+      << e;
   EXPECT_NE(errorOf("loop: [1, 2]\n").find("cfg.yaml:1:7: loop: unknown key"), std::string::npos);
 }
 
 TEST(ConfigErrors, OutOfRangeAndNaN) {
-  EXPECT_NE(errorOf("controller: {max_tilt_deg: 95}\n").find("controller.max_tilt_deg: must be in [1, 80], got 95"),
+  EXPECT_NE(errorOf("controller: {max_tilt_deg: 95}\n")
+                .find("controller.max_tilt_deg: must be in [1, 80], got 95"),
             std::string::npos);
-  EXPECT_NE(errorOf("controller: {position_kp_z: .nan}\n").find("controller.position_kp_z: must be finite"),
+  EXPECT_NE(errorOf("controller: {position_kp_z: .nan}\n")
+                .find("controller.position_kp_z: must be finite"),
             std::string::npos);
-  EXPECT_NE(errorOf("loop: {emergency_action: panic}\n").find("must be one of: descend, hover"), std::string::npos);
+  EXPECT_NE(errorOf("loop: {emergency_action: panic}\n").find("must be one of: descend, hover"),
+            std::string::npos);
 }
 
 TEST(ConfigErrors, CrossFieldChecks) {
-  EXPECT_NE(errorOf("loop: {control_rate_hz: 300}\n").find("must divide loop.physics_rate_hz"), std::string::npos);
+  EXPECT_NE(errorOf("loop: {control_rate_hz: 300}\n").find("must divide loop.physics_rate_hz"),
+            std::string::npos);
   EXPECT_NE(errorOf("video: {width: 641}\n").find("must be even"), std::string::npos);
 }
 
 TEST(ConfigErrors, SetErrors) {
-  EXPECT_NE(setError("controller.nope=1").find("--set controller.nope: unknown key"), std::string::npos);
+  EXPECT_NE(setError("controller.nope=1").find("--set controller.nope: unknown key"),
+            std::string::npos);
   EXPECT_NE(setError("controller.max_tilt_deg").find("expected key.path=value"), std::string::npos);
-  EXPECT_NE(setError("controller.max_tilt_deg=[1,2]").find("expected a single value"), std::string::npos);
+  EXPECT_NE(setError("controller.max_tilt_deg=[1,2]").find("expected a single value"),
+            std::string::npos);
   EXPECT_NE(setError("video.fps=fast").find("--set:"), std::string::npos);
 }
 

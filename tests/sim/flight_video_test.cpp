@@ -12,7 +12,8 @@ namespace quadsim::sim {
 namespace {
 
 TEST(FlightVideo, DecodesToTheExpectedNumberOfFrames) {
-  const std::string path = (std::filesystem::temp_directory_path() / "quadsim_flight_video_test.mp4").string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "quadsim_flight_video_test.mp4").string();
   FlightSetup s;
   s.world = worlds::loadWorld(std::string(QUADSIM_SOURCE_DIR) + "/worlds/default.yaml");
   s.reference = ReferenceKind::kHover;

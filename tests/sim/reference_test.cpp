@@ -11,8 +11,10 @@ void expectConsistentDerivatives(const Reference& ref) {
   for (double t = 0.01; t < ref.duration() - 0.01; t += ref.duration() / 97) {
     const auto a = ref.sample(t - h), b = ref.sample(t + h), c = ref.sample(t);
     EXPECT_NEAR(((b.position - a.position) / (2 * h) - c.velocity).norm(), 0, 1e-5) << "t " << t;
-    EXPECT_NEAR(((b.velocity - a.velocity) / (2 * h) - c.acceleration).norm(), 0, 1e-4) << "t " << t;
-    EXPECT_NEAR(((b.acceleration - a.acceleration) / (2 * h) - c.jerk).norm(), 0, 1e-3) << "t " << t;
+    EXPECT_NEAR(((b.velocity - a.velocity) / (2 * h) - c.acceleration).norm(), 0, 1e-4)
+        << "t " << t;
+    EXPECT_NEAR(((b.acceleration - a.acceleration) / (2 * h) - c.jerk).norm(), 0, 1e-3)
+        << "t " << t;
   }
 }
 
@@ -20,7 +22,8 @@ TEST(Reference, Figure8DerivativesAndSpeed) {
   const auto ref = makeFigure8(Eigen::Vector3d(0, 0, 1.2), 3.0, 2.0, 2.0, 2, 3.0, 0.0);
   expectConsistentDerivatives(*ref);
   double vmax = 0;
-  for (double t = 0; t <= ref->duration(); t += 0.01) vmax = std::max(vmax, ref->sample(t).velocity.norm());
+  for (double t = 0; t <= ref->duration(); t += 0.01)
+    vmax = std::max(vmax, ref->sample(t).velocity.norm());
   EXPECT_NEAR(vmax, 2.0, 1e-3);
   // starts and ends at rest at the centre
   EXPECT_NEAR((ref->sample(0).position - Eigen::Vector3d(0, 0, 1.2)).norm(), 0, 1e-12);

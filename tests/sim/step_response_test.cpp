@@ -37,8 +37,10 @@ StepResult step(const Eigen::Vector3d& direction) {
   run(6.0, [&](double t) {
     const double progress = (mw.state().position - hover).dot(direction);
     r.overshoot = std::max(r.overshoot, progress - 1.0);
-    if (std::abs(progress - 1.0) > 0.05) r.settle_time = -1;
-    else if (r.settle_time < 0) r.settle_time = t;
+    if (std::abs(progress - 1.0) > 0.05)
+      r.settle_time = -1;
+    else if (r.settle_time < 0)
+      r.settle_time = t;
   });
   return r;
 }

@@ -47,7 +47,8 @@ TEST(Clearance, StartOrGoalInsideAnObstacleIsReported) {
   w.goal = Eigen::Vector3d(4, 0, 1);
   EXPECT_EQ(startGoalProblem(w), "");
   w.start_position = Eigen::Vector3d(2.6, 0, 0);  // rotors overlap the trunk
-  EXPECT_NE(startGoalProblem(w).find("start pose overlaps obstacle cylinders[0]"), std::string::npos);
+  EXPECT_NE(startGoalProblem(w).find("start pose overlaps obstacle cylinders[0]"),
+            std::string::npos);
 }
 
 }  // namespace

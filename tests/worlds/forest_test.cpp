@@ -21,7 +21,8 @@ TEST(Forest, DensityAndSizes) {
   ForestParams p;
   p.density = 0.28;
   const World w = randomForest(p);
-  EXPECT_EQ(static_cast<int>(w.cylinders.size()), static_cast<int>(std::lround(0.28 * p.length * p.width)));
+  EXPECT_EQ(static_cast<int>(w.cylinders.size()),
+            static_cast<int>(std::lround(0.28 * p.length * p.width)));
   EXPECT_FALSE(w.rings.empty());
   for (const Cylinder& c : w.cylinders) {
     EXPECT_GE(2 * c.radius, p.min_diameter);

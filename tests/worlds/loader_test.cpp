@@ -30,13 +30,14 @@ spheres: [{center: [7, 2, 1.5], radius: 0.4}]
 rings: [{center: [4, 8, 1.2], radius: 0.8}]
 gates: [{center: [8, 5, 1.2]}]
 walls: [{from: [0, 9.5], to: [9, 9.5], height: 2}]
-)", "all.yaml");
+)",
+                             "all.yaml");
   EXPECT_EQ(w.name, "all");
   EXPECT_DOUBLE_EQ(w.start_yaw_deg, 90);
   ASSERT_TRUE(w.goal.has_value());
   EXPECT_EQ(w.waypoints.size(), 1u);
-  EXPECT_EQ(w.boxes.size() + w.cylinders.size() + w.spheres.size() + w.rings.size() + w.gates.size() +
-                w.walls.size(),
+  EXPECT_EQ(w.boxes.size() + w.cylinders.size() + w.spheres.size() + w.rings.size() +
+                w.gates.size() + w.walls.size(),
             6u);
   // ring: 16 capsules, gate: 4 bars, the rest one primitive each
   EXPECT_EQ(primitives(w).size(), 4u + 16u + 4u);
@@ -57,7 +58,8 @@ TEST(WorldLoader, RoundTripThroughYaml) {
 
 TEST(WorldLoader, ShippedWorldsLoad) {
   int count = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(std::string(QUADSIM_SOURCE_DIR) + "/worlds")) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(QUADSIM_SOURCE_DIR) + "/worlds")) {
     if (entry.path().extension() != ".yaml") continue;
     EXPECT_NO_THROW(loadWorld(entry.path().string())) << entry.path();
     ++count;
@@ -72,7 +74,8 @@ TEST(WorldLoaderErrors, MissingFile) {
     loadWorld("/nonexistent/world.yaml");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/world.yaml: cannot open"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/world.yaml: cannot open"),
+              std::string::npos);
   }
 }
 
@@ -83,7 +86,8 @@ TEST(WorldLoaderErrors, YamlSyntax) {
 }
 
 TEST(WorldLoaderErrors, UnknownKey) {
-  const std::string e = errorOf("name: x\ncylinders:\n  - {center: [1, 2], radius: 0.3, colour: red}\n");
+  const std::string e =
+      errorOf("name: x\ncylinders:\n  - {center: [1, 2], radius: 0.3, colour: red}\n");
   EXPECT_NE(e.find("test.yaml:3:"), std::string::npos) << e;
   EXPECT_NE(e.find("cylinders[0].colour: unknown key"), std::string::npos) << e;
 }
@@ -117,7 +121,8 @@ TEST(WorldLoaderErrors, NotANumber) {
 
 TEST(WorldLoaderErrors, StartOrGoalOutsideBounds) {
   const std::string e = errorOf("bounds: {min: [0, 0, 0], max: [5, 5, 3]}\ngoal: [9, 1, 1]\n");
-  EXPECT_NE(e.find("test.yaml:2:7: goal: goal lies outside the world bounds"), std::string::npos) << e;
+  EXPECT_NE(e.find("test.yaml:2:7: goal: goal lies outside the world bounds"), std::string::npos)
+      << e;
 }
 
 TEST(WorldLoaderErrors, EmptyFile) {

@@ -18,7 +18,8 @@ TEST(Mjcf, GeomsForEveryPrimitive) {
 
 TEST(Mjcf, ComposeNeedsAssetAndWorldbody) {
   EXPECT_THROW(composeModelXml("<mujoco/>", World{}), std::invalid_argument);
-  const std::string xml = composeModelXml("<mujoco><asset></asset><worldbody></worldbody></mujoco>", World{});
+  const std::string xml =
+      composeModelXml("<mujoco><asset></asset><worldbody></worldbody></mujoco>", World{});
   EXPECT_LT(xml.find("ground_grid"), xml.find("</asset>"));
   EXPECT_LT(xml.find("name=\"ground\""), xml.find("</worldbody>"));
 }
