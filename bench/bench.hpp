@@ -10,9 +10,9 @@ namespace quadsim::bench {
 /// Machine and build preamble: CPU model, cores, commit, build type.
 nlohmann::json preamble(const std::string& name);
 
-/// `quadsim bench sim`: real-time factor of physics + control (figure-8 flight in the default
-/// world, no camera, with and without FCL clearance sampling), and video frames per wall second
-/// at the configured size. Returns the process exit code.
+/// `quadsim bench sim`: real-time factor of the flight loop, physics + control without camera
+/// (figure-8 flight in the default world, as flown and without FCL clearance), and video frames
+/// per wall second at the configured size. Returns the process exit code.
 int runSimBenchmark(const std::string& json_path);
 
 }  // namespace quadsim::bench

@@ -46,10 +46,10 @@ int runSimBenchmark(const std::string& json_path) {
   double sim_time = 0;
   std::fprintf(stderr, "[bench sim] warm-up\n");
   rtf(false, 1, &sim_time);
-  std::fprintf(stderr, "[bench sim] physics + control, 5 flights\n");
-  const double rtf_control = rtf(false, 5, &sim_time);
-  std::fprintf(stderr, "[bench sim] with FCL clearance sampling, 3 flights\n");
-  const double rtf_clearance = rtf(true, 3, &sim_time);
+  std::fprintf(stderr, "[bench sim] flight loop as flown (FCL clearance, gated obstacle contacts), 5 flights\n");
+  const double rtf_default = rtf(true, 5, &sim_time);
+  std::fprintf(stderr, "[bench sim] without clearance (obstacle contacts always on), 3 flights\n");
+  const double rtf_no_clearance = rtf(false, 3, &sim_time);
 
   // video: a 4 s hover rendered and encoded at the configured size
   std::fprintf(stderr, "[bench sim] video rendering + encoding\n");
@@ -73,8 +73,12 @@ int runSimBenchmark(const std::string& json_path) {
   j["sim_time_s_per_flight"] = sim_time;
   j["physics_rate_hz"] = setup.config.loop.physics_rate_hz;
   j["control_rate_hz"] = setup.config.loop.control_rate_hz;
-  j["real_time_factor"] = rtf_control;
-  j["real_time_factor_with_clearance"] = rtf_clearance;
+  j["real_time_factor"] = rtf_default;
+  j["real_time_factor_without_clearance"] = rtf_no_clearance;
+  j["notes"] =
+      "real_time_factor: simulated / wall seconds of the whole flight loop (physics 1 kHz, cascade "
+      "500 Hz, state machine, metrics, FCL clearance, contacts switched on near obstacles), median "
+      "of 5 flights on one core; without_clearance: no FCL, every obstacle geom tested each step";
   j["video_width"] = setup.config.video.width;
   j["video_height"] = setup.config.video.height;
   j["video_frames"] = video.frames();

@@ -16,6 +16,11 @@ namespace {
 
 using controllers::FlightState;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+// m: obstacles nearer than this (plus the travel until the next clearance sample) have their
+// contacts with the vehicle switched on
+constexpr double kContactActivationDistance = 0.3;
+// m: below this clearance it is sampled at loop.clearance_rate_hz, above it more sparsely
+constexpr double kDenseClearance = 1.0;
 
 Eigen::Vector3d rollPitchYawDeg(const Eigen::Quaterniond& q) {
   const double w = q.w(), x = q.x(), y = q.y(), z = q.z();
@@ -284,11 +289,24 @@ FlightResult fly(const FlightSetup& s) {
     if (clearance && t >= next_clearance) {
       const worlds::ClearanceResult c = clearance->vehicle(st.position, st.attitude);
       last_clearance = c.distance;
+      // vehicle-obstacle contacts only while an obstacle could be reached before the next sample
+      // (the envelope moves at most speed x sample period plus its rotation); this keeps MuJoCo
+      // from testing every obstacle geom against every vehicle geom at every step
+      const double reach = (st.velocity.norm() + 0.2 * st.body_rates.norm()) / loop.clearance_rate_hz;
+      mw.setObstacleContacts(c.distance < kContactActivationDistance + 2 * reach);
       if (c.distance < result.min_clearance_m) {
         result.min_clearance_m = c.distance;
         result.min_clearance_obstacle = c.nearest;
       }
-      next_clearance += 1.0 / loop.clearance_rate_hz;
+      // sample at the configured rate near obstacles; farther away, wait as long as the clearance
+      // cannot drop below kDenseClearance (speed bound: current speed and rotation of the
+      // envelope plus 5 m/s of margin for acceleration, at most 0.5 s)
+      double wait = 1.0 / loop.clearance_rate_hz;
+      if (c.distance > kDenseClearance) {
+        const double bound = st.velocity.norm() + 0.2 * st.body_rates.norm() + 5.0;
+        wait = std::max(wait, std::min(0.5, (c.distance - kDenseClearance) / bound));
+      }
+      next_clearance = t + wait;
     }
     if (t >= next_timeline) {
       TimelineRow row;

@@ -47,6 +47,7 @@ MujocoWorld::MujocoWorld(const worlds::World& world, const std::string& vehicle_
     const std::string n = gname ? gname : "";
     if (model_->geom_bodyid[g] == vehicle_body_) {
       is_leg_[g] = n.rfind("leg_", 0) == 0;
+      if (model_->geom_contype[g] || model_->geom_conaffinity[g]) vehicle_collision_geoms_.push_back(g);
       if (is_leg_[g]) {
         // capsule along local z: lowest point = centre z - half length - radius
         lowest = std::min(lowest, model_->geom_pos[3 * g + 2] - model_->geom_size[3 * g + 1] -
@@ -60,6 +61,7 @@ MujocoWorld::MujocoWorld(const worlds::World& world, const std::string& vehicle_
     }
   }
   rest_height_ = -lowest;
+  setObstacleContacts(true);
 
   // start pose: legs on the start position, heading start_yaw
   const int joint = model_->body_jntadr[vehicle_body_];
@@ -161,6 +163,15 @@ std::optional<Collision> MujocoWorld::collision() const {
     return Collision{name(vg), name(wg), geom_source_[wg]};
   }
   return std::nullopt;
+}
+
+void MujocoWorld::setObstacleContacts(bool enabled) {
+  const int bits = enabled ? (worlds::kGroundContactBit | worlds::kObstacleContactBit)
+                           : worlds::kGroundContactBit;
+  for (int g : vehicle_collision_geoms_) {
+    model_->geom_contype[g] = bits;
+    model_->geom_conaffinity[g] = bits;
+  }
 }
 
 bool MujocoWorld::legsOnGround() const {

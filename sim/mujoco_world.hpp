@@ -59,6 +59,13 @@ class MujocoWorld {
   /// Whether any landing leg touches the ground.
   bool legsOnGround() const;
 
+  /// Turns contact detection between the vehicle and the obstacles on or off (the ground is
+  /// always on). Obstacle geoms carry contype/conaffinity bit 2 and the vehicle bit 1, so with
+  /// contacts off MuJoCo's collision filter rejects every vehicle-obstacle pair before any
+  /// distance test; the flight loop switches them on whenever the ground-truth clearance says an
+  /// obstacle is near. Starts on.
+  void setObstacleContacts(bool enabled);
+
   /// Height of the body origin above the leg tips when resting level, m.
   double restHeight() const { return rest_height_; }
 
@@ -71,6 +78,7 @@ class MujocoWorld {
   int vehicle_body_ = -1;
   int ground_geom_ = -1;
   std::vector<bool> is_leg_;
+  std::vector<int> vehicle_collision_geoms_;
   std::vector<std::string> geom_source_;
   double rest_height_ = 0.0;
 };

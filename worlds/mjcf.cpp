@@ -64,7 +64,8 @@ std::string worldGeomsXml(const World& world) {
       << size.str() << "\" pos=\"" << p.position.x() << " " << p.position.y() << " "
       << p.position.z() << "\" quat=\"" << p.rotation.w() << " " << p.rotation.x() << " "
       << p.rotation.y() << " " << p.rotation.z() << "\" material=\"" << materialFor(p.source)
-      << "\" contype=\"1\" conaffinity=\"1\"/>\n";
+      << "\" contype=\"" << kObstacleContactBit << "\" conaffinity=\"" << kObstacleContactBit
+      << "\"/>\n";
   }
   return s.str();
 }

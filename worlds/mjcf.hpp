@@ -10,6 +10,11 @@ namespace quadsim::worlds {
 /// Name of the MuJoCo geom for primitive `index` of `primitives(world)`: "obstacle_<index>".
 std::string obstacleGeomName(size_t index);
 
+/// Collision bits (MuJoCo contype/conaffinity) of the ground and of the obstacles: separate bits
+/// let the simulator switch vehicle-obstacle contacts off while nothing is near.
+inline constexpr int kGroundContactBit = 1;
+inline constexpr int kObstacleContactBit = 2;
+
 /// Name of the ground plane geom.
 inline constexpr const char* kGroundGeomName = "ground";
 
