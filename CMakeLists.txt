@@ -43,6 +43,7 @@ target_include_directories(quadsim_mujoco INTERFACE ${MUJOCO_INCLUDE_DIR})
 target_link_libraries(quadsim_mujoco INTERFACE ${MUJOCO_LIBRARY})
 
 # --- rooms: one library per folder ---------------------------------------------------------
+add_subdirectory(planner)
 add_subdirectory(controllers)
 add_subdirectory(worlds)
 add_subdirectory(render)

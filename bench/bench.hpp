@@ -15,4 +15,8 @@ nlohmann::json preamble(const std::string& name);
 /// per wall second at the configured size. Returns the process exit code.
 int runSimBenchmark(const std::string& json_path);
 
+/// `quadsim bench map`: median wall time of rendering one 640x480 depth frame and of
+/// integrating it into the voxel map, in a 200-pillar random forest.
+int runMapBenchmark(const std::string& json_path);
+
 }  // namespace quadsim::bench

@@ -46,7 +46,9 @@ int runSimBenchmark(const std::string& json_path) {
   double sim_time = 0;
   std::fprintf(stderr, "[bench sim] warm-up\n");
   rtf(false, 1, &sim_time);
-  std::fprintf(stderr, "[bench sim] flight loop as flown (FCL clearance, gated obstacle contacts), 5 flights\n");
+  std::fprintf(
+      stderr,
+      "[bench sim] flight loop as flown (FCL clearance, gated obstacle contacts), 5 flights\n");
   const double rtf_default = rtf(true, 5, &sim_time);
   std::fprintf(stderr, "[bench sim] without clearance (obstacle contacts always on), 3 flights\n");
   const double rtf_no_clearance = rtf(false, 3, &sim_time);

@@ -10,7 +10,7 @@
   Mass budget (kg): core 0.930 (computer, battery, flight controller), arms 4 x 0.020,
   motors 4 x 0.045, propellers 4 x 0.005, camera 0.072, landing legs 4 x 0.005 = 1.302.
   Inertia is computed by MuJoCo from these geoms (inertiafromgeom), so it matches the geometry.
-  Collision geoms: the core box, the four propeller discs, the camera-free core and the four legs;
+  Collision geoms: the core box, the four propeller discs and the four legs;
   arms, motors and camera housing are visual (they lie within the core and propeller envelopes,
   up to the camera's 1.5 cm nose).
 

@@ -37,7 +37,7 @@ SceneRenderer::~SceneRenderer() {
 }
 
 void SceneRenderer::render(mjData* data, const View& view, const std::vector<Polyline>& overlays,
-                           int x, int y, int w, int h) {
+                           int x, int y, int w, int h, const std::vector<Box>& boxes) {
   // camera
   if (view.kind == View::Kind::kModelCamera) {
     camera_.type = mjCAMERA_FIXED;
@@ -57,6 +57,19 @@ void SceneRenderer::render(mjData* data, const View& view, const std::vector<Pol
     camera_.distance = half_height / std::tan(fovy / 2) + extent.z();
   }
   mjv_updateScene(model_, data, &option_, nullptr, &camera_, mjCAT_ALL, &scene_);
+
+  // voxel boxes first (half the overlay budget at most), then the polylines
+  const float voxel_rgba[4] = {0.85f, 0.2f, 0.2f, 0.55f};
+  const int box_budget =
+      std::min<int>(boxes.size(), std::min(max_overlay_geoms_ / 2, scene_.maxgeom - scene_.ngeom));
+  for (int b = 0; b < box_budget; ++b) {
+    mjvGeom* g = scene_.geoms + scene_.ngeom;
+    const mjtNum size[3] = {boxes[b].half_size, boxes[b].half_size, boxes[b].half_size};
+    const mjtNum pos[3] = {boxes[b].center.x(), boxes[b].center.y(), boxes[b].center.z()};
+    mjv_initGeom(g, mjGEOM_BOX, size, pos, nullptr, voxel_rgba);
+    g->category = mjCAT_DECOR;
+    ++scene_.ngeom;
+  }
 
   // overlays as capsule connectors, subsampled to fit the scene's geom budget
   int budget = std::min(max_overlay_geoms_, scene_.maxgeom - scene_.ngeom);
@@ -96,6 +109,7 @@ void SceneRenderer::render(mjData* data, const View& view, const std::vector<Pol
 }
 
 Image SceneRenderer::read() {
+  mjr_setBuffer(mjFB_OFFSCREEN, &context_);
   mjr_readPixels(buffer_.data(), nullptr, mjrRect{0, 0, width_, height_}, &context_);
   Image img;
   img.width = width_;

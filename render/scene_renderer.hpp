@@ -18,6 +18,12 @@ struct Polyline {
   double width = 0.02;  ///< m, capsule radius
 };
 
+/// An axis-aligned box drawn into the scene (voxels).
+struct Box {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< m, world frame
+  double half_size = 0.05;                           ///< m
+};
+
 /// A camera.
 struct View {
   enum class Kind { kModelCamera, kTop };
@@ -39,7 +45,7 @@ struct Image {
 class SceneRenderer {
  public:
   /// `model` must outlive the renderer. Throws std::runtime_error if the GL context is missing.
-  SceneRenderer(mjModel* model, int width, int height, int max_overlay_geoms = 3000);
+  SceneRenderer(mjModel* model, int width, int height, int max_overlay_geoms = 6000);
   ~SceneRenderer();
   SceneRenderer(const SceneRenderer&) = delete;
   SceneRenderer& operator=(const SceneRenderer&) = delete;
@@ -47,7 +53,7 @@ class SceneRenderer {
   /// Renders `view` of `data` with `overlays` into the viewport (x, y, w, h) of the buffer
   /// (origin bottom-left, as in OpenGL).
   void render(mjData* data, const View& view, const std::vector<Polyline>& overlays, int x, int y,
-              int w, int h);
+              int w, int h, const std::vector<Box>& boxes = {});
 
   /// Reads the whole buffer as an image (flipped to top-to-bottom rows).
   Image read();

@@ -143,6 +143,62 @@ std::vector<Field> fields(Config& c) {
   f.push_back(number("video.fps", &v.fps, 1, 240, "frames per second of simulated time"));
   f.push_back(integer("video.crf", &v.crf, 0, 51, "H.264 quality (lower is better)"));
   f.push_back(boolean("video.top_view", &v.top_view, "top-view inset"));
+  f.push_back(boolean("video.draw_map", &v.draw_map, "draw occupied voxels (perception on)"));
+  f.push_back(number("video.draw_map_radius_m", &v.draw_map_radius_m, 0.5, 50,
+                     "m, voxels drawn within this distance"));
+
+  PerceptionConfig& pc = c.perception;
+  f.push_back(
+      boolean("perception.enabled", &pc.enabled, "depth camera and voxel map during flights"));
+  DepthCameraConfig& cam = pc.camera;
+  f.push_back(integer("perception.camera.width", &cam.width, 16, 1920, "px"));
+  f.push_back(integer("perception.camera.height", &cam.height, 16, 1080, "px"));
+  f.push_back(
+      number("perception.camera.fovy_deg", &cam.fovy_deg, 10, 150, "deg, vertical field of view"));
+  f.push_back(number("perception.camera.rate_hz", &cam.rate_hz, 0.5, 120,
+                     "Hz, frames per simulated second"));
+  f.push_back(number("perception.camera.min_range_m", &cam.min_range_m, 0, 10,
+                     "m, nearer depths discarded"));
+  f.push_back(number("perception.camera.max_range_m", &cam.max_range_m, 0.5, 50,
+                     "m, farther is no return"));
+  f.push_back(number("perception.camera.mount_x_m", &cam.mount_x_m, -1, 1, "m, body frame"));
+  f.push_back(number("perception.camera.mount_y_m", &cam.mount_y_m, -1, 1, "m, body frame"));
+  f.push_back(number("perception.camera.mount_z_m", &cam.mount_z_m, -1, 1, "m, body frame"));
+  f.push_back(number("perception.camera.mount_pitch_deg", &cam.mount_pitch_deg, -90, 90,
+                     "deg, down positive"));
+  f.push_back(integer("perception.camera.tessellation_slices", &cam.tessellation_slices, 3, 64,
+                      "slices of rendered round shapes"));
+  f.push_back(boolean("perception.camera.noise", &cam.noise, "stereo noise model"));
+  f.push_back(
+      number("perception.camera.noise_subpixel", &cam.noise_subpixel, 0, 2, "px, disparity error"));
+  f.push_back(number("perception.camera.noise_baseline_m", &cam.noise_baseline_m, 0.001, 1,
+                     "m, stereo baseline"));
+  f.push_back(number("perception.camera.dropout", &cam.dropout, 0, 0.99,
+                     "probability of a pixel without return"));
+  f.push_back(number("perception.camera.quantization_m", &cam.quantization_m, 0, 0.5,
+                     "m, depth step (0: none)"));
+  planner::map::VoxelMapParams& m = pc.map;
+  f.push_back(number("perception.map.resolution_m", &m.resolution, 0.01, 1, "m, voxel side"));
+  f.push_back(number("perception.map.window_x_m", &m.window_size.x(), 1, 200,
+                     "m, local window (rounded up to 2^n voxels)"));
+  f.push_back(number("perception.map.window_y_m", &m.window_size.y(), 1, 200, "m"));
+  f.push_back(number("perception.map.window_z_m", &m.window_size.z(), 1, 50, "m"));
+  f.push_back(
+      number("perception.map.p_hit", &m.p_hit, 0.501, 0.999, "probability update at a ray's end"));
+  f.push_back(
+      number("perception.map.p_miss", &m.p_miss, 0.001, 0.499, "probability update along a ray"));
+  f.push_back(number("perception.map.p_min", &m.p_min, 0.001, 0.499, "lower clamp"));
+  f.push_back(number("perception.map.p_max", &m.p_max, 0.501, 0.999, "upper clamp"));
+  f.push_back(number("perception.map.p_occupied", &m.p_occupied, 0.5, 0.999,
+                     "occupied above this probability"));
+  f.push_back(
+      integer("perception.map.pixel_stride", &m.pixel_stride, 1, 16, "integrate every n-th pixel"));
+  f.push_back(boolean("perception.map.early_termination", &m.early_termination,
+                      "stop rays at voxels already cleared this frame"));
+  f.push_back(number("perception.map.inflation_radius_m", &m.inflation_radius, 0, 2,
+                     "m, vehicle radius + margin"));
+  f.push_back(number("perception.map.recenter_distance_m", &m.recenter_distance, 0, 20,
+                     "m, window moves beyond this"));
   return f;
 }
 
@@ -207,6 +263,11 @@ void validate(const Config& c) {
     throw InputError("loop.control_rate_hz: must divide loop.physics_rate_hz (got " +
                      std::to_string(c.loop.control_rate_hz) + " and " +
                      std::to_string(c.loop.physics_rate_hz) + ")");
+  if (!(c.perception.map.p_min < c.perception.map.p_occupied &&
+        c.perception.map.p_occupied < c.perception.map.p_max))
+    throw InputError("perception.map: need p_min < p_occupied < p_max");
+  if (c.perception.camera.min_range_m >= c.perception.camera.max_range_m)
+    throw InputError("perception.camera: need min_range_m < max_range_m");
   if (c.video.width % 2 || c.video.height % 2)
     throw InputError("video.width/video.height: must be even for yuv420p");
   try {

@@ -9,6 +9,8 @@
 
 #include "controllers/cascade.hpp"
 #include "controllers/flight_state_machine.hpp"
+#include "planner/map/voxel_map.hpp"
+#include "sim/depth_camera.hpp"
 
 namespace quadsim::sim {
 
@@ -49,6 +51,15 @@ struct VideoConfig {
   double fps = 30.0;     ///< frames per second of simulated time
   int crf = 23;          ///< H.264 constant rate factor [0, 51]: lower is better quality
   bool top_view = true;  ///< draw a top-view inset in the corner of the chase view
+  bool draw_map = true;  ///< draw occupied voxels near the vehicle (when perception is on)
+  double draw_map_radius_m = 8.0;  ///< m, voxels within this distance of the vehicle are drawn
+};
+
+/// Perception: depth camera and voxel map. The map's ray ranges come from the camera.
+struct PerceptionConfig {
+  bool enabled = false;  ///< render depth and integrate the voxel map during flights
+  DepthCameraConfig camera;
+  planner::map::VoxelMapParams map;
 };
 
 /// Everything a run is configured by.
@@ -57,6 +68,7 @@ struct Config {
   controllers::CascadeParams controller;
   ReferenceConfig reference;
   VideoConfig video;
+  PerceptionConfig perception;
 };
 
 /// One configurable field, for listing and documentation.

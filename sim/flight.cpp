@@ -7,6 +7,7 @@
 #include <random>
 
 #include "controllers/cascade.hpp"
+#include "sim/depth_camera.hpp"
 #include "sim/reference.hpp"
 #include "worlds/clearance.hpp"
 #include "worlds/yaml_util.hpp"
@@ -96,6 +97,18 @@ FlightResult fly(const FlightSetup& s) {
   std::unique_ptr<worlds::ClearanceQuery> clearance;
   if (s.measure_clearance) clearance = std::make_unique<worlds::ClearanceQuery>(s.world);
   controllers::FlightStateMachine fsm;
+  FlightResult result;
+
+  // perception: depth camera and voxel map
+  std::unique_ptr<DepthCamera> camera;
+  if (cfg.perception.enabled) {
+    camera =
+        std::make_unique<DepthCamera>(mw, cfg.perception.camera, s.seed ^ 0x9e3779b97f4a7c15ULL);
+    planner::map::VoxelMapParams map_params = cfg.perception.map;
+    map_params.min_range = cfg.perception.camera.min_range_m;
+    map_params.max_range = cfg.perception.camera.max_range_m;
+    result.map = std::make_shared<planner::map::VoxelMap>(map_params, mw.state().position);
+  }
 
   // the plan: take-off, mission, landing
   const double dt = mw.model()->opt.timestep;
@@ -117,7 +130,6 @@ FlightResult fly(const FlightSetup& s) {
   const double time_limit =
       std::min(planned_end + loop.extra_time_s, std::max(s.world.time_limit_s, planned_end + 5.0));
 
-  FlightResult result;
   appendSamples(result.reference_path, *takeoff);
   appendSamples(result.reference_path, *mission);
   appendSamples(result.reference_path, *landing);
@@ -163,7 +175,7 @@ FlightResult fly(const FlightSetup& s) {
   };
 
   const long max_steps = static_cast<long>(std::ceil(time_limit / dt));
-  double next_timeline = 0, next_clearance = 0, next_frame = 0, next_progress = 0;
+  double next_timeline = 0, next_clearance = 0, next_frame = 0, next_progress = 0, next_depth = 0;
   long step = 0;
   for (; step <= max_steps; ++step) {
     const double t = step * dt;
@@ -292,7 +304,8 @@ FlightResult fly(const FlightSetup& s) {
       // vehicle-obstacle contacts only while an obstacle could be reached before the next sample
       // (the envelope moves at most speed x sample period plus its rotation); this keeps MuJoCo
       // from testing every obstacle geom against every vehicle geom at every step
-      const double reach = (st.velocity.norm() + 0.2 * st.body_rates.norm()) / loop.clearance_rate_hz;
+      const double reach =
+          (st.velocity.norm() + 0.2 * st.body_rates.norm()) / loop.clearance_rate_hz;
       mw.setObstacleContacts(c.distance < kContactActivationDistance + 2 * reach);
       if (c.distance < result.min_clearance_m) {
         result.min_clearance_m = c.distance;
@@ -324,8 +337,36 @@ FlightResult fly(const FlightSetup& s) {
         result.flown_path.push_back(st.position);
       next_timeline += 1.0 / loop.timeline_rate_hz;
     }
+    if (camera && t >= next_depth) {
+      const DepthFrame frame = camera->capture();
+      result.map->recenter(st.position);
+      const auto integrate_start = std::chrono::steady_clock::now();
+      result.map->integrate(frame.image, frame.intrinsics, frame.world_from_optical);
+      result.map_integrate_ms.push_back(std::chrono::duration<double, std::milli>(
+                                            std::chrono::steady_clock::now() - integrate_start)
+                                            .count());
+      result.depth_render_ms.push_back(frame.render_ms);
+      if (s.record_depth_returns) {
+        // the voxels that returns of this frame fall in, each counted once per frame
+        std::unordered_set<std::uint64_t> seen;
+        const auto& k = frame.intrinsics;
+        for (int v = 0; v < frame.image.height; ++v)
+          for (int u = 0; u < frame.image.width; ++u) {
+            const float z = frame.image.at(u, v);
+            if (!(z >= cfg.perception.camera.min_range_m)) continue;
+            const Eigen::Vector3d p =
+                frame.world_from_optical *
+                Eigen::Vector3d((u - k.cx) / k.fx * z, (v - k.cy) / k.fy * z, z);
+            if (seen.insert(packIndex(result.map->toIndex(p))).second)
+              ++result.depth_return_frames[packIndex(result.map->toIndex(p))];
+          }
+      }
+      ++result.depth_frames;
+      next_depth += 1.0 / cfg.perception.camera.rate_hz;
+    }
     if (s.on_frame && s.frame_rate_hz > 0 && t >= next_frame) {
-      s.on_frame(FrameContext{&mw, t, fsm.state(), &result.reference_path, &result.flown_path});
+      s.on_frame(FrameContext{&mw, t, fsm.state(), &result.reference_path, &result.flown_path,
+                              result.map.get()});
       next_frame += 1.0 / s.frame_rate_hz;
     }
     if (s.on_progress && t >= next_progress) {

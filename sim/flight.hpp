@@ -4,10 +4,14 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
+#include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "controllers/flight_state_machine.hpp"
+#include "planner/map/voxel_map.hpp"
 #include "sim/config.hpp"
 #include "sim/mujoco_world.hpp"
 #include "worlds/world.hpp"
@@ -38,6 +42,7 @@ struct FrameContext {
   controllers::FlightState state = controllers::FlightState::kStart;
   const std::vector<Eigen::Vector3d>* reference_path = nullptr;  ///< whole planned path
   const std::vector<Eigen::Vector3d>* flown_path = nullptr;      ///< flown so far
+  const planner::map::VoxelMap* map = nullptr;  ///< the voxel map, when perception is on
 };
 
 /// Everything a flight needs.
@@ -49,7 +54,10 @@ struct FlightSetup {
   std::uint64_t seed = 1;
   std::string model_path = defaultModelPath();
   bool measure_clearance = true;  ///< FCL clearance sampling (off only in benchmarks)
-  double frame_rate_hz = 0;       ///< calls of on_frame per simulated second (0: none)
+  /// count, per voxel of the map grid, the depth frames with a return inside it (for map
+  /// evaluation: the voxels the camera really saw)
+  bool record_depth_returns = false;
+  double frame_rate_hz = 0;  ///< calls of on_frame per simulated second (0: none)
   std::function<void(const FrameContext&)> on_frame;
   /// called about once per simulated second with (time, planned end time, state)
   std::function<void(double, double, controllers::FlightState)> on_progress;
@@ -77,7 +85,22 @@ struct FlightResult {
   std::vector<controllers::FlightEvent> events;
   std::vector<Eigen::Vector3d> reference_path;
   std::vector<Eigen::Vector3d> flown_path;
+  // perception (when enabled): wall times per frame and the final map
+  long depth_frames = 0;
+  std::vector<double> depth_render_ms;   ///< rendering + readback (+ noise) per frame
+  std::vector<double> map_integrate_ms;  ///< ray casting + log-odds + inflation per frame
+  std::shared_ptr<planner::map::VoxelMap> map;
+  /// with record_depth_returns: packed voxel index (see packIndex) -> frames with a return in it
+  std::unordered_map<std::uint64_t, int> depth_return_frames;
 };
+
+/// Packs a voxel index into 64 bits (21 bits per axis, offset by 2^20).
+inline std::uint64_t packIndex(const planner::map::Index& i) {
+  constexpr std::int64_t kOffset = 1 << 20;
+  return (static_cast<std::uint64_t>(i.x() + kOffset) << 42) |
+         (static_cast<std::uint64_t>(i.y() + kOffset) << 21) |
+         static_cast<std::uint64_t>(i.z() + kOffset);
+}
 
 /// Flies the mission. Throws worlds::InputError for setups that cannot be flown (waypoints
 /// reference without waypoints or goal), std::runtime_error for model errors.

@@ -24,6 +24,7 @@ void FlightVideo::onFrame(const FrameContext& frame) {
   mjModel* model = frame.world->model();
   // the renderer is bound to the model of the flight, made on its first frame
   if (model != model_) {
+    gl_->makeCurrent();
     renderer_ = std::make_unique<render::SceneRenderer>(model, config_.width, config_.height);
     model_ = model;
     chase_camera_ = mj_name2id(model, mjOBJ_CAMERA, "chase");
@@ -33,11 +34,24 @@ void FlightVideo::onFrame(const FrameContext& frame) {
   overlays.push_back(render::Polyline{*frame.reference_path, {0.15f, 0.45f, 1.0f, 0.9f}, 0.015});
   overlays.push_back(render::Polyline{*frame.flown_path, {1.0f, 0.55f, 0.1f, 1.0f}, 0.02});
 
+  // occupied voxels near the vehicle
+  std::vector<render::Box> boxes;
+  if (frame.map && config_.draw_map) {
+    const Eigen::Vector3d here = frame.world->state().position;
+    const double r2 = config_.draw_map_radius_m * config_.draw_map_radius_m;
+    const double half = frame.map->resolution() / 2;
+    frame.map->forEachOccupied([&](const planner::map::Index& i) {
+      const Eigen::Vector3d c = frame.map->centerOf(i);
+      if ((c - here).squaredNorm() <= r2) boxes.push_back(render::Box{c, half});
+    });
+  }
+
   // chase view over the whole frame, top view as an inset in the top-right corner
   const int w = config_.width, h = config_.height;
+  gl_->makeCurrent();
   render::View chase;
   chase.camera_id = chase_camera_;
-  renderer_->render(frame.world->data(), chase, overlays, 0, 0, w, h);
+  renderer_->render(frame.world->data(), chase, overlays, 0, 0, w, h, boxes);
   if (config_.top_view) {
     render::View top;
     top.kind = render::View::Kind::kTop;
@@ -45,7 +59,7 @@ void FlightVideo::onFrame(const FrameContext& frame) {
     top.region_max = world_.bounds_max;
     const int iw = w * 2 / 5, ih = h * 2 / 5;
     overlays[0].width = overlays[1].width = 0.06;  // thicker lines: the top view is zoomed out
-    renderer_->render(frame.world->data(), top, overlays, w - iw - 8, h - ih - 8, iw, ih);
+    renderer_->render(frame.world->data(), top, overlays, w - iw - 8, h - ih - 8, iw, ih, boxes);
   }
   encoder_->addFrame(renderer_->read());
   render_seconds_ +=

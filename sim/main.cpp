@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -12,6 +13,7 @@
 #include "sim/config.hpp"
 #include "sim/flight.hpp"
 #include "sim/flight_video.hpp"
+#include "sim/map_evaluation.hpp"
 #include "sim/outputs.hpp"
 #include "worlds/clearance.hpp"
 #include "worlds/forest.hpp"
@@ -23,6 +25,13 @@ using namespace quadsim;
 namespace fs = std::filesystem;
 
 constexpr int kExitOk = 0, kExitInternal = 1, kExitBadInput = 2, kExitMissionFailed = 3;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
 
 struct FlyOptions {
   std::string world, reference = "waypoints", video, out = "out/fly", config, model;
@@ -45,12 +54,16 @@ void makeDirectory(const std::string& dir) {
   if (ec) throw worlds::InputError(dir + ": cannot create directory: " + ec.message());
 }
 
-int runFly(const FlyOptions& o) {
+int runFly(const FlyOptions& o, bool evaluate_map = false) {
   sim::FlightSetup setup;
   setup.world = worlds::loadWorld(o.world);
   if (const std::string problem = worlds::startGoalProblem(setup.world); !problem.empty())
     throw worlds::InputError(o.world + ": " + problem);
   setup.config = loadConfig(o.config, o.sets);
+  if (evaluate_map) {
+    setup.config.perception.enabled = true;
+    setup.record_depth_returns = true;
+  }
   setup.reference = sim::parseReferenceKind(o.reference);
   if (o.duration < 0) throw worlds::InputError("--duration: must be >= 0");
   setup.duration_s = o.duration;
@@ -85,7 +98,39 @@ int runFly(const FlyOptions& o) {
     timing["video_frames"] = video->frames();
     timing["video_render_encode_s"] = video->renderSeconds();
   }
+  if (result.depth_frames > 0) {
+    timing["depth_frames"] = result.depth_frames;
+    timing["depth_render_ms_median"] = median(result.depth_render_ms);
+    timing["map_integrate_ms_median"] = median(result.map_integrate_ms);
+  }
   sim::writeJson(o.out + "/timing.json", timing);
+  if (evaluate_map) {
+    const sim::MapEvaluation e =
+        sim::evaluateMap(*result.map, setup.world, result.depth_return_frames);
+    const nlohmann::json j{
+        {"world", o.world},
+        {"precision", e.precision},
+        {"recall", e.recall},
+        {"map_occupied_voxels", e.map_occupied},
+        {"true_positives", e.true_positives},
+        {"observed_surface_voxels", e.observed_surface},
+        {"detected_surface_voxels", e.detected_surface},
+        {"depth_frames", result.depth_frames},
+        {"integrate_ms_median", median(result.map_integrate_ms)},
+        {"depth_render_ms_median", median(result.depth_render_ms)},
+        {"flight_success", result.success},
+        {"definition",
+         "voxels above 0.2 m in the final map window; precision: occupied voxels whose "
+         "centre is within half a voxel diagonal of an obstacle; recall: such voxels "
+         "in which the camera returned depth in at least 3 frames, marked occupied"}};
+    sim::writeJson(o.out + "/map_eval.json", j);
+    std::printf(
+        "map: precision %.3f recall %.3f (%ld occupied voxels), integrate %.2f ms, depth render "
+        "%.2f ms "
+        "(medians over %ld frames)\n",
+        e.precision, e.recall, e.map_occupied, median(result.map_integrate_ms),
+        median(result.depth_render_ms), result.depth_frames);
+  }
   sim::writeTimeline(o.out + "/timeline.csv", result);
   sim::writeEvents(o.out + "/events.jsonl", result);
 
@@ -120,6 +165,22 @@ int main(int argc, char** argv) {
   fly_cmd->add_option("--model", fly.model, "vehicle MJCF (default: models/quadrotor.xml)");
   fly_cmd->add_flag("--quiet", fly.quiet, "no progress line");
 
+  // quadsim eval-map
+  FlyOptions eval;
+  eval.out = "out/eval-map";
+  CLI::App* eval_cmd =
+      app.add_subcommand("eval-map", "scan flight with the depth camera; map precision/recall");
+  eval_cmd->add_option("--world", eval.world, "world YAML file")->required();
+  eval_cmd->add_option("--reference", eval.reference, "scan path: waypoints | figure8 | hover")
+      ->capture_default_str();
+  eval_cmd->add_option("--out", eval.out, "output directory (map_eval.json)")
+      ->capture_default_str();
+  eval_cmd->add_option("--video", eval.video, "write an MP4 video to this file");
+  eval_cmd->add_option("--seed", eval.seed, "random seed")->capture_default_str();
+  eval_cmd->add_option("--config", eval.config, "YAML config file");
+  eval_cmd->add_option("--set", eval.sets, "override a config key: key.path=value (repeatable)");
+  eval_cmd->add_flag("--quiet", eval.quiet, "no progress line");
+
   // quadsim world random | check
   CLI::App* world_cmd = app.add_subcommand("world", "make or check worlds");
   world_cmd->require_subcommand(1);
@@ -150,6 +211,9 @@ int main(int argc, char** argv) {
   std::string bench_json;
   CLI::App* bench_sim = bench_cmd->add_subcommand("sim", "physics + control speed, video fps");
   bench_sim->add_option("--json", bench_json, "write results to this JSON file")->required();
+  CLI::App* bench_map =
+      bench_cmd->add_subcommand("map", "depth rendering and voxel-map integration");
+  bench_map->add_option("--json", bench_json, "write results to this JSON file")->required();
 
   try {
     app.parse(argc, argv);
@@ -160,6 +224,9 @@ int main(int argc, char** argv) {
 
   try {
     if (fly_cmd->parsed()) return runFly(fly);
+    if (eval_cmd->parsed()) {
+      return runFly(eval, true);  // the map is evaluated even when the scan flight fails
+    }
     if (random_cmd->parsed()) {
       if (world_type != "forest") throw worlds::InputError("--type: only 'forest' is available");
       try {
@@ -193,6 +260,7 @@ int main(int argc, char** argv) {
       return kExitOk;
     }
     if (bench_sim->parsed()) return bench::runSimBenchmark(bench_json);
+    if (bench_map->parsed()) return bench::runMapBenchmark(bench_json);
   } catch (const worlds::InputError& e) {
     std::fprintf(stderr, "\nquadsim: error: %s\n", e.what());
     return kExitBadInput;

@@ -47,7 +47,8 @@ MujocoWorld::MujocoWorld(const worlds::World& world, const std::string& vehicle_
     const std::string n = gname ? gname : "";
     if (model_->geom_bodyid[g] == vehicle_body_) {
       is_leg_[g] = n.rfind("leg_", 0) == 0;
-      if (model_->geom_contype[g] || model_->geom_conaffinity[g]) vehicle_collision_geoms_.push_back(g);
+      if (model_->geom_contype[g] || model_->geom_conaffinity[g])
+        vehicle_collision_geoms_.push_back(g);
       if (is_leg_[g]) {
         // capsule along local z: lowest point = centre z - half length - radius
         lowest = std::min(lowest, model_->geom_pos[3 * g + 2] - model_->geom_size[3 * g + 1] -

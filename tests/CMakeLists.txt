@@ -13,6 +13,9 @@ endfunction()
 quadsim_test(controllers_tests
   SOURCES controllers/pid_test.cpp controllers/mixer_test.cpp controllers/flight_state_machine_test.cpp
   LIBS quadsim_controllers)
+quadsim_test(planner_map_tests
+  SOURCES planner/map/raycast_test.cpp planner/map/voxel_map_test.cpp
+  LIBS quadsim_planner_map)
 quadsim_test(worlds_tests
   SOURCES worlds/loader_test.cpp worlds/forest_test.cpp worlds/clearance_test.cpp worlds/mjcf_test.cpp
   LIBS quadsim_worlds)
@@ -20,6 +23,6 @@ quadsim_test(models_tests SOURCES models/quadrotor_model_test.cpp LIBS quadsim_s
 quadsim_test(render_tests SOURCES render/video_encoder_test.cpp LIBS quadsim_sim PkgConfig::FFMPEG)
 quadsim_test(sim_tests
   SOURCES sim/config_test.cpp sim/reference_test.cpp sim/flight_test.cpp sim/step_response_test.cpp
-          sim/cli_test.cpp sim/flight_video_test.cpp
+          sim/cli_test.cpp sim/flight_video_test.cpp sim/depth_camera_test.cpp sim/map_accuracy_test.cpp
   LIBS quadsim_sim PkgConfig::FFMPEG)
 add_dependencies(sim_tests quadsim)

@@ -34,7 +34,7 @@ std::string worldGeomsXml(const World& world) {
   s << std::setprecision(10);
   if (world.ground) {
     s << "    <geom name=\"" << kGroundGeomName
-      << "\" type=\"plane\" size=\"0 0 0.1\" material=\"ground\" contype=\"1\" "
+      << "\" type=\"plane\" size=\"0 0 2\" material=\"ground\" contype=\"1\" "
          "conaffinity=\"1\"/>\n";
   }
   const std::vector<Primitive> prims = primitives(world);

@@ -1,0 +1,122 @@
+// quadsim bench map: depth rendering and voxel-map integration on 640x480 frames in a
+// 200-pillar forest.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <vector>
+
+#include "bench/bench.hpp"
+#include "planner/map/voxel_map.hpp"
+#include "sim/config.hpp"
+#include "sim/depth_camera.hpp"
+#include "sim/mujoco_world.hpp"
+#include "worlds/forest.hpp"
+
+namespace quadsim::bench {
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double ms(std::chrono::steady_clock::time_point a) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count();
+}
+
+// places the vehicle level at `p`, heading +x
+void place(sim::MujocoWorld& w, const Eigen::Vector3d& p, double yaw) {
+  mjtNum* q = w.data()->qpos + w.model()->jnt_qposadr[w.model()->body_jntadr[w.vehicleBody()]];
+  q[0] = p.x();
+  q[1] = p.y();
+  q[2] = p.z();
+  q[3] = std::cos(yaw / 2);
+  q[4] = q[5] = 0;
+  q[6] = std::sin(yaw / 2);
+  mj_forward(w.model(), w.data());
+}
+
+}  // namespace
+
+int runMapBenchmark(const std::string& json_path) {
+  // the forest: 200 pillars on 30 m x 16 m
+  worlds::ForestParams forest;
+  forest.seed = 1;
+  forest.density = 200.0 / (forest.length * forest.width);
+  const worlds::World world = worlds::randomForest(forest);
+  sim::MujocoWorld mw(world, sim::defaultModelPath(), 1000);
+  const sim::Config config;  // defaults: 640x480, 58 deg, 5 m range, 0.1 m voxels
+
+  // poses along the forest, looking ahead
+  std::vector<std::pair<Eigen::Vector3d, double>> poses;
+  for (int i = 0; i < 40; ++i)
+    poses.push_back(
+        {Eigen::Vector3d(1.0 + 0.6 * i, 0.3 * std::sin(i), 1.2), 0.2 * std::sin(0.7 * i)});
+
+  // depth rendering: the project's settings, then MuJoCo's defaults (no culling, 4x multisampling
+  // in the model's context is not used for depth; 'default' here: the whole scene drawn with the
+  // model's tessellation and shadows, reflections and sky box on)
+  std::fprintf(stderr, "[bench map] depth rendering, %zu poses\n", poses.size());
+  sim::DepthCamera camera(mw, config.perception.camera, 1);
+  std::vector<sim::DepthFrame> frames;
+  std::vector<double> render_ms;
+  for (int pass = 0; pass < 3; ++pass)
+    for (const auto& [p, yaw] : poses) {
+      place(mw, p, yaw);
+      sim::DepthFrame f = camera.capture();
+      if (pass > 0) render_ms.push_back(f.render_ms);  // pass 0 warms up
+      if (pass == 0) frames.push_back(std::move(f));
+    }
+
+  // map integration of the same frames: into a fresh map (first frame of a region) and into a
+  // map that has seen the previous frames (steady flight)
+  std::fprintf(stderr, "[bench map] map integration\n");
+  planner::map::VoxelMapParams params = config.perception.map;
+  std::vector<double> cold_ms, warm_ms;
+  long hits = 0, frees = 0;
+  for (int pass = 0; pass < 4; ++pass) {
+    planner::map::VoxelMap warm(params, poses.front().first);
+    for (const sim::DepthFrame& f : frames) {
+      planner::map::VoxelMap cold(params, f.world_from_optical.translation());
+      auto t = std::chrono::steady_clock::now();
+      const auto& u = cold.integrate(f.image, f.intrinsics, f.world_from_optical);
+      if (pass > 0) cold_ms.push_back(ms(t));
+      hits += u.hit_voxels;
+      frees += u.free_voxels;
+      warm.recenter(f.world_from_optical.translation());
+      t = std::chrono::steady_clock::now();
+      warm.integrate(f.image, f.intrinsics, f.world_from_optical);
+      if (pass > 0) warm_ms.push_back(ms(t));
+    }
+  }
+
+  nlohmann::json j = preamble("map");
+  j["world"] = "random forest, seed 1, 200 pillars on 30 m x 16 m";
+  j["frames"] = frames.size();
+  j["image"] = {config.perception.camera.width, config.perception.camera.height};
+  j["pixel_stride"] = params.pixel_stride;
+  j["resolution_m"] = params.resolution;
+  j["depth_render_ms_median"] = median(render_ms);
+  j["integrate_ms_median"] = median(warm_ms);
+  j["integrate_cold_ms_median"] = median(cold_ms);
+  j["hit_voxels_per_frame"] = double(hits) / (4.0 * frames.size());
+  j["free_voxels_per_frame"] = double(frees) / (4.0 * frames.size());
+  j["notes"] =
+      "integrate: ray casting + log-odds + inflation of one frame into a map that saw the previous "
+      "frames (steady flight); cold: into an empty map. depth render: culling, offscreen render "
+      "and "
+      "readback, conversion to metres";
+  std::ofstream out(json_path);
+  out << j.dump(2) << "\n";
+  if (!out) {
+    std::fprintf(stderr, "quadsim: error: %s: write failed\n", json_path.c_str());
+    return 2;
+  }
+  std::printf("%s\n", j.dump(2).c_str());
+  return 0;
+}
+
+}  // namespace quadsim::bench

@@ -1,0 +1,2 @@
+# The planning library: never MuJoCo, GL, FFmpeg, sim/ or render/ (DESIGN.md).
+add_subdirectory(map)

@@ -1,0 +1,407 @@
+#include "planner/map/voxel_map.hpp"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace quadsim::planner::map {
+namespace {
+
+constexpr float kUnknown = -1000.0f;  // log-odds sentinel of never-observed voxels
+
+float logOdds(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
+
+int ceilPow2Shift(long n) {
+  int s = 0;
+  while ((1L << s) < n) ++s;
+  return s;
+}
+
+}  // namespace
+
+const char* toString(Occupancy o) {
+  switch (o) {
+    case Occupancy::kUnknown:
+      return "unknown";
+    case Occupancy::kFree:
+      return "free";
+    case Occupancy::kOccupied:
+      return "occupied";
+  }
+  return "?";
+}
+
+VoxelMap::VoxelMap(const VoxelMapParams& p, const Eigen::Vector3d& center) : params_(p) {
+  auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("voxel map: " + what);
+  };
+  require(p.resolution > 0.005 && p.resolution <= 2.0, "resolution must be in (0.005, 2] m");
+  require(p.p_hit > 0.5 && p.p_hit < 1 && p.p_miss > 0 && p.p_miss < 0.5,
+          "need 0.5 < p_hit < 1, 0 < p_miss < 0.5");
+  require(p.p_min > 0 && p.p_min < p.p_occupied && p.p_occupied < p.p_max && p.p_max < 1,
+          "need 0 < p_min < p_occupied < p_max < 1");
+  require(p.min_range >= 0 && p.max_range > p.min_range, "need 0 <= min_range < max_range");
+  require(p.pixel_stride >= 1, "pixel_stride must be >= 1");
+  require(p.inflation_radius >= 0 && p.inflation_radius < 5,
+          "inflation_radius must be in [0, 5) m");
+  require(p.recenter_distance >= 0, "recenter_distance must be >= 0");
+  for (int i = 0; i < 3; ++i) {
+    require(p.window_size[i] >= 4 * p.resolution, "window_size must span at least 4 voxels");
+    shift_[i] = ceilPow2Shift(static_cast<long>(std::ceil(p.window_size[i] / p.resolution - 1e-9)));
+    size_[i] = 1 << shift_[i];
+    mask_[i] = size_[i] - 1;
+  }
+  require(shift_.sum() <= 27, "window holds more than 2^27 voxels");
+  l_hit_ = logOdds(p.p_hit);
+  l_miss_ = logOdds(p.p_miss);
+  l_min_ = logOdds(p.p_min);
+  l_max_ = logOdds(p.p_max);
+  l_occupied_ = logOdds(p.p_occupied);
+
+  const size_t n = static_cast<size_t>(size_.x()) * size_.y() * size_.z();
+  log_odds_.assign(n, kUnknown);
+  inflation_.assign(n, 0);
+  hit_stamp_.assign(n, 0);
+  free_stamp_.assign(n, 0);
+  end_stamp_.assign(n, 0);
+  origin_ = toIndex(center) - size_ / 2;
+
+  // inflation kernel: voxel offsets whose centres lie within the radius
+  const int r = static_cast<int>(std::floor(p.inflation_radius / p.resolution));
+  for (int z = -r; z <= r; ++z)
+    for (int y = -r; y <= r; ++y)
+      for (int x = -r; x <= r; ++x)
+        if (std::sqrt(double(x * x + y * y + z * z)) * p.resolution <= p.inflation_radius + 1e-9)
+          kernel_.emplace_back(x, y, z);
+}
+
+Index VoxelMap::toIndex(const Eigen::Vector3d& p) const {
+  return Index(static_cast<int>(std::floor(p.x() / params_.resolution)),
+               static_cast<int>(std::floor(p.y() / params_.resolution)),
+               static_cast<int>(std::floor(p.z() / params_.resolution)));
+}
+
+Eigen::Vector3d VoxelMap::centerOf(const Index& i) const {
+  return (i.cast<double>() + Eigen::Vector3d::Constant(0.5)) * params_.resolution;
+}
+
+bool VoxelMap::inWindow(const Index& i) const {
+  return ((i - origin_).array() >= 0).all() && ((i - origin_ - size_).array() < 0).all();
+}
+
+size_t VoxelMap::slot(const Index& i) const {
+  return static_cast<size_t>(i.x() & mask_.x()) |
+         (static_cast<size_t>(i.y() & mask_.y()) << shift_.x()) |
+         (static_cast<size_t>(i.z() & mask_.z()) << (shift_.x() + shift_.y()));
+}
+
+Occupancy VoxelMap::state(const Index& i) const {
+  if (!inWindow(i)) return Occupancy::kUnknown;
+  const float l = log_odds_[slot(i)];
+  if (l == kUnknown) return Occupancy::kUnknown;
+  return l > l_occupied_ ? Occupancy::kOccupied : Occupancy::kFree;
+}
+
+bool VoxelMap::inflatedOccupied(const Index& i) const {
+  return inWindow(i) && inflation_[slot(i)] > 0;
+}
+
+void VoxelMap::beginUpdate() {
+  update_.changed = false;
+  update_.voxels_changed = 0;
+  update_.hit_voxels = update_.free_voxels = 0;
+  update_.camera_outside_window = false;
+  update_.changed_min = Index::Constant(INT_MAX);
+  update_.changed_max = Index::Constant(INT_MIN);
+}
+
+void VoxelMap::noteChange(const Index& i) {
+  update_.changed = true;
+  ++update_.voxels_changed;
+  update_.changed_min = update_.changed_min.cwiseMin(i);
+  update_.changed_max = update_.changed_max.cwiseMax(i);
+}
+
+void VoxelMap::finishUpdate() {
+  if (!update_.changed) return;
+  ++update_.version;
+  const int r = static_cast<int>(std::ceil(params_.inflation_radius / params_.resolution));
+  update_.inflated_min = update_.changed_min - Index::Constant(r);
+  update_.inflated_max = update_.changed_max + Index::Constant(r);
+}
+
+void VoxelMap::occupancyChanged(const Index& i, bool now_occupied) {
+  for (const Index& k : kernel_) {
+    const Index n = i + k;
+    if (!inWindow(n)) continue;
+    std::uint16_t& c = inflation_[slot(n)];
+    c = now_occupied ? c + 1 : c - 1;
+  }
+}
+
+void VoxelMap::setState(const Index& i, Occupancy s) {
+  if (!inWindow(i)) return;
+  const size_t sl = slot(i);
+  const Occupancy before = state(i);
+  if (before == s) return;
+  log_odds_[sl] = s == Occupancy::kUnknown ? kUnknown : s == Occupancy::kOccupied ? l_max_ : l_min_;
+  if ((before == Occupancy::kOccupied) != (s == Occupancy::kOccupied))
+    occupancyChanged(i, s == Occupancy::kOccupied);
+  // direct edits accumulate into the last update until the next integrate or recenter
+  const bool was_changed = update_.changed;
+  if (!was_changed) beginUpdate();
+  noteChange(i);
+  if (!was_changed) ++update_.version;
+  const int r = static_cast<int>(std::ceil(params_.inflation_radius / params_.resolution));
+  update_.inflated_min = update_.changed_min - Index::Constant(r);
+  update_.inflated_max = update_.changed_max + Index::Constant(r);
+}
+
+const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrinsics& k,
+                                     const Eigen::Isometry3d& world_from_optical) {
+  beginUpdate();
+  const Eigen::Vector3d cam = world_from_optical.translation();
+  if (!inWindow(toIndex(cam))) {
+    update_.camera_outside_window = true;
+    return update_;
+  }
+  if (++frame_ == 0) {  // stamp wrap-around: start over
+    std::fill(hit_stamp_.begin(), hit_stamp_.end(), 0);
+    std::fill(free_stamp_.begin(), free_stamp_.end(), 0);
+    std::fill(end_stamp_.begin(), end_stamp_.end(), 0);
+    frame_ = 1;
+  }
+  const Eigen::Matrix3d R = world_from_optical.linear();
+  const double res = params_.resolution;
+  const Eigen::Vector3d lo = origin_.cast<double>() * res;
+  const Eigen::Vector3d hi =
+      (origin_ + size_).cast<double>() * res - Eigen::Vector3d::Constant(1e-6);
+  hits_.clear();
+  frees_.clear();
+  ray_ends_.clear();
+  ray_hit_.clear();
+
+  // pass 1: end point of every pixel's ray; hits are marked (once per voxel)
+  const int stride = params_.pixel_stride;
+  const int width = std::min(image.width, k.width), height = std::min(image.height, k.height);
+  // per-pixel work happens in voxel units (p / resolution), in float
+  const float inv_res = static_cast<float>(1.0 / res);
+  const Eigen::Vector3f cam_v = (cam * inv_res).cast<float>();
+  const Eigen::Vector3f lo_v = (lo * inv_res).cast<float>(), hi_v = (hi * inv_res).cast<float>();
+  const float max_range = static_cast<float>(params_.max_range),
+              min_range = static_cast<float>(params_.min_range);
+  column_x_.resize(width);
+  column_y_.resize(width);
+  column_z_.resize(width);
+  for (int u = 0; u < width; ++u) {
+    const Eigen::Vector3f c = (((u - k.cx) / k.fx) * R.col(0) * inv_res).cast<float>();
+    column_x_[u] = c.x();
+    column_y_[u] = c.y();
+    column_z_[u] = c.z();
+  }
+  auto floorInt = [](float x) {
+    const int i = static_cast<int>(x);
+    return i - (x < static_cast<float>(i));
+  };
+  Index last_idx(INT_MIN, INT_MIN, INT_MIN);
+  bool last_hit = false;
+  // per row: end points, voxel indices and a class of every ray first (branch-free loops the
+  // compiler vectorizes), then the few decisions per distinct voxel
+  row_x_.resize(width);
+  row_y_.resize(width);
+  row_z_.resize(width);
+  row_ix_.resize(3 * static_cast<size_t>(width));
+  row_class_.resize(width);
+  for (int v = 0; v < height; v += stride) {
+    const Eigen::Vector3f row =
+        ((((v - k.cy) / k.fy) * R.col(1) + R.col(2)) * inv_res).cast<float>();
+    const float* depth_row = image.depth.data() + static_cast<size_t>(v) * image.width;
+    float* ex = row_x_.data();
+    float* ey = row_y_.data();
+    float* ez = row_z_.data();
+    int* ix = row_ix_.data();
+    int* iy = ix + width;
+    int* iz = iy + width;
+    std::uint8_t* cls = row_class_.data();
+    const float* cdx = column_x_.data();
+    const float* cdy = column_y_.data();
+    const float* cdz = column_z_.data();
+    const float rx = row.x(), ry = row.y(), rz = row.z();
+    const float cx = cam_v.x(), cy = cam_v.y(), cz = cam_v.z();
+    const float lx = lo_v.x(), ly = lo_v.y(), lz = lo_v.z(), hx = hi_v.x(), hy = hi_v.y(),
+                hz = hi_v.z();
+    for (int u = 0; u < width; ++u) {
+      const float z = depth_row[u];
+      const bool valid = z > 0 && z <= max_range;  // false for NaN too
+      const float t = valid ? z : max_range;
+      const float x = cx + t * (cdx[u] + rx), y = cy + t * (cdy[u] + ry),
+                  w = cz + t * (cdz[u] + rz);
+      ex[u] = x;
+      ey[u] = y;
+      ez[u] = w;
+      const int xi = static_cast<int>(x), yi = static_cast<int>(y), zi = static_cast<int>(w);
+      ix[u] = xi - (x < static_cast<float>(xi));
+      iy[u] = yi - (y < static_cast<float>(yi));
+      iz[u] = zi - (w < static_cast<float>(zi));
+      const bool outside = (x > hx) | (x < lx) | (y > hy) | (y < ly) | (w > hz) | (w < lz);
+      cls[u] = static_cast<std::uint8_t>(valid) |
+               static_cast<std::uint8_t>((valid & (z < min_range)) << 1) |
+               static_cast<std::uint8_t>(outside << 2);
+    }
+    for (int u = 0; u < width; u += stride) {
+      const std::uint8_t c = cls[u];
+      if (c & 2) continue;  // a return nearer than min_range: no information
+      bool hit = c & 1;
+      Index idx(ix[u], iy[u], iz[u]);
+      Eigen::Vector3f end(ex[u], ey[u], ez[u]);
+      if (c & 4) {
+        // clip rays that leave the window: their end is then free space, not a hit
+        float t_exit = 1.0f;
+        for (int i = 0; i < 3; ++i) {
+          const float d = end[i] - cam_v[i];
+          if (d > 0 && end[i] > hi_v[i]) t_exit = std::min(t_exit, (hi_v[i] - cam_v[i]) / d);
+          if (d < 0 && end[i] < lo_v[i]) t_exit = std::min(t_exit, (lo_v[i] - cam_v[i]) / d);
+        }
+        end = cam_v + t_exit * (end - cam_v);
+        hit = false;
+        idx = Index(floorInt(end.x()), floorInt(end.y()), floorInt(end.z()));
+      }
+      // one ray per distinct end voxel: pixels ending in a voxel another pixel already ended in
+      // are skipped (their paths run within a voxel of that pixel's). Pixels on the image border
+      // always cast, so that the edges of the view frustum are cleared too.
+      const bool border = u == 0 || u + stride >= width || v == 0 || v + stride >= height;
+      if (!border && idx == last_idx && hit == last_hit) continue;  // without touching memory
+      last_idx = idx;
+      last_hit = hit;
+      const size_t sl = slot(idx);
+      if (hit) {
+        if (hit_stamp_[sl] != frame_) {
+          hit_stamp_[sl] = frame_;
+          hits_.emplace_back(sl, idx);
+        } else if (!border) {
+          continue;
+        }
+      } else {
+        if (end_stamp_[sl] == frame_ && !border) continue;
+        end_stamp_[sl] = frame_;
+      }
+      ray_ends_.push_back(end.cast<double>() * res);
+      ray_hit_.push_back(hit);
+    }
+  }
+
+  // pass 2: walk each ray from its end back to the camera, marking free voxels
+  for (size_t r = 0; r < ray_ends_.size(); ++r) {
+    VoxelRay ray(ray_ends_[r], cam, res);
+    if (ray_hit_[r]) {
+      if (ray.atEnd()) continue;  // the hit is in the camera's own voxel
+      ray.next();
+    }
+    while (true) {
+      const Index& idx = ray.voxel();
+      const size_t sl = slot(idx);
+      if (free_stamp_[sl] == frame_) {
+        if (params_.early_termination) break;
+      } else {
+        free_stamp_[sl] = frame_;
+        if (hit_stamp_[sl] != frame_) frees_.emplace_back(sl, idx);
+      }
+      if (ray.atEnd()) break;
+      ray.next();
+    }
+  }
+
+  // pass 3: log-odds updates, state changes, inflation
+  auto apply = [&](const std::pair<size_t, Index>& e, float delta) {
+    float& l = log_odds_[e.first];
+    const bool was_unknown = l == kUnknown;
+    const bool was_occupied = !was_unknown && l > l_occupied_;
+    l = std::clamp((was_unknown ? 0.0f : l) + delta, l_min_, l_max_);
+    const bool now_occupied = l > l_occupied_;
+    if (was_unknown || was_occupied != now_occupied) noteChange(e.second);
+    if (was_occupied != now_occupied) occupancyChanged(e.second, now_occupied);
+  };
+  for (const auto& e : hits_) apply(e, l_hit_);
+  for (const auto& e : frees_) apply(e, l_miss_);
+  update_.hit_voxels = static_cast<int>(hits_.size());
+  update_.free_voxels = static_cast<int>(frees_.size());
+  finishUpdate();
+  return update_;
+}
+
+bool VoxelMap::recenter(const Eigen::Vector3d& position) {
+  const Eigen::Vector3d center = (origin_ + size_ / 2).cast<double>() * params_.resolution;
+  if ((position - center).cwiseAbs().maxCoeff() <= params_.recenter_distance) return false;
+  beginUpdate();
+  const Index old_origin = origin_;
+  const Index new_origin = toIndex(position) - size_ / 2;
+  auto inOld = [&](const Index& i) {
+    return ((i - old_origin).array() >= 0).all() && ((i - old_origin - size_).array() < 0).all();
+  };
+  auto inNew = [&](const Index& i) {
+    return ((i - new_origin).array() >= 0).all() && ((i - new_origin - size_).array() < 0).all();
+  };
+
+  // voxels leaving the window: take their inflation off the voxels that stay, then forget them
+  for (int z = old_origin.z(); z < old_origin.z() + size_.z(); ++z)
+    for (int y = old_origin.y(); y < old_origin.y() + size_.y(); ++y)
+      for (int x = old_origin.x(); x < old_origin.x() + size_.x(); ++x) {
+        const Index i(x, y, z);
+        if (inNew(i)) continue;
+        const size_t sl = slot(i);
+        if (occupiedAt(sl)) {
+          for (const Index& k : kernel_) {
+            const Index n = i + k;
+            if (inOld(n) && inNew(n)) --inflation_[slot(n)];
+          }
+        }
+        if (log_odds_[sl] != kUnknown) noteChange(i);
+        log_odds_[sl] = kUnknown;
+        inflation_[sl] = 0;
+      }
+
+  // voxels that stay: their inflation reaches into the entering voxels
+  origin_ = new_origin;
+  for (int z = new_origin.z(); z < new_origin.z() + size_.z(); ++z)
+    for (int y = new_origin.y(); y < new_origin.y() + size_.y(); ++y)
+      for (int x = new_origin.x(); x < new_origin.x() + size_.x(); ++x) {
+        const Index i(x, y, z);
+        if (!inOld(i) || !occupiedAt(slot(i))) continue;
+        for (const Index& k : kernel_) {
+          const Index n = i + k;
+          if (inNew(n) && !inOld(n)) ++inflation_[slot(n)];
+        }
+      }
+  finishUpdate();
+  return true;
+}
+
+bool VoxelMap::segmentBlocked(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                              bool unknown_is_occupied) const {
+  VoxelRay ray(a, b, params_.resolution);
+  while (true) {
+    const Index& i = ray.voxel();
+    if (!inWindow(i)) {
+      if (unknown_is_occupied) return true;
+    } else {
+      const size_t sl = slot(i);
+      if (inflation_[sl] > 0) return true;
+      if (unknown_is_occupied && log_odds_[sl] == kUnknown) return true;
+    }
+    if (ray.atEnd()) return false;
+    ray.next();
+  }
+}
+
+void VoxelMap::forEachOccupied(const std::function<void(const Index&)>& fn) const {
+  for (int z = origin_.z(); z < origin_.z() + size_.z(); ++z)
+    for (int y = origin_.y(); y < origin_.y() + size_.y(); ++y)
+      for (int x = origin_.x(); x < origin_.x() + size_.x(); ++x) {
+        const Index i(x, y, z);
+        if (occupiedAt(slot(i))) fn(i);
+      }
+}
+
+}  // namespace quadsim::planner::map

@@ -1,0 +1,138 @@
+#pragma once
+// Log-odds occupancy voxel map in a local window that follows the vehicle, integrated from depth
+// images by ray casting, with an inflated layer and change tracking for the planner's caches.
+// Pure library code: it knows nothing of MuJoCo.
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "planner/map/depth_image.hpp"
+#include "planner/map/raycast.hpp"
+
+namespace quadsim::planner::map {
+
+/// Occupancy of one voxel.
+enum class Occupancy : std::uint8_t { kUnknown, kFree, kOccupied };
+const char* toString(Occupancy o);
+
+/// Map parameters. Probabilities follow EGO-Planner's grid map.
+struct VoxelMapParams {
+  double resolution = 0.1;  ///< m, voxel side (> 0)
+  /// m, extent of the local window; each axis is rounded up to a power of two voxels
+  Eigen::Vector3d window_size{25.6, 25.6, 6.4};
+  double p_hit = 0.65;  ///< probability update of a voxel where a ray ends (0.5, 1)
+  /// probability update of a voxel a ray passes (0, 0.5). EGO-Planner uses 0.35; at 0.35 the
+  /// rays that graze thin pillars at their sides erode surface voxels that direct hits build up
+  /// (`quadsim eval-map --world worlds/default.yaml`: recall 0.88 at 0.35, 0.96 at 0.45, with
+  /// precision 1.00 either way), so quadsim clears more gently.
+  double p_miss = 0.45;
+  double p_min = 0.12;       ///< lower clamp of the probability
+  double p_max = 0.90;       ///< upper clamp of the probability
+  double p_occupied = 0.80;  ///< above this a voxel is occupied; observed and not above: free
+  double min_range = 0.2;    ///< m: depths below are ignored (no information)
+  double max_range = 5.0;    ///< m: depths beyond, or no return, clear free space up to here
+  int pixel_stride = 1;      ///< integrate every n-th pixel in each direction (>= 1)
+  /// Stop a ray toward the camera once it reaches a voxel another ray of the same frame already
+  /// cleared (EGO-Planner's approximation: the rest of the way is nearly the same voxels). Off
+  /// by default: it leaves voxels uncleared that only the stopped rays cross, e.g. a removed
+  /// obstacle at the edge of the view; one ray per distinct end voxel is cheap enough.
+  bool early_termination = false;
+  double inflation_radius = 0.29;  ///< m: vehicle radius (0.19) + margin (0.1)
+  /// m: the window recentres when the vehicle is farther than this from the window centre
+  double recenter_distance = 1.0;
+};
+
+/// What the last change did (one integration or one window move).
+struct MapUpdate {
+  std::uint64_t version = 0;  ///< increases with every change of any voxel's state
+  bool changed = false;       ///< some voxel changed state (unknown / free / occupied)
+  Index changed_min = Index::Zero(), changed_max = Index::Zero();  ///< bounding box, inclusive
+  /// bounding box of voxels whose inflated state may have changed (changed box + radius)
+  Index inflated_min = Index::Zero(), inflated_max = Index::Zero();
+  int voxels_changed = 0;
+  int hit_voxels = 0, free_voxels = 0;  ///< voxels updated as hit / as free in this frame
+  bool camera_outside_window = false;   ///< the frame was ignored: the camera was outside
+};
+
+/// The voxel map.
+class VoxelMap {
+ public:
+  /// Throws std::invalid_argument for out-of-range parameters. The window starts centred on
+  /// `center`.
+  explicit VoxelMap(const VoxelMapParams& params,
+                    const Eigen::Vector3d& center = Eigen::Vector3d::Zero());
+
+  // --- geometry -------------------------------------------------------------------------
+  double resolution() const { return params_.resolution; }
+  const VoxelMapParams& params() const { return params_; }
+  Index toIndex(const Eigen::Vector3d& p) const;
+  Eigen::Vector3d centerOf(const Index& i) const;
+  /// Global index of the window's lowest corner, and its size in voxels.
+  const Index& windowOrigin() const { return origin_; }
+  const Index& windowSize() const { return size_; }
+  bool inWindow(const Index& i) const;
+
+  // --- updates --------------------------------------------------------------------------
+  /// Integrates one depth image taken from camera pose `world_from_optical` (optical frame of
+  /// depth_image.hpp). Each voxel gets at most one update per frame: hit where a ray ends,
+  /// miss where rays pass (hits win).
+  const MapUpdate& integrate(const DepthImage& image, const CameraIntrinsics& intrinsics,
+                             const Eigen::Isometry3d& world_from_optical);
+
+  /// Moves the window so that `position` is near its centre, if it is farther than
+  /// recenter_distance from it. Voxels that leave the window are forgotten; those that stay
+  /// keep their contents. Returns whether it moved.
+  bool recenter(const Eigen::Vector3d& position);
+
+  /// Sets a voxel's state directly (tests, ground-truth maps, benchmarks). Ignored outside
+  /// the window.
+  void setState(const Index& i, Occupancy state);
+
+  // --- queries --------------------------------------------------------------------------
+  /// Raw occupancy; outside the window: unknown.
+  Occupancy state(const Index& i) const;
+  Occupancy state(const Eigen::Vector3d& p) const { return state(toIndex(p)); }
+  /// Whether an occupied voxel lies within inflation_radius of voxel `i` (outside: false).
+  bool inflatedOccupied(const Index& i) const;
+  bool inflatedOccupied(const Eigen::Vector3d& p) const { return inflatedOccupied(toIndex(p)); }
+  /// Whether the segment a-b crosses an inflated-occupied voxel (or, if `unknown_is_occupied`,
+  /// an unknown one; outside the window counts as unknown).
+  bool segmentBlocked(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                      bool unknown_is_occupied) const;
+  /// Calls `fn` with every occupied voxel in the window.
+  void forEachOccupied(const std::function<void(const Index&)>& fn) const;
+
+  const MapUpdate& lastUpdate() const { return update_; }
+  std::uint64_t version() const { return update_.version; }
+
+ private:
+  size_t slot(const Index& i) const;  // rolling storage: global index -> array slot
+  bool occupiedAt(size_t slot) const { return log_odds_[slot] > l_occupied_; }
+  void occupancyChanged(const Index& i, bool now_occupied);  // inflation counts and box
+  void beginUpdate();
+  void noteChange(const Index& i);
+  void finishUpdate();
+
+  VoxelMapParams params_;
+  Index origin_, size_, mask_, shift_;
+  float l_hit_, l_miss_, l_min_, l_max_, l_occupied_;
+  std::vector<float> log_odds_;           // kUnknown sentinel for never observed
+  std::vector<std::uint16_t> inflation_;  // occupied voxels within the inflation radius
+  std::vector<std::uint32_t> hit_stamp_, free_stamp_,
+      end_stamp_;  // frame of the last hit / free / ray end
+  std::vector<float> column_x_, column_y_,
+      column_z_;                              // per image column: ray direction part, voxel units
+  std::vector<float> row_x_, row_y_, row_z_;  // ray end points of one image row
+  std::vector<int> row_ix_;                   // their voxel indices (x block, y block, z block)
+  std::vector<std::uint8_t> row_class_;       // 1 valid return, 2 too near, 4 leaves the window
+  std::uint32_t frame_ = 0;
+  std::vector<Index> kernel_;                           // offsets within the inflation radius
+  std::vector<std::pair<size_t, Index>> hits_, frees_;  // this frame's updates
+  std::vector<Eigen::Vector3d> ray_ends_;
+  std::vector<std::uint8_t> ray_hit_;
+  MapUpdate update_;
+};
+
+}  // namespace quadsim::planner::map

@@ -1,0 +1,150 @@
+#include "planner/map/voxel_map.hpp"
+
+#include <gtest/gtest.h>
+
+namespace quadsim::planner::map {
+namespace {
+
+// camera at `position` looking along world +x (optical z = world x, optical x = -y, y = -z)
+Eigen::Isometry3d lookingAlongX(const Eigen::Vector3d& position) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  T.translation() = position;
+  return T;
+}
+
+// depth image of a wall perpendicular to the optical axis at distance `d` (0: no return)
+DepthImage wall(const CameraIntrinsics& k, float d) {
+  DepthImage img{k.width, k.height, std::vector<float>(static_cast<size_t>(k.width) * k.height, d)};
+  return img;
+}
+
+VoxelMapParams smallMap() {
+  VoxelMapParams p;
+  p.window_size = Eigen::Vector3d(12.8, 12.8, 6.4);
+  return p;
+}
+
+const CameraIntrinsics kCamera = CameraIntrinsics::fromFovy(160, 120, 58);
+
+TEST(VoxelMap, WallBecomesOccupiedAndSpaceBeforeItFree) {
+  VoxelMap map(smallMap(), Eigen::Vector3d(0, 0, 1));
+  const auto T = lookingAlongX(Eigen::Vector3d(0, 0, 1));
+  for (int i = 0; i < 3; ++i) map.integrate(wall(kCamera, 3.0f), kCamera, T);  // 3 hits: occupied
+  EXPECT_EQ(map.state(Eigen::Vector3d(3.02, 0.0, 1.0)), Occupancy::kOccupied);
+  EXPECT_EQ(map.state(Eigen::Vector3d(1.5, 0.0, 1.0)), Occupancy::kFree);
+  EXPECT_EQ(map.state(Eigen::Vector3d(4.0, 0.0, 1.0)), Occupancy::kUnknown);   // behind the wall
+  EXPECT_EQ(map.state(Eigen::Vector3d(-1.0, 0.0, 1.0)), Occupancy::kUnknown);  // behind the camera
+  // inflation reaches inflation_radius in front of the wall, not farther
+  EXPECT_TRUE(map.inflatedOccupied(Eigen::Vector3d(2.85, 0.0, 1.0)));   // 2 voxels: 0.2 m
+  EXPECT_FALSE(map.inflatedOccupied(Eigen::Vector3d(2.75, 0.0, 1.0)));  // 3 voxels: 0.3 m
+  EXPECT_TRUE(map.segmentBlocked(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(5, 0, 1), false));
+  EXPECT_FALSE(map.segmentBlocked(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(2, 0, 1), false));
+  EXPECT_TRUE(
+      map.segmentBlocked(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, -3), true));  // unknown
+}
+
+TEST(VoxelMap, TwoHitsAreNotYetOccupied) {
+  VoxelMap map(smallMap(), Eigen::Vector3d(0, 0, 1));
+  const auto T = lookingAlongX(Eigen::Vector3d(0, 0, 1));
+  for (int i = 0; i < 2; ++i) map.integrate(wall(kCamera, 3.0f), kCamera, T);
+  EXPECT_EQ(map.state(Eigen::Vector3d(3.02, 0.0, 1.0)),
+            Occupancy::kFree);  // p = 0.5 + evidence < 0.8
+}
+
+TEST(VoxelMap, ObstacleSeenThenGoneIsCleared) {
+  VoxelMap map(smallMap(), Eigen::Vector3d(0, 0, 1));
+  const auto T = lookingAlongX(Eigen::Vector3d(0, 0, 1));
+  for (int i = 0; i < 10; ++i) map.integrate(wall(kCamera, 3.0f), kCamera, T);
+  ASSERT_EQ(map.state(Eigen::Vector3d(3.02, 0.0, 1.0)), Occupancy::kOccupied);
+  const std::uint64_t version = map.version();
+  // the obstacle moves away: no returns, free space up to the 5 m range
+  int frames = 0;
+  while (map.state(Eigen::Vector3d(3.02, 0.0, 1.0)) == Occupancy::kOccupied && frames < 50) {
+    map.integrate(wall(kCamera, 0.0f), kCamera, T);
+    ++frames;
+  }
+  EXPECT_EQ(map.state(Eigen::Vector3d(3.02, 0.0, 1.0)), Occupancy::kFree);
+  EXPECT_LE(frames, 6);  // from the upper clamp, (2.197 - 1.386) / 0.2 -> 5 misses
+  // early termination skips some voxels in some frames: a few frames more clear the whole wall
+  for (int i = 0; i < 4; ++i) map.integrate(wall(kCamera, 0.0f), kCamera, T);
+  EXPECT_GT(map.version(), version);
+  EXPECT_FALSE(map.inflatedOccupied(Eigen::Vector3d(2.85, 0.0, 1.0)));
+  EXPECT_EQ(map.state(Eigen::Vector3d(4.5, 0.0, 1.0)), Occupancy::kFree);  // cleared to max range
+}
+
+TEST(VoxelMap, ChangeTrackingBoundsWhatChanged) {
+  VoxelMap map(smallMap(), Eigen::Vector3d(0, 0, 1));
+  const auto T = lookingAlongX(Eigen::Vector3d(0, 0, 1));
+  for (int i = 0; i < 5; ++i) map.integrate(wall(kCamera, 3.0f), kCamera, T);
+  const std::uint64_t v = map.version();
+  // a fourth frame of the same scene with the wall saturated: no state changes, same version
+  const MapUpdate& u = map.integrate(wall(kCamera, 3.0f), kCamera, T);
+  EXPECT_FALSE(u.changed);
+  EXPECT_EQ(map.version(), v);
+  // set one voxel: the box is that voxel, the inflated box that voxel plus the radius
+  const Index i = map.toIndex(Eigen::Vector3d(1.0, 0.5, 1.0));
+  map.setState(i, Occupancy::kOccupied);
+  EXPECT_EQ(map.lastUpdate().changed_min, i);
+  EXPECT_EQ(map.lastUpdate().changed_max, i);
+  EXPECT_EQ(map.lastUpdate().inflated_min, i - Index::Constant(3));
+  EXPECT_GT(map.version(), v);
+}
+
+TEST(VoxelMap, RollingWindowKeepsItsContentsWhenItMoves) {
+  VoxelMapParams p = smallMap();
+  VoxelMap map(p, Eigen::Vector3d(0, 0, 1));
+  // a few occupied voxels spread over the window
+  std::vector<Index> occupied;
+  for (int k = -5; k <= 5; ++k)
+    occupied.push_back(map.toIndex(Eigen::Vector3d(0.7 * k, 0.3 * k, 1.0)));
+  for (const Index& i : occupied) map.setState(i, Occupancy::kOccupied);
+  map.setState(map.toIndex(Eigen::Vector3d(1.0, 1.0, 1.0)), Occupancy::kFree);
+
+  ASSERT_TRUE(map.recenter(Eigen::Vector3d(5.5, -1.5, 1.2)));  // x = -3.5 .. -1.4 leave
+  for (const Index& i : occupied) {
+    if (map.inWindow(i))
+      EXPECT_EQ(map.state(i), Occupancy::kOccupied) << i.transpose();
+    else
+      EXPECT_EQ(map.state(i), Occupancy::kUnknown);
+  }
+  EXPECT_EQ(map.state(Eigen::Vector3d(1.0, 1.0, 1.0)), Occupancy::kFree);
+  // inflation equals a from-scratch count everywhere near the occupied voxels
+  const int r = 3;
+  for (const Index& c : occupied)
+    for (int z = -r - 1; z <= r + 1; ++z)
+      for (int y = -r - 1; y <= r + 1; ++y)
+        for (int x = -r - 1; x <= r + 1; ++x) {
+          const Index n = c + Index(x, y, z);
+          if (!map.inWindow(n)) continue;
+          bool expected = false;
+          for (const Index& o : occupied)
+            expected = expected ||
+                       (map.inWindow(o) &&
+                        (o - n).cast<double>().norm() * p.resolution <= p.inflation_radius + 1e-9);
+          ASSERT_EQ(map.inflatedOccupied(n), expected) << n.transpose();
+        }
+  // a small move does not recentre
+  EXPECT_FALSE(map.recenter(Eigen::Vector3d(5.6, -1.5, 1.2)));
+}
+
+TEST(VoxelMap, FramesFromOutsideTheWindowAreIgnored) {
+  VoxelMap map(smallMap(), Eigen::Vector3d(0, 0, 1));
+  const MapUpdate& u =
+      map.integrate(wall(kCamera, 3.0f), kCamera, lookingAlongX(Eigen::Vector3d(50, 0, 1)));
+  EXPECT_TRUE(u.camera_outside_window);
+  EXPECT_EQ(map.version(), 0u);
+  EXPECT_EQ(map.state(Eigen::Vector3d(53, 0, 1)), Occupancy::kUnknown);
+}
+
+TEST(VoxelMap, RejectsBadParameters) {
+  VoxelMapParams p;
+  p.p_hit = 0.4;
+  EXPECT_THROW(VoxelMap{p}, std::invalid_argument);
+  p = VoxelMapParams{};
+  p.resolution = 0;
+  EXPECT_THROW(VoxelMap{p}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace quadsim::planner::map
