@@ -3,15 +3,25 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 namespace quadsim::planner::map {
 namespace {
 
-constexpr float kUnknown = -1000.0f;  // log-odds sentinel of never-observed voxels
+// log-odds are stored as 16-bit integers in thousandths (half the memory of float: the window's
+// arrays then stay in cache better); the sentinel marks never-observed voxels
+constexpr std::int16_t kUnknown = INT16_MIN;
+constexpr double kLogOddsScale = 1000.0;
 
-float logOdds(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
+// checkpoints of the free-space walk, in voxel steps (Manhattan distance) from the camera voxel
+constexpr int kCheckpoints = 3;
+constexpr int kCheckpointSteps[kCheckpoints] = {32, 16, 8};
+
+std::int16_t logOdds(double p) {
+  return static_cast<std::int16_t>(std::lround(kLogOddsScale * std::log(p / (1.0 - p))));
+}
 
 int ceilPow2Shift(long n) {
   int s = 0;
@@ -63,9 +73,10 @@ VoxelMap::VoxelMap(const VoxelMapParams& p, const Eigen::Vector3d& center) : par
   const size_t n = static_cast<size_t>(size_.x()) * size_.y() * size_.z();
   log_odds_.assign(n, kUnknown);
   inflation_.assign(n, 0);
-  hit_stamp_.assign(n, 0);
-  free_stamp_.assign(n, 0);
-  end_stamp_.assign(n, 0);
+  hit_bits_.assign((n + 63) / 64, 0);
+  free_bits_.assign((n + 63) / 64, 0);
+  end_bits_.assign((n + 63) / 64, 0);
+  for (auto& bits : checkpoint_bits_) bits.assign((n + 63) / 64, 0);
   origin_ = toIndex(center) - size_ / 2;
 
   // inflation kernel: voxel offsets whose centres lie within the radius
@@ -99,7 +110,7 @@ size_t VoxelMap::slot(const Index& i) const {
 
 Occupancy VoxelMap::state(const Index& i) const {
   if (!inWindow(i)) return Occupancy::kUnknown;
-  const float l = log_odds_[slot(i)];
+  const std::int16_t l = log_odds_[slot(i)];
   if (l == kUnknown) return Occupancy::kUnknown;
   return l > l_occupied_ ? Occupancy::kOccupied : Occupancy::kFree;
 }
@@ -167,12 +178,17 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
     update_.camera_outside_window = true;
     return update_;
   }
-  if (++frame_ == 0) {  // stamp wrap-around: start over
-    std::fill(hit_stamp_.begin(), hit_stamp_.end(), 0);
-    std::fill(free_stamp_.begin(), free_stamp_.end(), 0);
-    std::fill(end_stamp_.begin(), end_stamp_.end(), 0);
-    frame_ = 1;
-  }
+  // per-frame marks as bit sets: 512 KB each for the default window, so they stay in cache
+  std::fill(hit_bits_.begin(), hit_bits_.end(), 0);
+  std::fill(free_bits_.begin(), free_bits_.end(), 0);
+  std::fill(end_bits_.begin(), end_bits_.end(), 0);
+  for (auto& bits : checkpoint_bits_) std::fill(bits.begin(), bits.end(), 0);
+  auto test = [](const std::vector<std::uint64_t>& bits, size_t i) {
+    return (bits[i >> 6] >> (i & 63)) & 1;
+  };
+  auto mark = [](std::vector<std::uint64_t>& bits, size_t i) {
+    bits[i >> 6] |= std::uint64_t{1} << (i & 63);
+  };
   const Eigen::Matrix3d R = world_from_optical.linear();
   const double res = params_.resolution;
   const Eigen::Vector3d lo = origin_.cast<double>() * res;
@@ -277,48 +293,101 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
       last_hit = hit;
       const size_t sl = slot(idx);
       if (hit) {
-        if (hit_stamp_[sl] != frame_) {
-          hit_stamp_[sl] = frame_;
+        if (!test(hit_bits_, sl)) {
+          mark(hit_bits_, sl);
           hits_.emplace_back(sl, idx);
         } else if (!border) {
           continue;
         }
       } else {
-        if (end_stamp_[sl] == frame_ && !border) continue;
-        end_stamp_[sl] = frame_;
+        if (test(end_bits_, sl) && !border) continue;
+        mark(end_bits_, sl);
       }
-      ray_ends_.push_back(end.cast<double>() * res);
+      ray_ends_.push_back(end);
       ray_hit_.push_back(hit);
     }
   }
 
-  // pass 2: walk each ray from its end back to the camera, marking free voxels
+  // pass 2: walk each ray from its end back to the camera, marking free voxels. The same 3D DDA
+  // as VoxelRay, specialised: voxel units in float, the storage slot updated per axis.
+  const Index cam_idx(floorInt(cam_v.x()), floorInt(cam_v.y()), floorInt(cam_v.z()));
+  const int shift_y = shift_.x(), shift_z = shift_.x() + shift_.y();
   for (size_t r = 0; r < ray_ends_.size(); ++r) {
-    VoxelRay ray(ray_ends_[r], cam, res);
+    const Eigen::Vector3f a = ray_ends_[r];
+    const Eigen::Vector3f d = cam_v - a;
+    int v[3] = {floorInt(a.x()), floorInt(a.y()), floorInt(a.z())};
+    int step[3];
+    float t_max[3], t_delta[3];
+    for (int i = 0; i < 3; ++i) {
+      if (d[i] > 0) {
+        step[i] = 1;
+        t_delta[i] = 1.0f / d[i];
+        t_max[i] = (v[i] + 1 - a[i]) * t_delta[i];
+      } else if (d[i] < 0) {
+        step[i] = -1;
+        t_delta[i] = -1.0f / d[i];
+        t_max[i] = (a[i] - v[i]) * t_delta[i];
+      } else {
+        step[i] = 0;
+        t_delta[i] = t_max[i] = std::numeric_limits<float>::infinity();
+      }
+    }
+    int left =
+        std::abs(cam_idx.x() - v[0]) + std::abs(cam_idx.y() - v[1]) + std::abs(cam_idx.z() - v[2]);
+    size_t part[3] = {static_cast<size_t>(v[0] & mask_.x()),
+                      static_cast<size_t>(v[1] & mask_.y()) << shift_y,
+                      static_cast<size_t>(v[2] & mask_.z()) << shift_z};
+    auto advance = [&] {
+      int axis = -1;
+      for (int i = 0; i < 3; ++i) {
+        if (v[i] == cam_idx[i]) continue;
+        if (axis < 0 || t_max[i] < t_max[axis]) axis = i;
+      }
+      v[axis] += step[axis];
+      t_max[axis] += t_delta[axis];
+      const int sh = axis == 0 ? 0 : axis == 1 ? shift_y : shift_z;
+      part[axis] = static_cast<size_t>(v[axis] & mask_[axis]) << sh;
+      --left;
+    };
     if (ray_hit_[r]) {
-      if (ray.atEnd()) continue;  // the hit is in the camera's own voxel
-      ray.next();
+      if (left == 0) continue;  // the hit is in the camera's own voxel
+      advance();
     }
     while (true) {
-      const Index& idx = ray.voxel();
-      const size_t sl = slot(idx);
-      if (free_stamp_[sl] == frame_) {
+      const size_t sl = part[0] | part[1] | part[2];
+      // near the camera rays are denser than voxels: at a few checkpoint distances keep one ray
+      // per voxel, as the end points do (the paths of the others run within a voxel of its path)
+      bool merged = false;
+      for (int c = 0; c < kCheckpoints; ++c) {
+        if (left != kCheckpointSteps[c]) continue;
+        merged = test(checkpoint_bits_[c], sl);
+        mark(checkpoint_bits_[c], sl);
+      }
+      if (merged) {
+        if (!test(free_bits_, sl)) {
+          mark(free_bits_, sl);
+          if (!test(hit_bits_, sl)) frees_.emplace_back(sl, Index(v[0], v[1], v[2]));
+        }
+        break;
+      }
+      if (test(free_bits_, sl)) {
         if (params_.early_termination) break;
       } else {
-        free_stamp_[sl] = frame_;
-        if (hit_stamp_[sl] != frame_) frees_.emplace_back(sl, idx);
+        mark(free_bits_, sl);
+        if (!test(hit_bits_, sl)) frees_.emplace_back(sl, Index(v[0], v[1], v[2]));
       }
-      if (ray.atEnd()) break;
-      ray.next();
+      if (left == 0) break;
+      advance();
     }
   }
 
   // pass 3: log-odds updates, state changes, inflation
-  auto apply = [&](const std::pair<size_t, Index>& e, float delta) {
-    float& l = log_odds_[e.first];
+  auto apply = [&](const std::pair<size_t, Index>& e, int delta) {
+    std::int16_t& l = log_odds_[e.first];
     const bool was_unknown = l == kUnknown;
     const bool was_occupied = !was_unknown && l > l_occupied_;
-    l = std::clamp((was_unknown ? 0.0f : l) + delta, l_min_, l_max_);
+    l = static_cast<std::int16_t>(
+        std::clamp((was_unknown ? 0 : int{l}) + delta, int{l_min_}, int{l_max_}));
     const bool now_occupied = l > l_occupied_;
     if (was_unknown || was_occupied != now_occupied) noteChange(e.second);
     if (was_occupied != now_occupied) occupancyChanged(e.second, now_occupied);

@@ -36,8 +36,11 @@ struct VoxelMapParams {
   int pixel_stride = 1;      ///< integrate every n-th pixel in each direction (>= 1)
   /// Stop a ray toward the camera once it reaches a voxel another ray of the same frame already
   /// cleared (EGO-Planner's approximation: the rest of the way is nearly the same voxels). Off
-  /// by default: it leaves voxels uncleared that only the stopped rays cross, e.g. a removed
-  /// obstacle at the edge of the view; one ray per distinct end voxel is cheap enough.
+  /// by default: rays merge within a few voxels of their ends, so most of the view is then
+  /// cleared by few rays and a removed obstacle can stay in the map while the camera stands
+  /// still. Without it the map still casts one ray per distinct end voxel (and per voxel at
+  /// 32, 16 and 8 voxel steps from the camera), approximating each skipped ray by one that
+  /// runs within a voxel of it; image-border pixels always cast, so the frustum's edges clear.
   bool early_termination = false;
   double inflation_radius = 0.29;  ///< m: vehicle radius (0.19) + margin (0.1)
   /// m: the window recentres when the vehicle is farther than this from the window centre
@@ -117,20 +120,20 @@ class VoxelMap {
 
   VoxelMapParams params_;
   Index origin_, size_, mask_, shift_;
-  float l_hit_, l_miss_, l_min_, l_max_, l_occupied_;
-  std::vector<float> log_odds_;           // kUnknown sentinel for never observed
+  std::int16_t l_hit_, l_miss_, l_min_, l_max_, l_occupied_;  // log-odds in thousandths
+  std::vector<std::int16_t> log_odds_;    // kUnknown sentinel for never observed
   std::vector<std::uint16_t> inflation_;  // occupied voxels within the inflation radius
-  std::vector<std::uint32_t> hit_stamp_, free_stamp_,
-      end_stamp_;  // frame of the last hit / free / ray end
+  std::vector<std::uint64_t> hit_bits_, free_bits_,
+      end_bits_;                                   // this frame's hit / free / ray-end marks
+  std::vector<std::uint64_t> checkpoint_bits_[3];  // rays through each checkpoint voxel this frame
   std::vector<float> column_x_, column_y_,
       column_z_;                              // per image column: ray direction part, voxel units
   std::vector<float> row_x_, row_y_, row_z_;  // ray end points of one image row
   std::vector<int> row_ix_;                   // their voxel indices (x block, y block, z block)
   std::vector<std::uint8_t> row_class_;       // 1 valid return, 2 too near, 4 leaves the window
-  std::uint32_t frame_ = 0;
-  std::vector<Index> kernel_;                           // offsets within the inflation radius
+  std::vector<Index> kernel_;                 // offsets within the inflation radius
   std::vector<std::pair<size_t, Index>> hits_, frees_;  // this frame's updates
-  std::vector<Eigen::Vector3d> ray_ends_;
+  std::vector<Eigen::Vector3f> ray_ends_;               // voxel units
   std::vector<std::uint8_t> ray_hit_;
   MapUpdate update_;
 };
