@@ -1,2 +1,3 @@
 # The planning library: never MuJoCo, GL, FFmpeg, sim/ or render/ (DESIGN.md).
 add_subdirectory(map)
+add_subdirectory(search)

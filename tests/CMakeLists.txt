@@ -16,6 +16,9 @@ quadsim_test(controllers_tests
 quadsim_test(planner_map_tests
   SOURCES planner/map/raycast_test.cpp planner/map/voxel_map_test.cpp
   LIBS quadsim_planner_map)
+quadsim_test(planner_search_tests
+  SOURCES planner/search/astar_test.cpp planner/search/jps_test.cpp
+  LIBS quadsim_planner_search)
 quadsim_test(worlds_tests
   SOURCES worlds/loader_test.cpp worlds/forest_test.cpp worlds/clearance_test.cpp worlds/mjcf_test.cpp
   LIBS quadsim_worlds)
