@@ -20,6 +20,18 @@ Index signOf(const Index& v) {
 
 int dims(const Index& d) { return std::abs(d.x()) + std::abs(d.y()) + std::abs(d.z()); }
 
+// Bounded runs: every voxel whose coordinate along one of the run's axes is a multiple of
+// kLattice is a jump point. In open space unbounded runs sweep whole planes and volumes (each
+// diagonal step rescans its sub-directions), which makes 3D JPS slower than A*; extra jump
+// points never prune an optimal path, and a lattice (rather than a length counted from the
+// start of a run) keeps run results independent of where a run starts, so they memoize.
+constexpr int kLattice = 8;
+bool onLattice(const Index& x, const Index& d) {
+  for (int i = 0; i < 3; ++i)
+    if (d[i] && (x[i] % kLattice) == 0) return true;
+  return false;
+}
+
 // calls fn(s) for every combination s of taking or not each non-zero component of d
 template <typename Fn>
 void forSubOffsets(const Index& d, bool include_zero, bool include_full, Fn&& fn) {
@@ -54,13 +66,154 @@ bool Jps::forced(const Grid3& grid, const Index& p, const Index& x, const Index&
   return false;
 }
 
+namespace {
+int axisSlot(const Index& d) {  // 0..5 for +x, -x, +y, -y, +z, -z
+  if (d.x()) return d.x() > 0 ? 0 : 1;
+  if (d.y()) return d.y() > 0 ? 2 : 3;
+  return d.z() > 0 ? 4 : 5;
+}
+}  // namespace
+
+int Jps::straightRun(const Grid3& grid, const Index& start, const Index& d) {
+  const int a = axisSlot(d);
+  RunMemo& m0 = runs_[grid.linear(start)];
+  if (m0.stamp == generation_ && (m0.known >> a) & 1) return m0.run[a];
+  // walk until blocked or forced, then memoize every voxel of the run at once
+  run_cells_.clear();
+  Index x = start;
+  int result;
+  while (true) {
+    run_cells_.push_back(x);
+    if (!moveAllowed(grid, x, d)) {
+      result = -1;  // blocked right after the last voxel: -(1 + 0) from it
+      break;
+    }
+    const Index p = x;
+    x += d;
+    if (onLattice(x, d) || forced(grid, p, x, d)) {
+      result = 1;
+      break;
+    }
+    const RunMemo& m = runs_[grid.linear(x)];
+    if (m.stamp == generation_ && (m.known >> a) & 1) {
+      // continue from a memoized voxel: its answer shifted by one step
+      result = m.run[a] > 0 ? m.run[a] + 1 : m.run[a] - 1;
+      break;
+    }
+  }
+  // the voxels of the run, from the last back to the start, each one step farther
+  for (size_t k = run_cells_.size(); k-- > 0;) {
+    RunMemo& m = runs_[grid.linear(run_cells_[k])];
+    if (m.stamp != generation_) m = RunMemo{generation_, {}, {}, 0, 0};
+    const int steps_from_end = static_cast<int>(run_cells_.size() - 1 - k);
+    m.run[a] =
+        static_cast<std::int16_t>(result > 0 ? result + steps_from_end : result - steps_from_end);
+    m.known |= std::uint8_t(1u << a);
+  }
+  return m0.stamp == generation_ ? runs_[grid.linear(start)].run[a] : result;
+}
+
+namespace {
+int planeSlot(const Index& d) {  // 0..11: plane (xy, xz, yz) times the four sign combinations
+  if (d.z() == 0) return 0 + (d.x() > 0) * 2 + (d.y() > 0);
+  if (d.y() == 0) return 4 + (d.x() > 0) * 2 + (d.z() > 0);
+  return 8 + (d.y() > 0) * 2 + (d.z() > 0);
+}
+}  // namespace
+
+int Jps::planarRun(const Grid3& grid, const Index& start, const Index& d) {
+  const int a = planeSlot(d);
+  {
+    const RunMemo& m0 = runs_[grid.linear(start)];
+    if (m0.stamp == generation_ && (m0.plane_known >> a) & 1) return m0.plane[a];
+  }
+  const Index e1 = d.x() ? Index(d.x(), 0, 0) : Index(0, d.y(), 0);
+  const Index e2 = d.z() ? Index(0, 0, d.z()) : Index(0, d.y(), 0);
+  std::vector<Index> cells;
+  Index x = start;
+  int result;
+  while (true) {
+    cells.push_back(x);
+    if (!moveAllowed(grid, x, d)) {
+      result = -1;
+      break;
+    }
+    const Index p = x;
+    x += d;
+    if (onLattice(x, d) || forced(grid, p, x, d) || straightRun(grid, x, e1) > 0 ||
+        straightRun(grid, x, e2) > 0) {
+      result = 1;
+      break;
+    }
+    const RunMemo& m = runs_[grid.linear(x)];
+    if (m.stamp == generation_ && (m.plane_known >> a) & 1) {
+      result = m.plane[a] > 0 ? m.plane[a] + 1 : m.plane[a] - 1;
+      break;
+    }
+  }
+  for (size_t k = cells.size(); k-- > 0;) {
+    RunMemo& m = runs_[grid.linear(cells[k])];
+    if (m.stamp != generation_) m = RunMemo{generation_, {}, {}, 0, 0};
+    const int steps_from_end = static_cast<int>(cells.size() - 1 - k);
+    m.plane[a] =
+        static_cast<std::int16_t>(result > 0 ? result + steps_from_end : result - steps_from_end);
+    m.plane_known |= std::uint16_t(1u << a);
+  }
+  return runs_[grid.linear(start)].plane[a];
+}
+
 bool Jps::jump(const Grid3& grid, Index x, const Index& d, const Index& goal, Index& out) {
   const bool diagonal = dims(d) >= 2;
+  if (dims(d) == 2) {
+    // planar diagonal: memoized run; the goal stops it at the first step from which it lies on
+    // the diagonal or on a straight run along one of the two axes
+    const int run = planarRun(grid, x, d);
+    const int reach = run > 0 ? run : -run - 1;  // steps that can hold the goal's stop
+    int best = run > 0 ? run : std::numeric_limits<int>::max();
+    const Index off = goal - x;
+    int axes[2], other = 0, n = 0;
+    for (int i = 0; i < 3; ++i) (d[i] ? axes[n++] : other) = i;
+    if (off[other] == 0) {
+      for (int c = 0; c < 2; ++c) {
+        const int i = axes[c], j = axes[1 - c];
+        const int k = off[j] * d[j];  // the step whose axis-j coordinate is the goal's
+        if (k < 1 || k > reach || k >= best) continue;
+        const int m = (off[i] - k * d[i]) * d[i];  // then this many steps along axis i
+        if (m < 0) continue;
+        if (m > 0) {
+          Index e = Index::Zero();
+          e[i] = d[i];
+          const int r = straightRun(grid, x + k * d, e);
+          if ((r > 0 ? r : -r - 1) < m) continue;
+        }
+        best = k;
+      }
+    }
+    if (best == std::numeric_limits<int>::max()) return false;
+    out = x + best * d;
+    return true;
+  }
+  if (!diagonal) {
+    // straight: memoized run; the goal stops it if it lies on the run before its end
+    const int run = straightRun(grid, x, d);
+    const int length = run > 0 ? run : -run - 1;  // voxels stepped onto
+    const Index off = goal - x;
+    const int along = off.dot(d);
+    if (along > 0 && along <= length && off == along * d) {
+      out = goal;
+      return true;
+    }
+    if (run > 0) {
+      out = x + run * d;
+      return true;
+    }
+    return false;
+  }
   while (true) {
     if (!moveAllowed(grid, x, d)) return false;
     const Index p = x;
     x += d;
-    if (x == goal || forced(grid, p, x, d)) {
+    if (x == goal || onLattice(x, d) || forced(grid, p, x, d)) {
       out = x;
       return true;
     }
@@ -93,10 +246,12 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
 
   if (static_cast<long>(nodes_.size()) != grid.cellCount()) {
     nodes_.assign(static_cast<size_t>(grid.cellCount()), Node{0.0, -1, 0, false});
+    runs_.assign(static_cast<size_t>(grid.cellCount()), RunMemo{});
     generation_ = 0;
   }
   if (++generation_ == 0) {
     for (Node& n : nodes_) n.stamp = 0;
+    for (RunMemo& r : runs_) r.stamp = 0;
     generation_ = 1;
   }
   auto touch = [&](long i) -> Node& {

@@ -21,6 +21,8 @@ namespace quadsim::planner::search {
 /// blocked; a 3D diagonal arrival has no lateral axis and never forces. This is a superset of
 /// the forced neighbours, so no optimal path is pruned (the property tests check cost = A*'s).
 /// Diagonal runs stop where a run along one of their sub-directions finds a jump point.
+/// Runs are bounded by a lattice (every 8th voxel along a run's axes is a jump point) and
+/// straight and planar runs are memoized per search; see jps.cpp.
 class Jps {
  public:
   SearchResult search(const Grid3& grid, const Index& start, const Index& goal,
@@ -30,6 +32,12 @@ class Jps {
   bool forced(const Grid3& grid, const Index& p, const Index& x, const Index& d) const;
   /// Runs from `x` along `d`; on finding a jump point writes it to `out` and returns true.
   bool jump(const Grid3& grid, Index x, const Index& d, const Index& goal, Index& out);
+  /// Straight runs, memoized for the search: steps from `x` along axis direction `d` to the
+  /// first jump point (ignoring the goal), or minus (1 + steps) to the last free voxel.
+  int straightRun(const Grid3& grid, const Index& x, const Index& d);
+  /// The same for planar diagonal directions (a step is a jump point when it is forced or a
+  /// straight run along one of the two axes from it finds one).
+  int planarRun(const Grid3& grid, const Index& x, const Index& d);
 
   struct Node {
     double g;
@@ -39,6 +47,16 @@ class Jps {
   };
   std::vector<Node> nodes_;
   std::uint32_t generation_ = 0;
+  // straight-run memo: per voxel, one entry per axis direction, valid for this generation
+  struct RunMemo {
+    std::uint32_t stamp = 0;
+    std::int16_t run[6] = {0, 0, 0, 0, 0, 0};
+    std::int16_t plane[12] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    std::uint8_t known = 0;         // bit k: run[k] is computed
+    std::uint16_t plane_known = 0;  // bit k: plane[k] is computed
+  };
+  std::vector<RunMemo> runs_;
+  std::vector<Index> run_cells_;
 };
 
 }  // namespace quadsim::planner::search
