@@ -36,12 +36,18 @@ class Grid3 {
   /// Blocked, or outside the box.
   bool blocked(const Index& i) const { return !inside(i) || cells_[linear(i)] != 0; }
   void setBlocked(const Index& i, bool b) {
-    if (inside(i)) cells_[linear(i)] = b ? 1 : 0;
+    if (!inside(i)) return;
+    std::uint8_t& c = cells_[linear(i)];
+    if (c != (b ? 1 : 0)) ++version_;
+    c = b ? 1 : 0;
   }
+  /// Increases with every change of a voxel (caches built on the grid compare it).
+  std::uint64_t version() const { return version_; }
 
  private:
   Index size_ = Index::Zero();
   std::vector<std::uint8_t> cells_;
+  std::uint64_t version_ = 0;
 };
 
 /// Cost of a move by `d` (components in {-1, 0, 1}, not all zero): 1, √2 or √3.

@@ -47,23 +47,36 @@ void forSubOffsets(const Index& d, bool include_zero, bool include_full, Fn&& fn
 
 }  // namespace
 
-bool Jps::forced(const Grid3& grid, const Index& p, const Index& x, const Index& d) const {
-  // lateral directions: non-zero combinations over the axes where d is zero
+std::uint32_t Jps::forcedLaterals(const Grid3& grid, const Index& p, const Index& x,
+                                  const Index& d) const {
+  // lateral directions: non-zero combinations over the axes where d is zero (bit k of the
+  // result: lateral k in lateral()'s order)
+  std::uint32_t mask = 0;
   const bool free_axis[3] = {d.x() == 0, d.y() == 0, d.z() == 0};
-  if (!free_axis[0] && !free_axis[1] && !free_axis[2]) return false;
+  if (!free_axis[0] && !free_axis[1] && !free_axis[2]) return 0;
+  int k = 0;
   for (int lx = free_axis[0] ? -1 : 0; lx <= (free_axis[0] ? 1 : 0); ++lx)
     for (int ly = free_axis[1] ? -1 : 0; ly <= (free_axis[1] ? 1 : 0); ++ly)
       for (int lz = free_axis[2] ? -1 : 0; lz <= (free_axis[2] ? 1 : 0); ++lz) {
         if (!lx && !ly && !lz) continue;
         const Index l(lx, ly, lz);
+        const int bit = k++;
         if (grid.blocked(x + l)) continue;
+        // the neighbours on side l are reachable from p without x unless a cell behind, on a
+        // sub-combination of l, is blocked
         bool blocked_behind = false;
-        forSubOffsets(d, true, false, [&](const Index& s) {
-          blocked_behind = blocked_behind || grid.blocked(p + s + l);
+        forSubOffsets(l, false, true, [&](const Index& lsub) {
+          forSubOffsets(d, true, false, [&](const Index& s) {
+            blocked_behind = blocked_behind || grid.blocked(p + s + lsub);
+          });
         });
-        if (blocked_behind) return true;
+        if (blocked_behind) mask |= 1u << bit;
       }
-  return false;
+  return mask;
+}
+
+bool Jps::forced(const Grid3& grid, const Index& p, const Index& x, const Index& d) const {
+  return forcedLaterals(grid, p, x, d) != 0;
 }
 
 namespace {
@@ -75,17 +88,16 @@ int axisSlot(const Index& d) {  // 0..5 for +x, -x, +y, -y, +z, -z
 }  // namespace
 
 int Jps::straightRun(const Grid3& grid, const Index& start, const Index& d) {
-  const int a = axisSlot(d);
-  RunMemo& m0 = runs_[grid.linear(start)];
-  if (m0.stamp == generation_ && (m0.known >> a) & 1) return m0.run[a];
-  // walk until blocked or forced, then memoize every voxel of the run at once
+  std::vector<std::int8_t>& table = straight_[axisSlot(d)];
+  if (const int known = table[grid.linear(start)]) return known;
+  // walk until blocked, forced or on the lattice, then store every voxel of the run at once
   run_cells_.clear();
   Index x = start;
   int result;
   while (true) {
-    run_cells_.push_back(x);
+    run_cells_.push_back(grid.linear(x));
     if (!moveAllowed(grid, x, d)) {
-      result = -1;  // blocked right after the last voxel: -(1 + 0) from it
+      result = -1;  // blocked right after the last voxel
       break;
     }
     const Index p = x;
@@ -94,23 +106,17 @@ int Jps::straightRun(const Grid3& grid, const Index& start, const Index& d) {
       result = 1;
       break;
     }
-    const RunMemo& m = runs_[grid.linear(x)];
-    if (m.stamp == generation_ && (m.known >> a) & 1) {
-      // continue from a memoized voxel: its answer shifted by one step
-      result = m.run[a] > 0 ? m.run[a] + 1 : m.run[a] - 1;
+    if (const int known = table[grid.linear(x)]) {  // continue from a known voxel, one step on
+      result = known > 0 ? known + 1 : known - 1;
       break;
     }
   }
-  // the voxels of the run, from the last back to the start, each one step farther
   for (size_t k = run_cells_.size(); k-- > 0;) {
-    RunMemo& m = runs_[grid.linear(run_cells_[k])];
-    if (m.stamp != generation_) m = RunMemo{generation_, {}, {}, 0, 0};
     const int steps_from_end = static_cast<int>(run_cells_.size() - 1 - k);
-    m.run[a] =
-        static_cast<std::int16_t>(result > 0 ? result + steps_from_end : result - steps_from_end);
-    m.known |= std::uint8_t(1u << a);
+    table[run_cells_[k]] =
+        static_cast<std::int8_t>(result > 0 ? result + steps_from_end : result - steps_from_end);
   }
-  return m0.stamp == generation_ ? runs_[grid.linear(start)].run[a] : result;
+  return table[grid.linear(start)];
 }
 
 namespace {
@@ -122,18 +128,16 @@ int planeSlot(const Index& d) {  // 0..11: plane (xy, xz, yz) times the four sig
 }  // namespace
 
 int Jps::planarRun(const Grid3& grid, const Index& start, const Index& d) {
-  const int a = planeSlot(d);
-  {
-    const RunMemo& m0 = runs_[grid.linear(start)];
-    if (m0.stamp == generation_ && (m0.plane_known >> a) & 1) return m0.plane[a];
-  }
+  std::vector<std::int8_t>& table = planar_[planeSlot(d)];
+  if (const int known = table[grid.linear(start)]) return known;
   const Index e1 = d.x() ? Index(d.x(), 0, 0) : Index(0, d.y(), 0);
   const Index e2 = d.z() ? Index(0, 0, d.z()) : Index(0, d.y(), 0);
-  std::vector<Index> cells;
+  std::vector<long>& cells = planar_cells_;
+  cells.clear();
   Index x = start;
   int result;
   while (true) {
-    cells.push_back(x);
+    cells.push_back(grid.linear(x));
     if (!moveAllowed(grid, x, d)) {
       result = -1;
       break;
@@ -145,21 +149,17 @@ int Jps::planarRun(const Grid3& grid, const Index& start, const Index& d) {
       result = 1;
       break;
     }
-    const RunMemo& m = runs_[grid.linear(x)];
-    if (m.stamp == generation_ && (m.plane_known >> a) & 1) {
-      result = m.plane[a] > 0 ? m.plane[a] + 1 : m.plane[a] - 1;
+    if (const int known = table[grid.linear(x)]) {
+      result = known > 0 ? known + 1 : known - 1;
       break;
     }
   }
   for (size_t k = cells.size(); k-- > 0;) {
-    RunMemo& m = runs_[grid.linear(cells[k])];
-    if (m.stamp != generation_) m = RunMemo{generation_, {}, {}, 0, 0};
     const int steps_from_end = static_cast<int>(cells.size() - 1 - k);
-    m.plane[a] =
-        static_cast<std::int16_t>(result > 0 ? result + steps_from_end : result - steps_from_end);
-    m.plane_known |= std::uint16_t(1u << a);
+    table[cells[k]] =
+        static_cast<std::int8_t>(result > 0 ? result + steps_from_end : result - steps_from_end);
   }
-  return runs_[grid.linear(start)].plane[a];
+  return table[grid.linear(start)];
 }
 
 bool Jps::jump(const Grid3& grid, Index x, const Index& d, const Index& goal, Index& out) {
@@ -246,13 +246,19 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
 
   if (static_cast<long>(nodes_.size()) != grid.cellCount()) {
     nodes_.assign(static_cast<size_t>(grid.cellCount()), Node{0.0, -1, 0, false});
-    runs_.assign(static_cast<size_t>(grid.cellCount()), RunMemo{});
     generation_ = 0;
+    table_grid_ = nullptr;
   }
   if (++generation_ == 0) {
     for (Node& n : nodes_) n.stamp = 0;
-    for (RunMemo& r : runs_) r.stamp = 0;
     generation_ = 1;
+  }
+  // the run table (0: not known) stays valid across searches on the same, unchanged grid
+  if (table_grid_ != &grid || table_version_ != grid.version()) {
+    for (auto& t : straight_) t.assign(static_cast<size_t>(grid.cellCount()), 0);
+    for (auto& t : planar_) t.assign(static_cast<size_t>(grid.cellCount()), 0);
+    table_grid_ = &grid;
+    table_version_ = grid.version();
   }
   auto touch = [&](long i) -> Node& {
     Node& n = nodes_[i];
@@ -286,19 +292,29 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
             params.max_time_ms)
       return finish(SearchStatus::kTimeLimit);
 
-    // successors: all directions at the start and at forced nodes, the natural ones otherwise
+    // successors: all directions at the start; otherwise the natural ones (sub-directions of
+    // the arrival direction d) and, on each forced lateral side l, l plus a sub-offset of d
     const Index x = grid.fromLinear(top.node);
     successors.clear();
-    bool all = node.parent < 0;
-    Index d = Index::Zero();
-    if (!all) {
-      d = signOf(x - grid.fromLinear(node.parent));
-      all = forced(grid, x - d, x, d);
-    }
-    if (all) {
+    if (node.parent < 0) {
       for (const Index& dir : directions26()) successors.push_back(dir);
     } else {
+      const Index d = signOf(x - grid.fromLinear(node.parent));
       forSubOffsets(d, false, true, [&](const Index& sub) { successors.push_back(sub); });
+      const std::uint32_t mask = forcedLaterals(grid, x - d, x, d);
+      if (mask) {
+        const bool free_axis[3] = {d.x() == 0, d.y() == 0, d.z() == 0};
+        int k = 0;
+        for (int lx = free_axis[0] ? -1 : 0; lx <= (free_axis[0] ? 1 : 0); ++lx)
+          for (int ly = free_axis[1] ? -1 : 0; ly <= (free_axis[1] ? 1 : 0); ++ly)
+            for (int lz = free_axis[2] ? -1 : 0; lz <= (free_axis[2] ? 1 : 0); ++lz) {
+              if (!lx && !ly && !lz) continue;
+              if ((mask >> k++) & 1)
+                forSubOffsets(d, true, true, [&](const Index& sub) {
+                  successors.push_back(sub + Index(lx, ly, lz));
+                });
+            }
+      }
     }
     for (const Index& dir : successors) {
       Index y;

@@ -15,14 +15,16 @@ namespace quadsim::planner::search {
 /// its natural successors (d and the directions made of a subset of d's non-zero components)
 /// unless a neighbour is forced. Let the lateral directions l be the non-zero combinations of
 /// the axes where d is zero. A neighbour on the side l can be reached from p without passing
-/// through x unless a cell p + s + l is blocked, s ranging over the voxels of p's move box short
-/// of x (s = 0 for a straight move; 0, (dx,0,0), (0,dy,0) for a planar diagonal). So x is a
-/// jump point with all 26 successors when, for some l, x + l is free and one of those cells is
-/// blocked; a 3D diagonal arrival has no lateral axis and never forces. This is a superset of
-/// the forced neighbours, so no optimal path is pruned (the property tests check cost = A*'s).
+/// through x unless a cell p + s + l' is blocked, s ranging over the voxels of p's move box short
+/// of x (s = 0 for a straight move; 0, (dx,0,0), (0,dy,0) for a planar diagonal) and l' over
+/// the non-zero sub-combinations of l. Such a side l (with x + l free) is forced: x is a jump
+/// point and gains the successors l + s for every sub-offset s of d, zero and d included. A 3D
+/// diagonal arrival has no lateral axis and never forces. This is a superset of the forced
+/// neighbours, so no optimal path is pruned (the property tests check cost = A*'s).
 /// Diagonal runs stop where a run along one of their sub-directions finds a jump point.
 /// Runs are bounded by a lattice (every 8th voxel along a run's axes is a jump point) and
-/// straight and planar runs are memoized per search; see jps.cpp.
+/// straight and planar runs are memoized in a run table that stays valid across searches while
+/// the grid (same object, same version) is unchanged; see jps.cpp.
 class Jps {
  public:
   SearchResult search(const Grid3& grid, const Index& start, const Index& goal,
@@ -30,9 +32,12 @@ class Jps {
 
  private:
   bool forced(const Grid3& grid, const Index& p, const Index& x, const Index& d) const;
+  /// Bit mask of the forced lateral sides of x reached from p by d (see the class comment).
+  std::uint32_t forcedLaterals(const Grid3& grid, const Index& p, const Index& x,
+                               const Index& d) const;
   /// Runs from `x` along `d`; on finding a jump point writes it to `out` and returns true.
   bool jump(const Grid3& grid, Index x, const Index& d, const Index& goal, Index& out);
-  /// Straight runs, memoized for the search: steps from `x` along axis direction `d` to the
+  /// Straight runs, memoized: steps from `x` along axis direction `d` to the
   /// first jump point (ignoring the goal), or minus (1 + steps) to the last free voxel.
   int straightRun(const Grid3& grid, const Index& x, const Index& d);
   /// The same for planar diagonal directions (a step is a jump point when it is forced or a
@@ -47,16 +52,12 @@ class Jps {
   };
   std::vector<Node> nodes_;
   std::uint32_t generation_ = 0;
-  // straight-run memo: per voxel, one entry per axis direction, valid for this generation
-  struct RunMemo {
-    std::uint32_t stamp = 0;
-    std::int16_t run[6] = {0, 0, 0, 0, 0, 0};
-    std::int16_t plane[12] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-    std::uint8_t known = 0;         // bit k: run[k] is computed
-    std::uint16_t plane_known = 0;  // bit k: plane[k] is computed
-  };
-  std::vector<RunMemo> runs_;
-  std::vector<Index> run_cells_;
+  // run table: per direction one signed byte per voxel (0: not known), see straightRun; runs
+  // are at most a lattice period long, so they fit
+  std::vector<std::int8_t> straight_[6], planar_[12];
+  std::vector<long> run_cells_, planar_cells_;
+  const Grid3* table_grid_ = nullptr;  // the grid, and its version, the table was built on
+  std::uint64_t table_version_ = 0;
 };
 
 }  // namespace quadsim::planner::search
