@@ -19,4 +19,9 @@ int runSimBenchmark(const std::string& json_path);
 /// integrating it into the voxel map, in a 200-pillar random forest.
 int runMapBenchmark(const std::string& json_path);
 
+/// `quadsim bench search`: A* and JPS side by side, on a Moving AI scenario file (all its
+/// problems, or the first `limit` > 0) when `scen_path` is not empty, and on 50 seeded forest
+/// local maps. Reports medians and cost mismatches against optimal_length.
+int runSearchBenchmark(const std::string& scen_path, const std::string& json_path, int limit);
+
 }  // namespace quadsim::bench

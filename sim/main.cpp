@@ -214,6 +214,16 @@ int main(int argc, char** argv) {
   CLI::App* bench_map =
       bench_cmd->add_subcommand("map", "depth rendering and voxel-map integration");
   bench_map->add_option("--json", bench_json, "write results to this JSON file")->required();
+  std::string bench_scen;
+  int bench_limit = 0;
+  CLI::App* bench_search =
+      bench_cmd->add_subcommand("search", "A* and JPS on Moving AI and forest maps");
+  bench_search
+      ->add_option("--movingai", bench_scen, "a Moving AI .3dscen file (its .3dmap beside it)")
+      ->check(CLI::ExistingFile);
+  bench_search->add_option("--limit", bench_limit, "only the first N problems (0: all)")
+      ->capture_default_str();
+  bench_search->add_option("--json", bench_json, "write results to this JSON file")->required();
 
   try {
     app.parse(argc, argv);
@@ -261,6 +271,8 @@ int main(int argc, char** argv) {
     }
     if (bench_sim->parsed()) return bench::runSimBenchmark(bench_json);
     if (bench_map->parsed()) return bench::runMapBenchmark(bench_json);
+    if (bench_search->parsed())
+      return bench::runSearchBenchmark(bench_scen, bench_json, bench_limit);
   } catch (const worlds::InputError& e) {
     std::fprintf(stderr, "\nquadsim: error: %s\n", e.what());
     return kExitBadInput;

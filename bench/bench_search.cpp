@@ -1,0 +1,125 @@
+// quadsim bench search: A* and JPS side by side on the Moving AI 3D benchmark and on forest
+// local maps.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <vector>
+
+#include "bench/bench.hpp"
+#include "planner/search/astar.hpp"
+#include "planner/search/jps.hpp"
+#include "planner/search/movingai.hpp"
+
+namespace quadsim::bench {
+namespace {
+
+using planner::search::Grid3;
+using planner::search::Index;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// a 10 x 10 x 3 m local map at 0.1 m with vertical pillars at EGO-Planner's density (0.28 per
+// m²), diameters 0.25-1.0 m, inflated by 0.29 m as the planner sees them; start and goal on
+// opposite sides
+Grid3 forestGrid(std::mt19937_64& rng) {
+  Grid3 g(Index(100, 100, 30));
+  std::uniform_real_distribution<double> u(0, 10), ud(0.25, 1.0);
+  const int pillars = static_cast<int>(std::lround(0.28 * 100));
+  for (int k = 0; k < pillars; ++k) {
+    const double cx = u(rng), cy = u(rng), r = ud(rng) / 2 + 0.29;
+    if (std::hypot(cx - 0.5, cy - 5) < r + 0.3 || std::hypot(cx - 9.5, cy - 5) < r + 0.3) continue;
+    for (int x = 0; x < 100; ++x)
+      for (int y = 0; y < 100; ++y)
+        if (std::hypot((x + 0.5) * 0.1 - cx, (y + 0.5) * 0.1 - cy) <= r)
+          for (int z = 0; z < 30; ++z) g.setBlocked(Index(x, y, z), true);
+  }
+  return g;
+}
+
+}  // namespace
+
+int runSearchBenchmark(const std::string& scen_path, const std::string& json_path, int limit) {
+  nlohmann::json j = preamble("search");
+
+  // Moving AI: every problem (or the first `limit`), A* and JPS on the same problems
+  if (!scen_path.empty()) {
+    const auto problems = planner::search::loadMovingAiScenarios(scen_path);
+    std::string map_path = scen_path;
+    if (map_path.size() > 7 && map_path.substr(map_path.size() - 7) == ".3dscen")
+      map_path.resize(map_path.size() - 7);
+    const Grid3 grid = planner::search::loadMovingAiMap(map_path);
+    planner::search::AStar astar;
+    planner::search::Jps jps;
+    std::vector<double> astar_ms, jps_ms;
+    long mismatches = 0, not_found = 0;
+    const size_t n = limit > 0 ? std::min<size_t>(limit, problems.size()) : problems.size();
+    for (size_t k = 0; k < n; ++k) {
+      const auto& p = problems[k];
+      const auto a = astar.search(grid, p.start, p.goal);
+      const auto b = jps.search(grid, p.start, p.goal);
+      astar_ms.push_back(a.time_ms);
+      jps_ms.push_back(b.time_ms);
+      if (a.status != planner::search::SearchStatus::kFound ||
+          b.status != planner::search::SearchStatus::kFound)
+        ++not_found;
+      if (std::abs(a.cost - p.optimal_length) > 1e-6 || std::abs(b.cost - p.optimal_length) > 1e-6)
+        ++mismatches;
+      if ((k + 1) % 500 == 0 || k + 1 == n)
+        std::fprintf(stderr, "\r[bench search] %s: %zu/%zu problems", scen_path.c_str(), k + 1, n);
+    }
+    std::fprintf(stderr, "\n");
+    j["movingai"] = {{"scenarios", scen_path},
+                     {"problems", n},
+                     {"cost_mismatches", mismatches},
+                     {"not_found", not_found},
+                     {"astar_ms_median", median(astar_ms)},
+                     {"jps_ms_median", median(jps_ms)},
+                     {"jps_over_astar", median(jps_ms) / std::max(median(astar_ms), 1e-9)}};
+  }
+
+  // forest local maps: 50 seeded maps, one crossing each
+  std::mt19937_64 rng(7);
+  planner::search::AStar astar;
+  planner::search::Jps jps;
+  std::vector<double> astar_ms, jps_ms;
+  long mismatches = 0;
+  for (int k = 0; k < 50; ++k) {
+    const Grid3 g = forestGrid(rng);
+    const Index s(5, 50, 12), e(94, 50, 12);
+    const auto a = astar.search(g, s, e);
+    const auto b = jps.search(g, s, e);
+    astar_ms.push_back(a.time_ms);
+    jps_ms.push_back(b.time_ms);
+    if (a.status != b.status || std::abs(a.cost - b.cost) > 1e-9) ++mismatches;
+  }
+  j["forest"] = {{"maps", 50},
+                 {"grid", "100 x 100 x 30 voxels of 0.1 m, 28 pillars inflated by 0.29 m"},
+                 {"cost_mismatches", mismatches},
+                 {"astar_ms_median", median(astar_ms)},
+                 {"jps_ms_median", median(jps_ms)},
+                 {"jps_over_astar", median(jps_ms) / std::max(median(astar_ms), 1e-9)}};
+  j["notes"] =
+      "each problem searched once by A* and once by JPS in the same process; JPS keeps its run "
+      "table "
+      "across problems on the same map (the map does not change)";
+
+  std::ofstream out(json_path);
+  out << j.dump(2) << "\n";
+  if (!out) {
+    std::fprintf(stderr, "quadsim: error: %s: write failed\n", json_path.c_str());
+    return 2;
+  }
+  std::printf("%s\n", j.dump(2).c_str());
+  return 0;
+}
+
+}  // namespace quadsim::bench
