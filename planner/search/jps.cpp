@@ -90,6 +90,7 @@ int axisSlot(const Index& d) {  // 0..5 for +x, -x, +y, -y, +z, -z
 int Jps::straightRun(const Grid3& grid, const Index& start, const Index& d) {
   std::vector<std::int8_t>& table = straight_[axisSlot(d)];
   if (const int known = table[grid.linear(start)]) return known;
+  ++runs_computed_;
   // walk until blocked, forced or on the lattice, then store every voxel of the run at once
   run_cells_.clear();
   Index x = start;
@@ -130,6 +131,7 @@ int planeSlot(const Index& d) {  // 0..11: plane (xy, xz, yz) times the four sig
 int Jps::planarRun(const Grid3& grid, const Index& start, const Index& d) {
   std::vector<std::int8_t>& table = planar_[planeSlot(d)];
   if (const int known = table[grid.linear(start)]) return known;
+  ++runs_computed_;
   const Index e1 = d.x() ? Index(d.x(), 0, 0) : Index(0, d.y(), 0);
   const Index e2 = d.z() ? Index(0, 0, d.z()) : Index(0, d.y(), 0);
   std::vector<long>& cells = planar_cells_;
@@ -160,6 +162,26 @@ int Jps::planarRun(const Grid3& grid, const Index& start, const Index& d) {
         static_cast<std::int8_t>(result > 0 ? result + steps_from_end : result - steps_from_end);
   }
   return table[grid.linear(start)];
+}
+
+void Jps::invalidate(const Grid3& grid, const Index& lo, const Index& hi) {
+  if (table_grid_ != &grid) return;  // the table belongs to another grid: it is rebuilt anyway
+  // a run reaches at most a lattice period, and a planar run's straight sub-runs another, each
+  // checking cells one voxel to the side
+  const Index margin = Index::Constant(2 * kLattice + 2);
+  const Index a = (lo - margin).cwiseMax(Index::Zero());
+  const Index b = (hi + margin).cwiseMin(grid.size() - Index::Ones());
+  for (int z = a.z(); z <= b.z(); ++z)
+    for (int y = a.y(); y <= b.y(); ++y)
+      for (int x = a.x(); x <= b.x(); ++x) {
+        const long i = grid.linear(Index(x, y, z));
+        for (auto& t : straight_) t[i] = 0;
+        for (auto& t : planar_) t[i] = 0;
+      }
+}
+
+void Jps::adoptVersion(const Grid3& grid) {
+  if (table_grid_ == &grid) table_version_ = grid.version();
 }
 
 bool Jps::jump(const Grid3& grid, Index x, const Index& d, const Index& goal, Index& out) {
@@ -232,7 +254,10 @@ bool Jps::jump(const Grid3& grid, Index x, const Index& d, const Index& goal, In
 }
 
 SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goal,
-                         const SearchParams& params) {
+                         const SearchParams& params, Heuristic* heuristic) {
+  auto h = [&](const Index& p) {
+    return heuristic ? (*heuristic)(p, goal) : octileDistance(p, goal);
+  };
   const auto t0 = std::chrono::steady_clock::now();
   SearchResult result;
   auto finish = [&](SearchStatus s) {
@@ -270,7 +295,7 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
   std::priority_queue<OpenEntry> open;
   const long s = grid.linear(start), goal_linear = grid.linear(goal);
   touch(s).g = 0.0;
-  open.push({octileDistance(start, goal), 0.0, static_cast<std::int32_t>(s)});
+  open.push({h(start), 0.0, static_cast<std::int32_t>(s)});
   std::vector<Index> successors;
   while (!open.empty()) {
     const OpenEntry top = open.top();
@@ -327,7 +352,8 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
       if (g < n.g) {
         n.g = g;
         n.parent = top.node;
-        open.push({g + octileDistance(y, goal), g, static_cast<std::int32_t>(yi)});
+        if (heuristic) heuristic->onEdge(x, y, g - top.g, goal);
+        open.push({g + h(y), g, static_cast<std::int32_t>(yi)});
       }
     }
   }

@@ -27,8 +27,26 @@ namespace quadsim::planner::search {
 /// the grid (same object, same version) is unchanged; see jps.cpp.
 class Jps {
  public:
+  /// A heuristic other than the octile distance (M-JPS). `onEdge` sees every generated edge,
+  /// from a node to a jump point of cost `cost`, before the jump point's priority is computed.
+  class Heuristic {
+   public:
+    virtual ~Heuristic() = default;
+    virtual double operator()(const Index& p, const Index& goal) const = 0;
+    virtual void onEdge(const Index& from, const Index& to, double cost, const Index& goal) = 0;
+  };
+
   SearchResult search(const Grid3& grid, const Index& start, const Index& goal,
-                      const SearchParams& params = {});
+                      const SearchParams& params = {}, Heuristic* heuristic = nullptr);
+
+  /// Runs computed (not found in the run table) since construction: the work the table saves.
+  long runsComputed() const { return runs_computed_; }
+  /// Forgets the run-table entries whose runs may touch the voxels in [lo, hi] (inclusive):
+  /// all entries within two lattice periods plus two voxels of the box.
+  void invalidate(const Grid3& grid, const Index& lo, const Index& hi);
+  /// Declares the table valid for the grid's current version (after invalidate() covered every
+  /// change). Without it, a changed grid version rebuilds the whole table.
+  void adoptVersion(const Grid3& grid);
 
  private:
   bool forced(const Grid3& grid, const Index& p, const Index& x, const Index& d) const;
@@ -56,6 +74,7 @@ class Jps {
   // are at most a lattice period long, so they fit
   std::vector<std::int8_t> straight_[6], planar_[12];
   std::vector<long> run_cells_, planar_cells_;
+  long runs_computed_ = 0;
   const Grid3* table_grid_ = nullptr;  // the grid, and its version, the table was built on
   std::uint64_t table_version_ = 0;
 };

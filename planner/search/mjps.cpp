@@ -1,0 +1,90 @@
+#include "planner/search/mjps.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace quadsim::planner::search {
+namespace {
+
+// eq. (10)-(11): h(p, q) = (D(p, q) + D_cheb(p, q)) (1 + λ f_dens(p)) / λ_Heur, with the
+// monotonicity check of Alg. 1 on every generated edge.
+//
+// The check: a weighted heuristic may not drop along an edge by more than w = 1 + λ times the
+// edge's cost (w-consistency, h(x) <= w c(x, y) + h(y)). The λ = 0 part is consistent; the
+// density term breaks the inequality where f_dens falls sharply far from the goal. When an edge
+// fails, λ is lowered to the largest value that satisfies it, and the search goes on with
+// that λ. Bound: the heuristic never exceeds (1 + λ0) times an admissible one, so the path
+// costs at most (1 + λ0) times the optimum (λ0: λ at the start of the search); λ = 0 is JPS.
+class DensityHeuristic final : public Jps::Heuristic {
+ public:
+  DensityHeuristic(const ObstacleTable& table, double lambda, double lambda_heur)
+      : table_(table), lambda_(lambda), lambda0_(lambda), lambda_heur_(lambda_heur) {}
+
+  double base(const Index& p, const Index& q) const {
+    const Eigen::Vector3d d = (q - p).cast<double>().cwiseAbs();
+    return (d.norm() + d.maxCoeff()) / lambda_heur_;
+  }
+  double operator()(const Index& p, const Index& q) const override {
+    return base(p, q) * (1.0 + lambda_ * table_.density(p));
+  }
+  void onEdge(const Index& from, const Index& to, double cost, const Index& goal) override {
+    if (lambda_ <= 0) return;
+    const double w = 1.0 + lambda0_;
+    const double hx = base(from, goal), hy = base(to, goal);
+    const double fx = table_.density(from), fy = table_.density(to);
+    // h(x) - h(y) = (hx - hy) + λ (hx fx - hy fy) <= w c
+    const double slope = hx * fx - hy * fy;
+    if ((hx - hy) + lambda_ * slope <= w * cost + 1e-12) return;
+    lambda_ = slope > 0 ? std::max(0.0, (w * cost - (hx - hy)) / slope) : 0.0;
+    ++adjustments_;
+  }
+  double lambda() const { return lambda_; }
+  int adjustments() const { return adjustments_; }
+
+ private:
+  const ObstacleTable& table_;
+  double lambda_, lambda0_, lambda_heur_;
+  int adjustments_ = 0;
+};
+
+}  // namespace
+
+MJps::MJps(const MJpsParams& p) : params_(p), table_(p.density_half_size), lambda_(p.lambda) {
+  if (!(p.lambda >= 0 && p.lambda <= p.lambda_max))
+    throw std::invalid_argument("M-JPS: need 0 <= lambda <= lambda_max");
+  if (!(p.lambda_heur > 0)) throw std::invalid_argument("M-JPS: lambda_heur must be > 0");
+  if (!(p.lambda_step > 0)) throw std::invalid_argument("M-JPS: lambda_step must be > 0");
+}
+
+SearchResult MJps::search(const Grid3& grid, const Index& start, const Index& goal,
+                          const SearchParams& params) {
+  // the obstacle table follows the grid: built on a new grid, rebuilt on unreported changes
+  if (table_grid_ != &grid || table_version_ != grid.version()) {
+    table_.build(grid);
+    table_grid_ = &grid;
+    table_version_ = grid.version();
+  }
+  DensityHeuristic h(table_, lambda_, params_.lambda_heur);
+  SearchResult r = jps_.search(grid, start, goal, params, &h);
+  last_lambda_ = h.lambda();
+  last_adjustments_ = h.adjustments();
+  return r;
+}
+
+void MJps::mapChanged(const Grid3& grid, const Index& lo, const Index& hi) {
+  if (table_grid_ == &grid) {
+    table_.update(grid, lo, hi);
+    table_version_ = grid.version();
+  }
+  jps_.invalidate(grid, lo, hi);
+  jps_.adoptVersion(grid);
+}
+
+SearchResult MJps::replanWithHigherLambda(const Grid3& grid, const Index& from, const Index& to,
+                                          const SearchParams& params) {
+  lambda_ = std::min(params_.lambda_max, lambda_ + params_.lambda_step);
+  return search(grid, from, to, params);
+}
+
+}  // namespace quadsim::planner::search

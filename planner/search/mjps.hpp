@@ -1,0 +1,63 @@
+#pragma once
+// M-JPS (Alg. 1 of the paper): JPS with the obstacle table, the density-weighted heuristic of
+// eq. (10)-(11) with a λ adjusted online, the jump point table kept across searches, and the
+// back end's feedback. See planner/search/README.md.
+
+#include "planner/search/jps.hpp"
+#include "planner/search/obstacle_table.hpp"
+
+namespace quadsim::planner::search {
+
+/// M-JPS parameters.
+struct MJpsParams {
+  double lambda = 1.0;        ///< initial density weight λ of eq. (10), [0, lambda_max]
+  double lambda_heur = 2.0;   ///< λ_Heur of eq. (10), > 0. At 2 the λ = 0 heuristic
+                              ///< (Euclidean + Chebyshev) / 2 is admissible and consistent
+  int density_half_size = 2;  ///< voxels: the region R of eq. (9) is a (2h+1)³ cube (0.5 m
+                              ///< at 0.1 m voxels: about the vehicle's size)
+  double lambda_max = 4.0;    ///< feedback never raises λ above this
+  double lambda_step = 0.5;   ///< feedback raises λ by this much per request
+};
+
+/// M-JPS. Not thread-safe; one instance per planner.
+class MJps {
+ public:
+  /// Throws std::invalid_argument for out-of-range parameters.
+  explicit MJps(const MJpsParams& params = {});
+
+  /// Plans from `start` to `goal` with the current λ. The first call on a grid builds the
+  /// obstacle table; after that, tell the planner what changed with mapChanged().
+  SearchResult search(const Grid3& grid, const Index& start, const Index& goal,
+                      const SearchParams& params = {});
+
+  /// The voxels in [lo, hi] changed: the obstacle table and the jump point table are updated
+  /// there only, so the next search reuses the rest.
+  void mapChanged(const Grid3& grid, const Index& lo, const Index& hi);
+
+  /// Back-end feedback (Alg. 1 line 11, the paper's local re-partitioning): the optimizer
+  /// could not make the path from `from` to `to` feasible, so λ rises by lambda_step (up to
+  /// lambda_max) and that sub-segment is planned again. λ stays raised for later searches until
+  /// resetLambda(); the manager resets it after a plan succeeds.
+  SearchResult replanWithHigherLambda(const Grid3& grid, const Index& from, const Index& to,
+                                      const SearchParams& params = {});
+  /// Back to the configured initial λ.
+  void resetLambda() { lambda_ = params_.lambda; }
+
+  double lambda() const { return lambda_; }               ///< λ at the start of the next search
+  double lastLambdaUsed() const { return last_lambda_; }  ///< λ at the end of the last search
+  int lastMonotonicityAdjustments() const { return last_adjustments_; }
+  const ObstacleTable& obstacleTable() const { return table_; }
+  const Jps& jps() const { return jps_; }
+
+ private:
+  MJpsParams params_;
+  Jps jps_;
+  ObstacleTable table_;
+  const Grid3* table_grid_ = nullptr;
+  std::uint64_t table_version_ = 0;
+  double lambda_;
+  double last_lambda_ = 0;
+  int last_adjustments_ = 0;
+};
+
+}  // namespace quadsim::planner::search

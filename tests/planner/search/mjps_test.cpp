@@ -1,0 +1,178 @@
+#include "planner/search/mjps.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "planner/search/astar.hpp"
+
+namespace quadsim::planner::search {
+namespace {
+
+Grid3 clutter(std::mt19937_64& rng, double density) {
+  const Index size(15 + rng() % 20, 15 + rng() % 20, 3 + rng() % 8);
+  Grid3 g(size);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int z = 0; z < size.z(); ++z)
+    for (int y = 0; y < size.y(); ++y)
+      for (int x = 0; x < size.x(); ++x)
+        if (u(rng) < density) g.setBlocked(Index(x, y, z), true);
+  return g;
+}
+
+TEST(ObstacleTable, DensityEqualsBruteForceAndFollowsUpdates) {
+  std::mt19937_64 rng(11);
+  Grid3 g = clutter(rng, 0.3);
+  ObstacleTable t(2);
+  t.build(g);
+  auto brute = [&](const Index& p) {
+    int occ = 0, n = 0;
+    for (int z = -2; z <= 2; ++z)
+      for (int y = -2; y <= 2; ++y)
+        for (int x = -2; x <= 2; ++x) {
+          const Index q = p + Index(x, y, z);
+          if (!g.inside(q)) continue;
+          ++n;
+          occ += g.blocked(q);
+        }
+    return double(occ) / n;
+  };
+  for (int k = 0; k < 300; ++k) {
+    const Index p(rng() % g.size().x(), rng() % g.size().y(), rng() % g.size().z());
+    ASSERT_NEAR(t.density(p), brute(p), 1e-12);
+  }
+  // change a block of voxels and update only there
+  const Index lo(3, 3, 1), hi(6, 7, 2);
+  for (int z = lo.z(); z <= hi.z(); ++z)
+    for (int y = lo.y(); y <= hi.y(); ++y)
+      for (int x = lo.x(); x <= hi.x(); ++x)
+        g.setBlocked(Index(x, y, z), !g.blocked(Index(x, y, z)));
+  t.update(g, lo, hi);
+  for (int k = 0; k < 300; ++k) {
+    const Index p(rng() % g.size().x(), rng() % g.size().y(), rng() % g.size().z());
+    ASSERT_NEAR(t.density(p), brute(p), 1e-12);
+  }
+  EXPECT_EQ(t.density(Index(-1, 0, 0)), 1.0);
+}
+
+TEST(MJps, LambdaZeroEqualsJps) {
+  std::mt19937_64 rng(5);
+  MJpsParams p;
+  p.lambda = 0.0;
+  MJps mjps(p);
+  Jps jps;
+  for (int trial = 0; trial < 300; ++trial) {
+    Grid3 g = clutter(rng, 0.35 * (trial % 4) / 3.0);
+    const Index& n = g.size();
+    const Index s(rng() % n.x(), rng() % n.y(), rng() % n.z()),
+        e(rng() % n.x(), rng() % n.y(), rng() % n.z());
+    g.setBlocked(s, false);
+    g.setBlocked(e, false);
+    const SearchResult a = jps.search(g, s, e), b = mjps.search(g, s, e);
+    ASSERT_EQ(a.status, b.status) << trial;
+    if (a.status == SearchStatus::kFound) {
+      ASSERT_NEAR(a.cost, b.cost, 1e-9) << trial;
+    }
+  }
+}
+
+TEST(MJps, CostWithinTheBoundOfOnePlusLambda) {
+  std::mt19937_64 rng(6);
+  MJps mjps;  // λ = 1
+  AStar astar;
+  for (int trial = 0; trial < 300; ++trial) {
+    Grid3 g = clutter(rng, 0.25);
+    const Index& n = g.size();
+    const Index s(0, 0, 0), e(n.x() - 1, n.y() - 1, n.z() - 1);
+    g.setBlocked(s, false);
+    g.setBlocked(e, false);
+    const SearchResult a = astar.search(g, s, e), b = mjps.search(g, s, e);
+    ASSERT_EQ(a.status, b.status) << trial;
+    if (a.status == SearchStatus::kFound) {
+      ASSERT_LE(b.cost, (1.0 + 1.0) * a.cost + 1e-9) << trial;
+    }
+  }
+}
+
+// Fig. 4: a short way through a narrow gap and a longer one through open space
+TEST(MJps, Figure4NarrowGapVersusOpenSpace) {
+  Grid3 g(Index(60, 50, 3));
+  for (int x = 25; x < 35; ++x)  // a 10-voxel-thick wall with a one-voxel slit at y = 30
+    for (int y = 12; y < 50; ++y)
+      for (int z = 0; z < 3; ++z)
+        if (y != 30) g.setBlocked(Index(x, y, z), true);
+  const Index s(5, 30, 1), e(55, 30, 1);
+  MJpsParams zero;
+  zero.lambda = 0.0;
+  const SearchResult direct = MJps(zero).search(g, s, e);
+  ASSERT_EQ(direct.status, SearchStatus::kFound);
+  EXPECT_NEAR(direct.cost, 50.0, 1e-9);  // through the gap
+  MJps mjps;                             // the default λ
+  const SearchResult r = mjps.search(g, s, e);
+  ASSERT_EQ(r.status, SearchStatus::kFound);
+  bool through_gap = false;
+  for (size_t i = 1; i < r.path.size(); ++i) {
+    const Index d = r.path[i] - r.path[i - 1];
+    const int m = d.cwiseAbs().maxCoeff();
+    for (int k = 0; k <= m; ++k) {
+      const Index q = r.path[i - 1] + (d / m) * k;
+      through_gap = through_gap || (q.x() >= 25 && q.x() < 35 && q.y() >= 12);
+    }
+  }
+  EXPECT_FALSE(through_gap) << "cost " << r.cost;
+  EXPECT_GT(r.cost, 55.0);  // the way round the wall's end
+}
+
+TEST(MJps, JumpPointTableSavesWorkAndFollowsMapChanges) {
+  std::mt19937_64 rng(9);
+  Grid3 g = clutter(rng, 0.2);
+  const Index s(0, 0, 0), e(g.size() - Index::Ones());
+  g.setBlocked(s, false);
+  g.setBlocked(e, false);
+  MJps mjps;
+  const long before = mjps.jps().runsComputed();
+  const SearchResult first = mjps.search(g, s, e);
+  const long first_work = mjps.jps().runsComputed() - before;
+  const SearchResult second = mjps.search(g, s, e);
+  const long second_work = mjps.jps().runsComputed() - before - first_work;
+  EXPECT_GT(first_work, 0);
+  EXPECT_LT(second_work, first_work);  // strictly less: the runs come from the table
+  EXPECT_NEAR(first.cost, second.cost, 1e-12);
+  // change the map in a box, tell M-JPS, and compare with a planner that starts from scratch
+  for (int k = 0; k < 20; ++k) {
+    const Index lo(rng() % (g.size().x() - 3), rng() % (g.size().y() - 3), rng() % g.size().z());
+    const Index hi = lo + Index(2, 2, 0);
+    for (int y = lo.y(); y <= hi.y(); ++y)
+      for (int x = lo.x(); x <= hi.x(); ++x)
+        g.setBlocked(Index(x, y, lo.z()), !g.blocked(Index(x, y, lo.z())));
+    g.setBlocked(s, false);
+    g.setBlocked(e, false);
+    mjps.mapChanged(g, lo - Index::Ones(), hi + Index::Ones());
+    const SearchResult incremental = mjps.search(g, s, e);
+    MJps scratch;
+    const SearchResult fresh = scratch.search(g, s, e);
+    ASSERT_EQ(incremental.status, fresh.status) << k;
+    ASSERT_NEAR(incremental.cost, fresh.cost, 1e-9) << k;
+    ASSERT_EQ(incremental.path, fresh.path) << k;
+  }
+}
+
+TEST(MJps, FeedbackRaisesLambdaWithinItsBoundAndResets) {
+  Grid3 g(Index(20, 20, 3));
+  MJpsParams p;
+  p.lambda = 1.0;
+  p.lambda_step = 1.5;
+  p.lambda_max = 3.0;
+  MJps mjps(p);
+  mjps.replanWithHigherLambda(g, Index(0, 0, 0), Index(19, 19, 2));
+  EXPECT_DOUBLE_EQ(mjps.lambda(), 2.5);
+  mjps.replanWithHigherLambda(g, Index(0, 0, 0), Index(19, 19, 2));
+  EXPECT_DOUBLE_EQ(mjps.lambda(), 3.0);
+  mjps.resetLambda();
+  EXPECT_DOUBLE_EQ(mjps.lambda(), 1.0);
+  p.lambda = 5.0;
+  EXPECT_THROW(MJps{p}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace quadsim::planner::search
