@@ -12,6 +12,7 @@
 #include "bench/bench.hpp"
 #include "planner/search/astar.hpp"
 #include "planner/search/jps.hpp"
+#include "planner/search/mjps.hpp"
 #include "planner/search/movingai.hpp"
 
 namespace quadsim::bench {
@@ -90,23 +91,40 @@ int runSearchBenchmark(const std::string& scen_path, const std::string& json_pat
   std::mt19937_64 rng(7);
   planner::search::AStar astar;
   planner::search::Jps jps;
-  std::vector<double> astar_ms, jps_ms;
+  std::vector<double> astar_ms, jps_ms, mjps_first_ms, mjps_replan_ms;
   long mismatches = 0;
   for (int k = 0; k < 50; ++k) {
-    const Grid3 g = forestGrid(rng);
+    Grid3 g = forestGrid(rng);
     const Index s(5, 50, 12), e(94, 50, 12);
     const auto a = astar.search(g, s, e);
     const auto b = jps.search(g, s, e);
     astar_ms.push_back(a.time_ms);
     jps_ms.push_back(b.time_ms);
     if (a.status != b.status || std::abs(a.cost - b.cost) > 1e-9) ++mismatches;
+    // M-JPS: a first search, then replans after small changes (a 3x3x3 box toggled away from
+    // start and goal), each reported to the planner so its tables are kept elsewhere
+    planner::search::MJps mjps;
+    mjps_first_ms.push_back(mjps.search(g, s, e).time_ms);
+    for (int r = 0; r < 5; ++r) {
+      const Index lo(20 + rng() % 60, rng() % 97, rng() % 27), hi = lo + Index(2, 2, 2);
+      for (int z = lo.z(); z <= hi.z(); ++z)
+        for (int y = lo.y(); y <= hi.y(); ++y)
+          for (int x = lo.x(); x <= hi.x(); ++x)
+            g.setBlocked(Index(x, y, z), !g.blocked(Index(x, y, z)));
+      mjps.mapChanged(g, lo, hi);
+      mjps_replan_ms.push_back(mjps.search(g, s, e).time_ms);
+    }
   }
-  j["forest"] = {{"maps", 50},
-                 {"grid", "100 x 100 x 30 voxels of 0.1 m, 28 pillars inflated by 0.29 m"},
-                 {"cost_mismatches", mismatches},
-                 {"astar_ms_median", median(astar_ms)},
-                 {"jps_ms_median", median(jps_ms)},
-                 {"jps_over_astar", median(jps_ms) / std::max(median(astar_ms), 1e-9)}};
+  j["forest"] = {
+      {"maps", 50},
+      {"grid", "100 x 100 x 30 voxels of 0.1 m, 28 pillars inflated by 0.29 m"},
+      {"cost_mismatches", mismatches},
+      {"astar_ms_median", median(astar_ms)},
+      {"jps_ms_median", median(jps_ms)},
+      {"jps_over_astar", median(jps_ms) / std::max(median(astar_ms), 1e-9)},
+      {"mjps_first_ms_median", median(mjps_first_ms)},
+      {"mjps_replan_ms_median", median(mjps_replan_ms)},
+      {"mjps_replan_speedup", median(mjps_first_ms) / std::max(median(mjps_replan_ms), 1e-9)}};
   j["notes"] =
       "each problem searched once by A* and once by JPS in the same process; JPS keeps its run "
       "table "
