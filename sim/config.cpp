@@ -146,6 +146,8 @@ std::vector<Field> fields(Config& c) {
   f.push_back(boolean("video.draw_map", &v.draw_map, "draw occupied voxels (perception on)"));
   f.push_back(number("video.draw_map_radius_m", &v.draw_map_radius_m, 0.5, 50,
                      "m, voxels drawn within this distance"));
+  f.push_back(number("video.draw_map_min_z_m", &v.draw_map_min_z_m, -10, 10,
+                     "m, voxels below are not drawn (ground)"));
 
   PerceptionConfig& pc = c.perception;
   f.push_back(

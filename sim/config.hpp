@@ -53,6 +53,7 @@ struct VideoConfig {
   bool top_view = true;  ///< draw a top-view inset in the corner of the chase view
   bool draw_map = true;  ///< draw occupied voxels near the vehicle (when perception is on)
   double draw_map_radius_m = 8.0;  ///< m, voxels within this distance of the vehicle are drawn
+  double draw_map_min_z_m = 0.15;  ///< m, voxels lower than this (the ground) are not drawn
 };
 
 /// Perception: depth camera and voxel map. The map's ray ranges come from the camera.

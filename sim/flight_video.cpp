@@ -42,7 +42,8 @@ void FlightVideo::onFrame(const FrameContext& frame) {
     const double half = frame.map->resolution() / 2;
     frame.map->forEachOccupied([&](const planner::map::Index& i) {
       const Eigen::Vector3d c = frame.map->centerOf(i);
-      if ((c - here).squaredNorm() <= r2) boxes.push_back(render::Box{c, half});
+      if (c.z() >= config_.draw_map_min_z_m && (c - here).squaredNorm() <= r2)
+        boxes.push_back(render::Box{c, half});
     });
   }
 
