@@ -88,7 +88,7 @@ int runSearchBenchmark(const std::string& scen_path, const std::string& json_pat
   }
 
   // forest local maps: 50 seeded maps, one crossing each
-  std::mt19937_64 rng(7);
+  std::mt19937_64 rng(7), change_rng(8);  // maps and map changes drawn apart
   planner::search::AStar astar;
   planner::search::Jps jps;
   std::vector<double> astar_ms, jps_ms, mjps_first_ms, mjps_replan_ms;
@@ -106,7 +106,7 @@ int runSearchBenchmark(const std::string& scen_path, const std::string& json_pat
     planner::search::MJps mjps;
     mjps_first_ms.push_back(mjps.search(g, s, e).time_ms);
     for (int r = 0; r < 5; ++r) {
-      const Index lo(20 + rng() % 60, rng() % 97, rng() % 27), hi = lo + Index(2, 2, 2);
+      const Index lo(20 + change_rng() % 60, change_rng() % 97, change_rng() % 27), hi = lo + Index(2, 2, 2);
       for (int z = lo.z(); z <= hi.z(); ++z)
         for (int y = lo.y(); y <= hi.y(); ++y)
           for (int x = lo.x(); x <= hi.x(); ++x)
