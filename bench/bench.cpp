@@ -48,4 +48,15 @@ nlohmann::json preamble(const std::string& name) {
   };
 }
 
+int writeReport(const std::string& path, const nlohmann::json& report) {
+  std::ofstream out(path);
+  out << report.dump(2) << "\n";
+  if (!out) {
+    std::fprintf(stderr, "quadsim: error: %s: write failed\n", path.c_str());
+    return 2;
+  }
+  std::printf("%s\n", report.dump(2).c_str());
+  return 0;
+}
+
 }  // namespace quadsim::bench

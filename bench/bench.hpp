@@ -10,6 +10,10 @@ namespace quadsim::bench {
 /// Machine and build preamble: CPU model, cores, commit, build type.
 nlohmann::json preamble(const std::string& name);
 
+/// Writes a benchmark's JSON to `path` and prints it; returns the exit code (2 when the file
+/// cannot be written).
+int writeReport(const std::string& path, const nlohmann::json& report);
+
 /// `quadsim bench sim`: real-time factor of the flight loop, physics + control without camera
 /// (figure-8 flight in the default world, as flown and without FCL clearance), and video frames
 /// per wall second at the configured size. Returns the process exit code.

@@ -12,16 +12,11 @@
 #include "sim/config.hpp"
 #include "sim/depth_camera.hpp"
 #include "sim/mujoco_world.hpp"
+#include "sim/outputs.hpp"
 #include "worlds/forest.hpp"
 
 namespace quadsim::bench {
 namespace {
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 double ms(std::chrono::steady_clock::time_point a) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count();
@@ -99,9 +94,9 @@ int runMapBenchmark(const std::string& json_path) {
   j["image"] = {config.perception.camera.width, config.perception.camera.height};
   j["pixel_stride"] = params.pixel_stride;
   j["resolution_m"] = params.resolution;
-  j["depth_render_ms_median"] = median(render_ms);
-  j["integrate_ms_median"] = median(warm_ms);
-  j["integrate_cold_ms_median"] = median(cold_ms);
+  j["depth_render_ms_median"] = sim::median(render_ms);
+  j["integrate_ms_median"] = sim::median(warm_ms);
+  j["integrate_cold_ms_median"] = sim::median(cold_ms);
   j["hit_voxels_per_frame"] = double(hits) / (4.0 * frames.size());
   j["free_voxels_per_frame"] = double(frees) / (4.0 * frames.size());
   j["notes"] =
@@ -109,14 +104,7 @@ int runMapBenchmark(const std::string& json_path) {
       "frames (steady flight); cold: into an empty map. depth render: culling, offscreen render "
       "and "
       "readback, conversion to metres";
-  std::ofstream out(json_path);
-  out << j.dump(2) << "\n";
-  if (!out) {
-    std::fprintf(stderr, "quadsim: error: %s: write failed\n", json_path.c_str());
-    return 2;
-  }
-  std::printf("%s\n", j.dump(2).c_str());
-  return 0;
+  return writeReport(json_path, j);
 }
 
 }  // namespace quadsim::bench

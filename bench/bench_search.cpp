@@ -14,19 +14,13 @@
 #include "planner/search/jps.hpp"
 #include "planner/search/mjps.hpp"
 #include "planner/search/movingai.hpp"
+#include "sim/outputs.hpp"
 
 namespace quadsim::bench {
 namespace {
 
 using planner::search::Grid3;
 using planner::search::Index;
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 // a 10 x 10 x 3 m local map at 0.1 m with vertical pillars at EGO-Planner's density (0.28 per
 // m²), diameters 0.25-1.0 m, inflated by 0.29 m as the planner sees them; start and goal on
@@ -78,13 +72,14 @@ int runSearchBenchmark(const std::string& scen_path, const std::string& json_pat
         std::fprintf(stderr, "\r[bench search] %s: %zu/%zu problems", scen_path.c_str(), k + 1, n);
     }
     std::fprintf(stderr, "\n");
-    j["movingai"] = {{"scenarios", scen_path},
-                     {"problems", n},
-                     {"cost_mismatches", mismatches},
-                     {"not_found", not_found},
-                     {"astar_ms_median", median(astar_ms)},
-                     {"jps_ms_median", median(jps_ms)},
-                     {"jps_over_astar", median(jps_ms) / std::max(median(astar_ms), 1e-9)}};
+    j["movingai"] = {
+        {"scenarios", scen_path},
+        {"problems", n},
+        {"cost_mismatches", mismatches},
+        {"not_found", not_found},
+        {"astar_ms_median", sim::median(astar_ms)},
+        {"jps_ms_median", sim::median(jps_ms)},
+        {"jps_over_astar", sim::median(jps_ms) / std::max(sim::median(astar_ms), 1e-9)}};
   }
 
   // forest local maps: 50 seeded maps, one crossing each
@@ -106,7 +101,8 @@ int runSearchBenchmark(const std::string& scen_path, const std::string& json_pat
     planner::search::MJps mjps;
     mjps_first_ms.push_back(mjps.search(g, s, e).time_ms);
     for (int r = 0; r < 5; ++r) {
-      const Index lo(20 + change_rng() % 60, change_rng() % 97, change_rng() % 27), hi = lo + Index(2, 2, 2);
+      const Index lo(20 + change_rng() % 60, change_rng() % 97, change_rng() % 27),
+          hi = lo + Index(2, 2, 2);
       for (int z = lo.z(); z <= hi.z(); ++z)
         for (int y = lo.y(); y <= hi.y(); ++y)
           for (int x = lo.x(); x <= hi.x(); ++x)
@@ -115,29 +111,22 @@ int runSearchBenchmark(const std::string& scen_path, const std::string& json_pat
       mjps_replan_ms.push_back(mjps.search(g, s, e).time_ms);
     }
   }
-  j["forest"] = {
-      {"maps", 50},
-      {"grid", "100 x 100 x 30 voxels of 0.1 m, 28 pillars inflated by 0.29 m"},
-      {"cost_mismatches", mismatches},
-      {"astar_ms_median", median(astar_ms)},
-      {"jps_ms_median", median(jps_ms)},
-      {"jps_over_astar", median(jps_ms) / std::max(median(astar_ms), 1e-9)},
-      {"mjps_first_ms_median", median(mjps_first_ms)},
-      {"mjps_replan_ms_median", median(mjps_replan_ms)},
-      {"mjps_replan_speedup", median(mjps_first_ms) / std::max(median(mjps_replan_ms), 1e-9)}};
+  j["forest"] = {{"maps", 50},
+                 {"grid", "100 x 100 x 30 voxels of 0.1 m, 28 pillars inflated by 0.29 m"},
+                 {"cost_mismatches", mismatches},
+                 {"astar_ms_median", sim::median(astar_ms)},
+                 {"jps_ms_median", sim::median(jps_ms)},
+                 {"jps_over_astar", sim::median(jps_ms) / std::max(sim::median(astar_ms), 1e-9)},
+                 {"mjps_first_ms_median", sim::median(mjps_first_ms)},
+                 {"mjps_replan_ms_median", sim::median(mjps_replan_ms)},
+                 {"mjps_replan_speedup",
+                  sim::median(mjps_first_ms) / std::max(sim::median(mjps_replan_ms), 1e-9)}};
   j["notes"] =
       "each problem searched once by A* and once by JPS in the same process; JPS keeps its run "
       "table "
       "across problems on the same map (the map does not change)";
 
-  std::ofstream out(json_path);
-  out << j.dump(2) << "\n";
-  if (!out) {
-    std::fprintf(stderr, "quadsim: error: %s: write failed\n", json_path.c_str());
-    return 2;
-  }
-  std::printf("%s\n", j.dump(2).c_str());
-  return 0;
+  return writeReport(json_path, j);
 }
 
 }  // namespace quadsim::bench

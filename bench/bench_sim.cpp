@@ -9,6 +9,7 @@
 #include "bench/bench.hpp"
 #include "sim/flight.hpp"
 #include "sim/flight_video.hpp"
+#include "sim/outputs.hpp"
 #include "worlds/loader.hpp"
 
 #ifndef QUADSIM_SOURCE_DIR
@@ -16,15 +17,7 @@
 #endif
 
 namespace quadsim::bench {
-namespace {
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-}  // namespace
+namespace {}  // namespace
 
 int runSimBenchmark(const std::string& json_path) {
   const std::string world_file = std::string(QUADSIM_SOURCE_DIR) + "/worlds/default.yaml";
@@ -41,7 +34,7 @@ int runSimBenchmark(const std::string& json_path) {
       factors.push_back(r.sim_time_s / r.wall_time_s);
       *sim_time = r.sim_time_s;
     }
-    return median(factors);
+    return sim::median(factors);
   };
   double sim_time = 0;
   std::fprintf(stderr, "[bench sim] warm-up\n");
@@ -85,14 +78,7 @@ int runSimBenchmark(const std::string& json_path) {
   j["video_height"] = setup.config.video.height;
   j["video_frames"] = video.frames();
   j["video_frames_per_wall_second"] = fps;
-  std::ofstream out(json_path);
-  out << j.dump(2) << "\n";
-  if (!out) {
-    std::fprintf(stderr, "quadsim: error: %s: write failed\n", json_path.c_str());
-    return 2;
-  }
-  std::printf("%s\n", j.dump(2).c_str());
-  return 0;
+  return writeReport(json_path, j);
 }
 
 }  // namespace quadsim::bench

@@ -26,13 +26,6 @@ namespace fs = std::filesystem;
 
 constexpr int kExitOk = 0, kExitInternal = 1, kExitBadInput = 2, kExitMissionFailed = 3;
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 struct FlyOptions {
   std::string world, reference = "waypoints", video, out = "out/fly", config, model;
   std::vector<std::string> sets;
@@ -100,8 +93,8 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
   }
   if (result.depth_frames > 0) {
     timing["depth_frames"] = result.depth_frames;
-    timing["depth_render_ms_median"] = median(result.depth_render_ms);
-    timing["map_integrate_ms_median"] = median(result.map_integrate_ms);
+    timing["depth_render_ms_median"] = sim::median(result.depth_render_ms);
+    timing["map_integrate_ms_median"] = sim::median(result.map_integrate_ms);
   }
   sim::writeJson(o.out + "/timing.json", timing);
   if (evaluate_map) {
@@ -116,8 +109,8 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
         {"observed_surface_voxels", e.observed_surface},
         {"detected_surface_voxels", e.detected_surface},
         {"depth_frames", result.depth_frames},
-        {"integrate_ms_median", median(result.map_integrate_ms)},
-        {"depth_render_ms_median", median(result.depth_render_ms)},
+        {"integrate_ms_median", sim::median(result.map_integrate_ms)},
+        {"depth_render_ms_median", sim::median(result.depth_render_ms)},
         {"flight_success", result.success},
         {"definition",
          "voxels above 0.2 m in the final map window; precision: occupied voxels whose "
@@ -128,8 +121,8 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
         "map: precision %.3f recall %.3f (%ld occupied voxels), integrate %.2f ms, depth render "
         "%.2f ms "
         "(medians over %ld frames)\n",
-        e.precision, e.recall, e.map_occupied, median(result.map_integrate_ms),
-        median(result.depth_render_ms), result.depth_frames);
+        e.precision, e.recall, e.map_occupied, sim::median(result.map_integrate_ms),
+        sim::median(result.depth_render_ms), result.depth_frames);
   }
   sim::writeTimeline(o.out + "/timeline.csv", result);
   sim::writeEvents(o.out + "/events.jsonl", result);

@@ -1,5 +1,6 @@
 #include "sim/outputs.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -52,6 +53,13 @@ nlohmann::json timingJson(const FlightResult& r) {
   return {{"wall_time_s", r.wall_time_s},
           {"sim_time_s", r.sim_time_s},
           {"real_time_factor", r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0}};
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 void writeJson(const std::string& path, const nlohmann::json& json) {

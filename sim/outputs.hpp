@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "sim/flight.hpp"
 
@@ -20,6 +21,9 @@ nlohmann::json summaryJson(const FlightResult& result, const RunInfo& info);
 
 /// Wall-clock figures of a flight (kept out of summary.json).
 nlohmann::json timingJson(const FlightResult& result);
+
+/// Median of `values` (0 for none).
+double median(std::vector<double> values);
 
 /// Writes `json` to `path` (pretty-printed). Throws std::runtime_error on I/O failure.
 void writeJson(const std::string& path, const nlohmann::json& json);

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "planner/search/arena.hpp"
 #include "planner/search/search.hpp"
 
 namespace quadsim::planner::search {
@@ -17,14 +18,7 @@ class AStar {
                       const SearchParams& params = {});
 
  private:
-  struct Node {
-    double g;
-    std::int32_t parent;  // linear index of the parent, -1 for the start
-    std::uint32_t stamp;  // generation of the search that touched it
-    bool closed;
-  };
-  std::vector<Node> nodes_;
-  std::uint32_t generation_ = 0;
+  SearchArena arena_;
 };
 
 }  // namespace quadsim::planner::search

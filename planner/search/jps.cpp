@@ -8,12 +8,6 @@
 namespace quadsim::planner::search {
 namespace {
 
-struct OpenEntry {
-  double f, g;
-  std::int32_t node;
-  bool operator<(const OpenEntry& o) const { return f > o.f || (f == o.f && g < o.g); }
-};
-
 Index signOf(const Index& v) {
   return Index((v.x() > 0) - (v.x() < 0), (v.y() > 0) - (v.y() < 0), (v.z() > 0) - (v.z() < 0));
 }
@@ -258,26 +252,16 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
   auto h = [&](const Index& p) {
     return heuristic ? (*heuristic)(p, goal) : octileDistance(p, goal);
   };
-  const auto t0 = std::chrono::steady_clock::now();
+  const SearchClock clock;
   SearchResult result;
   auto finish = [&](SearchStatus s) {
     result.status = s;
-    result.time_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    result.time_ms = clock.elapsedMs();
     return result;
   };
   if (grid.blocked(start)) return finish(SearchStatus::kStartOccupied);
   if (grid.blocked(goal)) return finish(SearchStatus::kGoalOccupied);
-
-  if (static_cast<long>(nodes_.size()) != grid.cellCount()) {
-    nodes_.assign(static_cast<size_t>(grid.cellCount()), Node{0.0, -1, 0, false});
-    generation_ = 0;
-    table_grid_ = nullptr;
-  }
-  if (++generation_ == 0) {
-    for (Node& n : nodes_) n.stamp = 0;
-    generation_ = 1;
-  }
+  if (arena_.prepare(grid.cellCount())) table_grid_ = nullptr;
   // the run table (0: not known) stays valid across searches on the same, unchanged grid
   if (table_grid_ != &grid || table_version_ != grid.version()) {
     for (auto& t : straight_) t.assign(static_cast<size_t>(grid.cellCount()), 0);
@@ -285,37 +269,26 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
     table_grid_ = &grid;
     table_version_ = grid.version();
   }
-  auto touch = [&](long i) -> Node& {
-    Node& n = nodes_[i];
-    if (n.stamp != generation_)
-      n = Node{std::numeric_limits<double>::infinity(), -1, generation_, false};
-    return n;
-  };
 
   std::priority_queue<OpenEntry> open;
   const long s = grid.linear(start), goal_linear = grid.linear(goal);
-  touch(s).g = 0.0;
+  arena_.touch(s).g = 0.0;
   open.push({h(start), 0.0, static_cast<std::int32_t>(s)});
   std::vector<Index> successors;
   while (!open.empty()) {
     const OpenEntry top = open.top();
     open.pop();
-    Node& node = nodes_[top.node];
+    SearchArena::Node& node = arena_[top.node];
     if (node.closed || top.g > node.g) continue;
     node.closed = true;
     ++result.expansions;
     if (top.node == goal_linear) {
-      for (std::int32_t i = top.node; i >= 0; i = nodes_[i].parent)
-        result.path.push_back(grid.fromLinear(i));
-      std::reverse(result.path.begin(), result.path.end());
+      result.path = arena_.path(grid, top.node);
       result.cost = node.g;
       return finish(SearchStatus::kFound);
     }
-    if (result.expansions >= params.max_expansions) return finish(SearchStatus::kExpansionLimit);
-    if (params.max_time_ms > 0 && (result.expansions & 1023) == 0 &&
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() >
-            params.max_time_ms)
-      return finish(SearchStatus::kTimeLimit);
+    if (const SearchStatus b = clock.budget(result, params); b != SearchStatus::kFound)
+      return finish(b);
 
     // successors: all directions at the start; otherwise the natural ones (sub-directions of
     // the arrival direction d) and, on each forced lateral side l, l plus a sub-offset of d
@@ -345,7 +318,7 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
       Index y;
       if (!jump(grid, x, dir, goal, y)) continue;
       const long yi = grid.linear(y);
-      Node& n = touch(yi);
+      SearchArena::Node& n = arena_.touch(yi);
       if (n.closed) continue;
       const int steps = (y - x).cwiseAbs().maxCoeff();
       const double g = top.g + steps * moveCost(dir);

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "planner/search/arena.hpp"
 #include "planner/search/search.hpp"
 
 namespace quadsim::planner::search {
@@ -62,14 +63,7 @@ class Jps {
   /// straight run along one of the two axes from it finds one).
   int planarRun(const Grid3& grid, const Index& x, const Index& d);
 
-  struct Node {
-    double g;
-    std::int32_t parent;
-    std::uint32_t stamp;
-    bool closed;
-  };
-  std::vector<Node> nodes_;
-  std::uint32_t generation_ = 0;
+  SearchArena arena_;
   // run table: per direction one signed byte per voxel (0: not known), see straightRun; runs
   // are at most a lattice period long, so they fit
   std::vector<std::int8_t> straight_[6], planar_[12];

@@ -1,0 +1,82 @@
+#pragma once
+// The parts A* and JPS share: the node arena reset by generation stamps, the open list's
+// entries, path reconstruction and the budget checks.
+
+#include <chrono>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "planner/search/search.hpp"
+
+namespace quadsim::planner::search {
+
+/// Per-voxel search state, kept across searches. prepare() starts a new generation instead of
+/// clearing, so a search costs the nodes it touches, not the grid's size.
+class SearchArena {
+ public:
+  struct Node {
+    double g;
+    std::int32_t parent;  // linear index of the parent, -1 for the start
+    std::uint32_t stamp;  // generation of the search that touched it
+    bool closed;
+  };
+
+  /// Starts a search on a grid of `cells` voxels. Returns true when the arena was (re)sized.
+  bool prepare(long cells) {
+    bool resized = false;
+    if (static_cast<long>(nodes_.size()) != cells) {
+      nodes_.assign(static_cast<size_t>(cells), Node{0.0, -1, 0, false});
+      generation_ = 0;
+      resized = true;
+    }
+    if (++generation_ == 0) {
+      for (Node& n : nodes_) n.stamp = 0;
+      generation_ = 1;
+    }
+    return resized;
+  }
+  /// The node, reset to unvisited if this search has not touched it yet.
+  Node& touch(long i) {
+    Node& n = nodes_[i];
+    if (n.stamp != generation_)
+      n = Node{std::numeric_limits<double>::infinity(), -1, generation_, false};
+    return n;
+  }
+  Node& operator[](long i) { return nodes_[i]; }
+  /// The path from the start to `end`, following parents.
+  std::vector<Index> path(const Grid3& grid, long end) const;
+
+ private:
+  std::vector<Node> nodes_;
+  std::uint32_t generation_ = 0;
+};
+
+/// An open-list entry; std::priority_queue puts the lowest f first, ties to the larger g.
+struct OpenEntry {
+  double f, g;
+  std::int32_t node;
+  bool operator<(const OpenEntry& o) const { return f > o.f || (f == o.f && g < o.g); }
+};
+
+/// Wall clock of one search and its budget checks.
+class SearchClock {
+ public:
+  SearchClock() : start_(std::chrono::steady_clock::now()) {}
+  double elapsedMs() const {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_)
+        .count();
+  }
+  /// The status that ends the search for lack of budget, or kFound when within budget.
+  SearchStatus budget(const SearchResult& r, const SearchParams& p) const {
+    if (r.expansions >= p.max_expansions) return SearchStatus::kExpansionLimit;
+    if (p.max_time_ms > 0 && (r.expansions & 1023) == 0 && elapsedMs() > p.max_time_ms)
+      return SearchStatus::kTimeLimit;
+    return SearchStatus::kFound;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace quadsim::planner::search
