@@ -20,6 +20,9 @@ quadsim_test(planner_search_tests
   SOURCES planner/search/astar_test.cpp planner/search/jps_test.cpp planner/search/mjps_test.cpp
           planner/search/path_postprocess_test.cpp
   LIBS quadsim_planner_search)
+quadsim_test(planner_trajectory_tests
+  SOURCES planner/trajectory/uniform_bspline_test.cpp
+  LIBS quadsim_planner_trajectory)
 quadsim_test(worlds_tests
   SOURCES worlds/loader_test.cpp worlds/forest_test.cpp worlds/clearance_test.cpp worlds/mjcf_test.cpp
   LIBS quadsim_worlds)
