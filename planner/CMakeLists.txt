@@ -2,3 +2,4 @@
 add_subdirectory(map)
 add_subdirectory(search)
 add_subdirectory(trajectory)
+add_subdirectory(optimize)
