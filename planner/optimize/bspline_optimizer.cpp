@@ -1,0 +1,161 @@
+#include "planner/optimize/bspline_optimizer.hpp"
+
+#include <LBFGS.h>
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+
+namespace quadsim::planner::optimize {
+
+const char* toString(Solver s) { return s == Solver::kLbfgs ? "lbfgs" : "gradient_descent"; }
+
+const char* toString(OptimizerStatus s) {
+  switch (s) {
+    case OptimizerStatus::kSuccess:
+      return "success";
+    case OptimizerStatus::kCollision:
+      return "collision";
+    case OptimizerStatus::kSolverFailure:
+      return "solver_failure";
+  }
+  return "unknown";
+}
+
+namespace {
+
+// the objective over the free (interior) control points, packed as a vector
+struct Objective {
+  const OptimizerParams& params;
+  ControlPoints q;  // all control points; the free ones are overwritten from x
+  double ts;
+  const std::vector<std::vector<GuidePair>>& pairs;
+  FeasibilityPenalty vel, acc;
+  double js = 0, jc = 0, jf = 0;
+
+  int freeBegin() const { return 3; }
+  int freeEnd() const { return static_cast<int>(q.size()) - 3; }
+  int dims() const { return 3 * (freeEnd() - freeBegin()); }
+
+  double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& grad) {
+    for (int i = freeBegin(); i < freeEnd(); ++i) q[i] = x.segment<3>(3 * (i - freeBegin()));
+    ControlPoints gs(q.size(), Eigen::Vector3d::Zero()), gc = gs, gf = gs;
+    js = smoothnessCost(q, ts, &gs);
+    jc = collisionCost(q, pairs, params.d_safe, &gc);
+    jf = feasibilityCost(q, ts, vel, acc, params.velocity_weight, params.acceleration_weight, &gf);
+    grad.resize(x.size());
+    for (int i = freeBegin(); i < freeEnd(); ++i)
+      grad.segment<3>(3 * (i - freeBegin())) = params.lambda_smoothness * gs[i] +
+                                               params.lambda_collision * gc[i] +
+                                               params.lambda_feasibility * gf[i];
+    return params.lambda_smoothness * js + params.lambda_collision * jc +
+           params.lambda_feasibility * jf;
+  }
+};
+
+// gradient descent with Barzilai-Borwein steps and a non-monotone safeguard: a step that
+// raises J above the largest of the last 10 values is halved until it does not
+int gradientDescent(Objective& f, Eigen::VectorXd& x, const OptimizerParams& p) {
+  Eigen::VectorXd g, g_new;
+  double fx = f(x, g);
+  double alpha = 1e-3 / std::max(1.0, g.lpNorm<Eigen::Infinity>());
+  std::deque<double> recent{fx};
+  int it = 0;
+  for (; it < p.max_iterations && g.lpNorm<Eigen::Infinity>() > p.gradient_tolerance; ++it) {
+    Eigen::VectorXd x_new;
+    double f_new = 0;
+    const double ceiling = *std::max_element(recent.begin(), recent.end());
+    for (int halvings = 0; halvings < 40; ++halvings) {
+      x_new = x - alpha * g;
+      f_new = f(x_new, g_new);
+      if (f_new <= ceiling - 1e-4 * alpha * g.squaredNorm()) break;
+      alpha *= 0.5;
+    }
+    const Eigen::VectorXd s = x_new - x, y = g_new - g;
+    const double sy = s.dot(y);
+    alpha = sy > 1e-16 ? std::clamp(s.squaredNorm() / sy, 1e-8, 1e3) : alpha * 2;
+    x = x_new;
+    g = g_new;
+    recent.push_back(f_new);
+    if (recent.size() > 10) recent.pop_front();
+  }
+  f(x, g);  // leave the terms at the final point
+  return it;
+}
+
+int lbfgs(Objective& f, Eigen::VectorXd& x, const OptimizerParams& p, bool& failed) {
+  LBFGSpp::LBFGSParam<double> param;
+  param.epsilon = p.gradient_tolerance;
+  param.epsilon_rel = 0;
+  param.max_iterations = p.max_iterations;
+  LBFGSpp::LBFGSSolver<double> solver(param);
+  double fx = 0;
+  int it = 0;
+  try {
+    it = solver.minimize(f, x, fx);
+  } catch (const std::runtime_error&) {
+    // the line search gave up near a minimum: x holds the last accepted point
+  } catch (const std::logic_error&) {
+    failed = true;  // invalid input to the solver (for example a non-finite gradient)
+  }
+  Eigen::VectorXd g;
+  f(x, g);
+  return it;
+}
+
+}  // namespace
+
+OptimizerResult optimizeBspline(const trajectory::UniformBspline& initial,
+                                const std::vector<Eigen::Vector3d>& guide_path,
+                                const OccupiedFn& occupied, const OptimizerParams& p) {
+  const auto t0 = std::chrono::steady_clock::now();
+  OptimizerResult result{OptimizerStatus::kSolverFailure, initial};
+  std::vector<std::vector<GuidePair>> pairs;
+  Objective f{p,
+              initial.controlPoints(),
+              initial.knotSpan(),
+              pairs,
+              FeasibilityPenalty{p.max_velocity, p.elastic, 1.0},
+              FeasibilityPenalty{p.max_acceleration, p.elastic, 1.0}};
+  if (f.dims() <= 0) {
+    result.status = OptimizerStatus::kSuccess;
+    return result;
+  }
+  Eigen::VectorXd x(f.dims());
+  for (int i = f.freeBegin(); i < f.freeEnd(); ++i) x.segment<3>(3 * (i - f.freeBegin())) = f.q[i];
+
+  // rounds: pairs for the colliding control points, descent, then pairs for new collisions
+  bool failed = false;
+  for (int round = 0; round < p.max_rounds; ++round) {
+    const size_t before = [&] {
+      size_t n = 0;
+      for (const auto& v : pairs) n += v.size();
+      return n;
+    }();
+    updateGuidePairs(f.q, guide_path, occupied, p.guide_step, pairs);
+    size_t after = 0;
+    for (const auto& v : pairs) after += v.size();
+    if (round > 0 && after == before) break;  // no new collisions
+    result.iterations +=
+        p.solver == Solver::kLbfgs ? lbfgs(f, x, p, failed) : gradientDescent(f, x, p);
+    result.rounds = round + 1;
+  }
+
+  result.spline = trajectory::UniformBspline(f.q, f.ts);
+  result.smoothness = f.js;
+  result.collision = f.jc;
+  result.feasibility = f.jf;
+  bool inside = false;
+  for (const auto& q : f.q) {
+    inside = inside || occupied(q);
+    failed = failed || !q.allFinite();
+  }
+  result.status = failed   ? OptimizerStatus::kSolverFailure
+                  : inside ? OptimizerStatus::kCollision
+                           : OptimizerStatus::kSuccess;
+  result.time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace quadsim::planner::optimize

@@ -1,0 +1,57 @@
+#pragma once
+// The back end: the uniform B-spline optimized on J = λ1 Js + λ2 Jc + λ3 Jf (eq. 13) by
+// gradient descent (Barzilai-Borwein steps) or L-BFGS, guided by adjacent safety zero points.
+
+#include <string>
+#include <vector>
+
+#include "planner/optimize/safety_zero_points.hpp"
+#include "planner/trajectory/uniform_bspline.hpp"
+
+namespace quadsim::planner::optimize {
+
+enum class Solver { kGradientDescent, kLbfgs };
+const char* toString(Solver s);
+
+/// Weights and limits. Units: Js in m²/s⁶, Jc in m³, Jf in (m/s)³ and (m/s²)³.
+struct OptimizerParams {
+  double lambda_smoothness = 1.0;    ///< λ1 of eq. (13), >= 0
+  double lambda_collision = 1e4;     ///< λ2, > 0 (Js is in jerk units, 1/t_s³ times larger than
+                                     ///< raw control-point differences)
+  double lambda_feasibility = 10.0;  ///< λ3, >= 0
+  double velocity_weight = 1.0;      ///< ϖ_v of eq. (18)
+  double acceleration_weight = 1.0;  ///< ϖ_a of eq. (18)
+  double d_safe = 0.2;               ///< m, eq. (16): distance kept beyond the inflated obstacles
+  double max_velocity = 2.0;         ///< m/s per axis, p_m of eq. (20) for velocity
+  double max_acceleration = 3.0;     ///< m/s² per axis, p_m for acceleration
+  double elastic = 0.9;              ///< λ of eq. (20): the penalty starts at 0.9 p_m
+  Solver solver = Solver::kLbfgs;
+  int max_iterations = 300;          ///< per round of descent
+  int max_rounds = 3;                ///< rounds: new collisions found after a round get pairs
+  double gradient_tolerance = 1e-3;  ///< stop when |∇J|∞ is below this
+  double guide_step = 0.02;          ///< m, step of the walk from a control point to its guide
+};
+
+enum class OptimizerStatus { kSuccess, kCollision, kSolverFailure };
+const char* toString(OptimizerStatus s);
+
+/// Outcome of an optimization.
+struct OptimizerResult {
+  OptimizerStatus status = OptimizerStatus::kSolverFailure;
+  trajectory::UniformBspline spline;
+  int iterations = 0;
+  int rounds = 0;
+  double smoothness = 0, collision = 0, feasibility = 0;  ///< the terms at the end (unweighted)
+  double time_ms = 0;
+};
+
+/// Optimizes the interior control points of `initial`; the first and last three stay fixed, so
+/// the boundary position, velocity and acceleration are kept exactly. `guide_path` is the
+/// collision-free front-end path, `occupied` the inflated map. kSuccess: no control point in
+/// an obstacle after the last round (the caller checks the sampled trajectory and its
+/// dynamic feasibility).
+OptimizerResult optimizeBspline(const trajectory::UniformBspline& initial,
+                                const std::vector<Eigen::Vector3d>& guide_path,
+                                const OccupiedFn& occupied, const OptimizerParams& params);
+
+}  // namespace quadsim::planner::optimize
