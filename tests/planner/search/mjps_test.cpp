@@ -55,13 +55,13 @@ TEST(ObstacleTable, DensityEqualsBruteForceAndFollowsUpdates) {
   EXPECT_EQ(t.density(Index(-1, 0, 0)), 1.0);
 }
 
-TEST(MJps, LambdaZeroEqualsJps) {
+TEST(MJps, LambdaZeroEqualsJpsOn1000RandomMaps) {
   std::mt19937_64 rng(5);
   MJpsParams p;
   p.lambda = 0.0;
   MJps mjps(p);
   Jps jps;
-  for (int trial = 0; trial < 300; ++trial) {
+  for (int trial = 0; trial < 1000; ++trial) {
     Grid3 g = clutter(rng, 0.35 * (trial % 4) / 3.0);
     const Index& n = g.size();
     const Index s(rng() % n.x(), rng() % n.y(), rng() % n.z()),
