@@ -28,4 +28,8 @@ int runMapBenchmark(const std::string& json_path);
 /// local maps. Reports medians and cost mismatches against optimal_length.
 int runSearchBenchmark(const std::string& scen_path, const std::string& json_path, int limit);
 
+/// `quadsim bench optimizer`: `trials` seeded plans at each of three cylinder densities (10, 20,
+/// 30 on a 6 m x 6 m patch): success rate and median / p90 times of front end, optimizer, plan.
+int runOptimizerBenchmark(const std::string& json_path, int trials);
+
 }  // namespace quadsim::bench

@@ -217,6 +217,13 @@ int main(int argc, char** argv) {
   bench_search->add_option("--limit", bench_limit, "only the first N problems (0: all)")
       ->capture_default_str();
   bench_search->add_option("--json", bench_json, "write results to this JSON file")->required();
+  int bench_trials = 100;
+  CLI::App* bench_opt =
+      bench_cmd->add_subcommand("optimizer", "front end + back end on random cylinder patches");
+  bench_opt->add_option("--trials", bench_trials, "plans per density")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  bench_opt->add_option("--json", bench_json, "write results to this JSON file")->required();
 
   try {
     app.parse(argc, argv);
@@ -264,6 +271,7 @@ int main(int argc, char** argv) {
     }
     if (bench_sim->parsed()) return bench::runSimBenchmark(bench_json);
     if (bench_map->parsed()) return bench::runMapBenchmark(bench_json);
+    if (bench_opt->parsed()) return bench::runOptimizerBenchmark(bench_json, bench_trials);
     if (bench_search->parsed())
       return bench::runSearchBenchmark(bench_scen, bench_json, bench_limit);
   } catch (const worlds::InputError& e) {
