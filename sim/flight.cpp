@@ -357,8 +357,8 @@ FlightResult fly(const FlightSetup& s) {
             const Eigen::Vector3d p =
                 frame.world_from_optical *
                 Eigen::Vector3d((u - k.cx) / k.fx * z, (v - k.cy) / k.fy * z, z);
-            if (seen.insert(packIndex(result.map->toIndex(p))).second)
-              ++result.depth_return_frames[packIndex(result.map->toIndex(p))];
+            const std::uint64_t key = packIndex(result.map->toIndex(p));
+            if (seen.insert(key).second) ++result.depth_return_frames[key];
           }
       }
       ++result.depth_frames;
