@@ -39,33 +39,37 @@ void forSubOffsets(const Index& d, bool include_zero, bool include_full, Fn&& fn
       }
 }
 
+// calls fn(l) for every lateral direction of d: the non-zero combinations of -1, 0, 1 over the
+// axes where d is zero (bit k of a lateral mask is the k-th call)
+template <typename Fn>
+void forLaterals(const Index& d, Fn&& fn) {
+  const int rx = d.x() == 0, ry = d.y() == 0, rz = d.z() == 0;
+  for (int lx = -rx; lx <= rx; ++lx)
+    for (int ly = -ry; ly <= ry; ++ly)
+      for (int lz = -rz; lz <= rz; ++lz)
+        if (lx || ly || lz) fn(Index(lx, ly, lz));
+}
+
 }  // namespace
 
 std::uint32_t Jps::forcedLaterals(const Grid3& grid, const Index& p, const Index& x,
                                   const Index& d) const {
-  // lateral directions: non-zero combinations over the axes where d is zero (bit k of the
-  // result: lateral k in lateral()'s order)
+  // bit k: the k-th lateral side of forLaterals() is forced
   std::uint32_t mask = 0;
-  const bool free_axis[3] = {d.x() == 0, d.y() == 0, d.z() == 0};
-  if (!free_axis[0] && !free_axis[1] && !free_axis[2]) return 0;
-  int k = 0;
-  for (int lx = free_axis[0] ? -1 : 0; lx <= (free_axis[0] ? 1 : 0); ++lx)
-    for (int ly = free_axis[1] ? -1 : 0; ly <= (free_axis[1] ? 1 : 0); ++ly)
-      for (int lz = free_axis[2] ? -1 : 0; lz <= (free_axis[2] ? 1 : 0); ++lz) {
-        if (!lx && !ly && !lz) continue;
-        const Index l(lx, ly, lz);
-        const int bit = k++;
-        if (grid.blocked(x + l)) continue;
-        // the neighbours on side l are reachable from p without x unless a cell behind, on a
-        // sub-combination of l, is blocked
-        bool blocked_behind = false;
-        forSubOffsets(l, false, true, [&](const Index& lsub) {
-          forSubOffsets(d, true, false, [&](const Index& s) {
-            blocked_behind = blocked_behind || grid.blocked(p + s + lsub);
-          });
-        });
-        if (blocked_behind) mask |= 1u << bit;
-      }
+  int bit = 0;
+  forLaterals(d, [&](const Index& l) {
+    const int k = bit++;
+    if (grid.blocked(x + l)) return;
+    // the neighbours on side l are reachable from p without x unless a cell behind, on a
+    // sub-combination of l, is blocked
+    bool blocked_behind = false;
+    forSubOffsets(l, false, true, [&](const Index& lsub) {
+      forSubOffsets(d, true, false, [&](const Index& s) {
+        blocked_behind = blocked_behind || grid.blocked(p + s + lsub);
+      });
+    });
+    if (blocked_behind) mask |= 1u << k;
+  });
   return mask;
 }
 
@@ -74,6 +78,16 @@ bool Jps::forced(const Grid3& grid, const Index& p, const Index& x, const Index&
 }
 
 namespace {
+// stores a run's result for each of its voxels: `result` belongs to the last one, and each
+// voxel before it is one step farther from the run's end
+void storeRun(std::vector<std::int8_t>& table, const std::vector<long>& cells, int result) {
+  for (size_t k = cells.size(); k-- > 0;) {
+    const int steps_from_end = static_cast<int>(cells.size() - 1 - k);
+    table[cells[k]] =
+        static_cast<std::int8_t>(result > 0 ? result + steps_from_end : result - steps_from_end);
+  }
+}
+
 int axisSlot(const Index& d) {  // 0..5 for +x, -x, +y, -y, +z, -z
   if (d.x()) return d.x() > 0 ? 0 : 1;
   if (d.y()) return d.y() > 0 ? 2 : 3;
@@ -106,11 +120,7 @@ int Jps::straightRun(const Grid3& grid, const Index& start, const Index& d) {
       break;
     }
   }
-  for (size_t k = run_cells_.size(); k-- > 0;) {
-    const int steps_from_end = static_cast<int>(run_cells_.size() - 1 - k);
-    table[run_cells_[k]] =
-        static_cast<std::int8_t>(result > 0 ? result + steps_from_end : result - steps_from_end);
-  }
+  storeRun(table, run_cells_, result);
   return table[grid.linear(start)];
 }
 
@@ -150,11 +160,7 @@ int Jps::planarRun(const Grid3& grid, const Index& start, const Index& d) {
       break;
     }
   }
-  for (size_t k = cells.size(); k-- > 0;) {
-    const int steps_from_end = static_cast<int>(cells.size() - 1 - k);
-    table[cells[k]] =
-        static_cast<std::int8_t>(result > 0 ? result + steps_from_end : result - steps_from_end);
-  }
+  storeRun(table, cells, result);
   return table[grid.linear(start)];
 }
 
@@ -179,7 +185,6 @@ void Jps::adoptVersion(const Grid3& grid) {
 }
 
 bool Jps::jump(const Grid3& grid, Index x, const Index& d, const Index& goal, Index& out) {
-  const bool diagonal = dims(d) >= 2;
   if (dims(d) == 2) {
     // planar diagonal: memoized run; the goal stops it at the first step from which it lies on
     // the diagonal or on a straight run along one of the two axes
@@ -209,7 +214,7 @@ bool Jps::jump(const Grid3& grid, Index x, const Index& d, const Index& goal, In
     out = x + best * d;
     return true;
   }
-  if (!diagonal) {
+  if (dims(d) == 1) {
     // straight: memoized run; the goal stops it if it lies on the run before its end
     const int run = straightRun(grid, x, d);
     const int length = run > 0 ? run : -run - 1;  // voxels stepped onto
@@ -233,16 +238,14 @@ bool Jps::jump(const Grid3& grid, Index x, const Index& d, const Index& goal, In
       out = x;
       return true;
     }
-    if (diagonal) {
-      // a run along a sub-direction that finds a jump point makes x one
-      bool found = false;
-      Index ignored;
-      forSubOffsets(d, false, false,
-                    [&](const Index& s) { found = found || jump(grid, x, s, goal, ignored); });
-      if (found) {
-        out = x;
-        return true;
-      }
+    // 3D diagonal: a run along a sub-direction that finds a jump point makes x one
+    bool found = false;
+    Index ignored;
+    forSubOffsets(d, false, false,
+                  [&](const Index& s) { found = found || jump(grid, x, s, goal, ignored); });
+    if (found) {
+      out = x;
+      return true;
     }
   }
 }
@@ -300,19 +303,11 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
       const Index d = signOf(x - grid.fromLinear(node.parent));
       forSubOffsets(d, false, true, [&](const Index& sub) { successors.push_back(sub); });
       const std::uint32_t mask = forcedLaterals(grid, x - d, x, d);
-      if (mask) {
-        const bool free_axis[3] = {d.x() == 0, d.y() == 0, d.z() == 0};
-        int k = 0;
-        for (int lx = free_axis[0] ? -1 : 0; lx <= (free_axis[0] ? 1 : 0); ++lx)
-          for (int ly = free_axis[1] ? -1 : 0; ly <= (free_axis[1] ? 1 : 0); ++ly)
-            for (int lz = free_axis[2] ? -1 : 0; lz <= (free_axis[2] ? 1 : 0); ++lz) {
-              if (!lx && !ly && !lz) continue;
-              if ((mask >> k++) & 1)
-                forSubOffsets(d, true, true, [&](const Index& sub) {
-                  successors.push_back(sub + Index(lx, ly, lz));
-                });
-            }
-      }
+      int bit = 0;
+      forLaterals(d, [&](const Index& l) {
+        if ((mask >> bit++) & 1)
+          forSubOffsets(d, true, true, [&](const Index& sub) { successors.push_back(sub + l); });
+      });
     }
     for (const Index& dir : successors) {
       Index y;
