@@ -138,6 +138,10 @@ void VoxelMap::noteChange(const Index& i) {
 void VoxelMap::finishUpdate() {
   if (!update_.changed) return;
   ++update_.version;
+  inflateChangedBox();
+}
+
+void VoxelMap::inflateChangedBox() {
   const int r = static_cast<int>(std::ceil(params_.inflation_radius / params_.resolution));
   update_.inflated_min = update_.changed_min - Index::Constant(r);
   update_.inflated_max = update_.changed_max + Index::Constant(r);
@@ -165,9 +169,7 @@ void VoxelMap::setState(const Index& i, Occupancy s) {
   if (!was_changed) beginUpdate();
   noteChange(i);
   if (!was_changed) ++update_.version;
-  const int r = static_cast<int>(std::ceil(params_.inflation_radius / params_.resolution));
-  update_.inflated_min = update_.changed_min - Index::Constant(r);
-  update_.inflated_max = update_.changed_max + Index::Constant(r);
+  inflateChangedBox();
 }
 
 const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrinsics& k,

@@ -117,6 +117,7 @@ class VoxelMap {
   void beginUpdate();
   void noteChange(const Index& i);
   void finishUpdate();
+  void inflateChangedBox();  // inflated box = changed box grown by the inflation radius
 
   VoxelMapParams params_;
   Index origin_, size_, mask_, shift_;
