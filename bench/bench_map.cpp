@@ -69,7 +69,7 @@ int runMapBenchmark(const std::string& json_path) {
   // map integration of the same frames: into a fresh map (first frame of a region) and into a
   // map that has seen the previous frames (steady flight)
   std::fprintf(stderr, "[bench map] map integration\n");
-  planner::map::VoxelMapParams params = config.perception.map;
+  const planner::map::VoxelMapParams params = sim::mapParams(config.perception);
   std::vector<double> cold_ms, warm_ms;
   long hits = 0, frees = 0;
   for (int pass = 0; pass < 4; ++pass) {

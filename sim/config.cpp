@@ -216,6 +216,13 @@ void flatten(const YAML::Node& node, const YamlContext& ctx,
 
 }  // namespace
 
+planner::map::VoxelMapParams mapParams(const PerceptionConfig& perception) {
+  planner::map::VoxelMapParams p = perception.map;
+  p.min_range = perception.camera.min_range_m;
+  p.max_range = perception.camera.max_range_m;
+  return p;
+}
+
 void applyConfigText(Config& config, const std::string& text, const std::string& file) {
   const YAML::Node root = worlds::parseYaml(text, file);
   if (!root.IsDefined() || root.IsNull()) return;  // an empty config changes nothing

@@ -63,6 +63,9 @@ struct PerceptionConfig {
   planner::map::VoxelMapParams map;
 };
 
+/// The voxel map's parameters with the ray ranges taken from the camera.
+planner::map::VoxelMapParams mapParams(const PerceptionConfig& perception);
+
 /// Everything a run is configured by.
 struct Config {
   LoopConfig loop;

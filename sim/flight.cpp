@@ -104,10 +104,8 @@ FlightResult fly(const FlightSetup& s) {
   if (cfg.perception.enabled) {
     camera =
         std::make_unique<DepthCamera>(mw, cfg.perception.camera, s.seed ^ 0x9e3779b97f4a7c15ULL);
-    planner::map::VoxelMapParams map_params = cfg.perception.map;
-    map_params.min_range = cfg.perception.camera.min_range_m;
-    map_params.max_range = cfg.perception.camera.max_range_m;
-    result.map = std::make_shared<planner::map::VoxelMap>(map_params, mw.state().position);
+    result.map =
+        std::make_shared<planner::map::VoxelMap>(mapParams(cfg.perception), mw.state().position);
   }
 
   // the plan: take-off, mission, landing
