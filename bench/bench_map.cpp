@@ -22,18 +22,6 @@ double ms(std::chrono::steady_clock::time_point a) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count();
 }
 
-// places the vehicle level at `p`, heading +x
-void place(sim::MujocoWorld& w, const Eigen::Vector3d& p, double yaw) {
-  mjtNum* q = w.data()->qpos + w.model()->jnt_qposadr[w.model()->body_jntadr[w.vehicleBody()]];
-  q[0] = p.x();
-  q[1] = p.y();
-  q[2] = p.z();
-  q[3] = std::cos(yaw / 2);
-  q[4] = q[5] = 0;
-  q[6] = std::sin(yaw / 2);
-  mj_forward(w.model(), w.data());
-}
-
 }  // namespace
 
 int runMapBenchmark(const std::string& json_path) {
@@ -60,7 +48,7 @@ int runMapBenchmark(const std::string& json_path) {
   std::vector<double> render_ms;
   for (int pass = 0; pass < 3; ++pass)
     for (const auto& [p, yaw] : poses) {
-      place(mw, p, yaw);
+      mw.setPose(p, Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())));
       sim::DepthFrame f = camera.capture();
       if (pass > 0) render_ms.push_back(f.render_ms);  // pass 0 warms up
       if (pass == 0) frames.push_back(std::move(f));

@@ -65,16 +65,21 @@ MujocoWorld::MujocoWorld(const worlds::World& world, const std::string& vehicle_
   setObstacleContacts(true);
 
   // start pose: legs on the start position, heading start_yaw
-  const int joint = model_->body_jntadr[vehicle_body_];
-  const int qadr = model_->jnt_qposadr[joint];
   const double yaw = world.start_yaw_deg * std::numbers::pi / 180.0;
-  data_->qpos[qadr + 0] = world.start_position.x();
-  data_->qpos[qadr + 1] = world.start_position.y();
-  data_->qpos[qadr + 2] = world.start_position.z() + rest_height_ + 1e-4;
-  data_->qpos[qadr + 3] = std::cos(yaw / 2);
-  data_->qpos[qadr + 4] = 0;
-  data_->qpos[qadr + 5] = 0;
-  data_->qpos[qadr + 6] = std::sin(yaw / 2);
+  setPose(world.start_position + Eigen::Vector3d(0, 0, rest_height_ + 1e-4),
+          Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())));
+}
+
+void MujocoWorld::setPose(const Eigen::Vector3d& position, const Eigen::Quaterniond& attitude) {
+  mjtNum* q = data_->qpos + model_->jnt_qposadr[model_->body_jntadr[vehicle_body_]];
+  const Eigen::Quaterniond r = attitude.normalized();
+  q[0] = position.x();
+  q[1] = position.y();
+  q[2] = position.z();
+  q[3] = r.w();
+  q[4] = r.x();
+  q[5] = r.y();
+  q[6] = r.z();
   mj_forward(model_, data_);
 }
 

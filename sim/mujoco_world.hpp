@@ -49,6 +49,9 @@ class MujocoWorld {
   /// if an actuator does not thrust along its site's z axis.
   std::vector<controllers::Rotor> rotors() const;
 
+  /// Places the vehicle (body origin, attitude) and recomputes the kinematics.
+  void setPose(const Eigen::Vector3d& position, const Eigen::Quaterniond& attitude);
+
   /// Sets actuator controls (thrust commands, N); the motor lag acts on them.
   void setThrusts(const std::vector<double>& thrusts);
   /// Adds an external force at the vehicle's centre of mass (world frame, N).

@@ -11,18 +11,8 @@
 namespace quadsim::sim {
 namespace {
 
-void place(MujocoWorld& w, const Eigen::Vector3d& p, double yaw, double pitch = 0) {
-  mjtNum* q = w.data()->qpos + w.model()->jnt_qposadr[w.model()->body_jntadr[w.vehicleBody()]];
-  const Eigen::Quaterniond r = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY());
-  q[0] = p.x();
-  q[1] = p.y();
-  q[2] = p.z();
-  q[3] = r.w();
-  q[4] = r.x();
-  q[5] = r.y();
-  q[6] = r.z();
-  mj_forward(w.model(), w.data());
+void place(MujocoWorld& w, const Eigen::Vector3d& p, double yaw) {
+  w.setPose(p, Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())));
 }
 
 TEST(DepthCamera, RenderedDepthAgreesWithMjRay) {
