@@ -27,6 +27,9 @@ quadsim_test(planner_optimize_tests
   SOURCES planner/optimize/cost_terms_test.cpp planner/optimize/safety_zero_points_test.cpp
           planner/optimize/bspline_optimizer_test.cpp planner/optimize/time_reallocation_test.cpp
   LIBS quadsim_planner_optimize)
+quadsim_test(planner_manager_tests
+  SOURCES planner/manager/local_planner_test.cpp
+  LIBS quadsim_planner_manager)
 quadsim_test(worlds_tests
   SOURCES worlds/loader_test.cpp worlds/forest_test.cpp worlds/clearance_test.cpp worlds/mjcf_test.cpp
   LIBS quadsim_worlds)

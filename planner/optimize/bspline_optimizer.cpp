@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <algorithm>
 
 namespace quadsim::planner::optimize {
 
@@ -78,6 +79,15 @@ int gradientDescent(Objective& f, Eigen::VectorXd& x, const OptimizerParams& p) 
     g = g_new;
     recent.push_back(f_new);
     if (recent.size() > 10) recent.pop_front();
+    // objective test as LBFGSpp's: |f_{k-3} - f_k| < tol max(1, |f_k|, |f_{k-3}|)
+    if (p.objective_tolerance > 0 && recent.size() > 3) {
+      const double before = recent[recent.size() - 4];
+      if (std::abs(before - f_new) <
+          p.objective_tolerance * std::max({1.0, std::abs(f_new), std::abs(before)})) {
+        ++it;
+        break;
+      }
+    }
   }
   f(x, g);  // leave the terms at the final point
   return it;
@@ -88,6 +98,8 @@ int lbfgs(Objective& f, Eigen::VectorXd& x, const OptimizerParams& p, bool& fail
   param.epsilon = p.gradient_tolerance;
   param.epsilon_rel = 0;
   param.max_iterations = p.max_iterations;
+  param.past = p.objective_tolerance > 0 ? 3 : 0;
+  param.delta = p.objective_tolerance;
   LBFGSpp::LBFGSSolver<double> solver(param);
   double fx = 0;
   int it = 0;
@@ -124,18 +136,13 @@ OptimizerResult optimizeBspline(const trajectory::UniformBspline& initial,
   Eigen::VectorXd x(f.dims());
   for (int i = f.freeBegin(); i < f.freeEnd(); ++i) x.segment<3>(3 * (i - f.freeBegin())) = f.q[i];
 
-  // rounds: pairs for the colliding control points, descent, then pairs for new collisions
+  // rounds: pairs for the control points answering for a collision, descent, then pairs for
+  // collisions that are new
   bool failed = false;
   for (int round = 0; round < p.max_rounds; ++round) {
-    const size_t before = [&] {
-      size_t n = 0;
-      for (const auto& v : pairs) n += v.size();
-      return n;
-    }();
-    updateGuidePairs(f.q, guide_path, occupied, p.guide_step, pairs);
-    size_t after = 0;
-    for (const auto& v : pairs) after += v.size();
-    if (round > 0 && after == before) break;  // no new collisions
+    const int added =
+        updateGuidePairs(f.q, guide_path, occupied, p.guide_step, pairs, f.freeBegin(), f.freeEnd());
+    if (round > 0 && added == 0) break;  // collision-free, or no pair left to add
     result.iterations +=
         p.solver == Solver::kLbfgs ? lbfgs(f, x, p, failed) : gradientDescent(f, x, p);
     result.rounds = round + 1;
@@ -146,10 +153,8 @@ OptimizerResult optimizeBspline(const trajectory::UniformBspline& initial,
   result.collision = f.jc;
   result.feasibility = f.jf;
   bool inside = false;
-  for (const auto& q : f.q) {
-    inside = inside || occupied(q);
-    failed = failed || !q.allFinite();
-  }
+  for (const auto& w : collisionWitnesses(f.q, occupied, p.guide_step)) inside = inside || w;
+  for (const auto& q : f.q) failed = failed || !q.allFinite();
   result.status = failed   ? OptimizerStatus::kSolverFailure
                   : inside ? OptimizerStatus::kCollision
                            : OptimizerStatus::kSuccess;

@@ -16,9 +16,9 @@ const char* toString(Solver s);
 /// Weights and limits. Units: Js in m²/s⁶, Jc in m³, Jf in (m/s)³ and (m/s²)³.
 struct OptimizerParams {
   double lambda_smoothness = 1.0;    ///< λ1 of eq. (13), >= 0
-  double lambda_collision = 1e4;     ///< λ2, > 0 (Js is in jerk units, 1/t_s³ times larger than
+  double lambda_collision = 1e5;     ///< λ2, > 0 (Js is in jerk units, 1/t_s³ times larger than
                                      ///< raw control-point differences)
-  double lambda_feasibility = 10.0;  ///< λ3, >= 0
+  double lambda_feasibility = 1e3;   ///< λ3, >= 0
   double velocity_weight = 1.0;      ///< ϖ_v of eq. (18)
   double acceleration_weight = 1.0;  ///< ϖ_a of eq. (18)
   double d_safe = 0.2;               ///< m, eq. (16): distance kept beyond the inflated obstacles
@@ -27,8 +27,11 @@ struct OptimizerParams {
   double elastic = 0.9;              ///< λ of eq. (20): the penalty starts at 0.9 p_m
   Solver solver = Solver::kLbfgs;
   int max_iterations = 300;          ///< per round of descent
-  int max_rounds = 3;                ///< rounds: new collisions found after a round get pairs
+  int max_rounds = 10;               ///< rounds: new collisions found after a round get pairs
   double gradient_tolerance = 1e-3;  ///< stop when |∇J|∞ is below this
+  double objective_tolerance = 1e-2; ///< or when J fell by less than this fraction of |J| over
+                                     ///< the last 3 iterations (0: off). Loose on purpose: the
+                                     ///< next round's pairs matter more than a tight minimum
   double guide_step = 0.02;          ///< m, step of the walk from a control point to its guide
 };
 
@@ -47,9 +50,10 @@ struct OptimizerResult {
 
 /// Optimizes the interior control points of `initial`; the first and last three stay fixed, so
 /// the boundary position, velocity and acceleration are kept exactly. `guide_path` is the
-/// collision-free front-end path, `occupied` the inflated map. kSuccess: no control point in
-/// an obstacle after the last round (the caller checks the sampled trajectory and its
-/// dynamic feasibility).
+/// collision-free front-end path, `occupied` the inflated map. kSuccess: no collision witness
+/// (collisionWitnesses(): no control point in an obstacle and the curve sampled every
+/// `guide_step` of the control polygon clear) after the last round; the caller checks dynamic
+/// feasibility.
 OptimizerResult optimizeBspline(const trajectory::UniformBspline& initial,
                                 const std::vector<Eigen::Vector3d>& guide_path,
                                 const OccupiedFn& occupied, const OptimizerParams& params);

@@ -67,6 +67,40 @@ TEST(SafetyZeroPoints, CollisionGradientEqualsFiniteDifferences) {
   }
 }
 
+// the curve between two free control points crosses a thin wall: no control point is inside,
+// the witness is a curve point, and its pair guides that curve point
+TEST(SafetyZeroPoints, CurveCollisionBetweenFreeControlPointsGetsACurvePair) {
+  const auto wall = [](const Eigen::Vector3d& p) { return std::abs(p.x()) < 0.05 && p.y() < 0.5; };
+  ControlPoints q;
+  for (int i = 0; i <= 8; ++i) q.emplace_back(-0.9 + 0.2 * i, 0.0, 1.0);  // -0.1 and 0.1 miss
+  for (const auto& p : q) ASSERT_FALSE(wall(p));
+  const std::vector<Eigen::Vector3d> guide{{-1, 0, 1}, {0, 0.8, 1}, {1, 0, 1}};
+  const auto witnesses = collisionWitnesses(q, wall, 0.01);
+  int curve_witnesses = 0;
+  for (const auto& w : witnesses)
+    if (w) {
+      EXPECT_GE(w->segment, 0);
+      EXPECT_TRUE(wall(w->point));
+      ++curve_witnesses;
+    }
+  EXPECT_GE(curve_witnesses, 1);
+  std::vector<std::vector<GuidePair>> pairs;
+  EXPECT_EQ(updateGuidePairs(q, guide, wall, 0.01, pairs), curve_witnesses);
+  // the pairs' cost is positive and its gradient equals finite differences, over all four
+  // control points of each guided curve point
+  ControlPoints g(q.size(), Eigen::Vector3d::Zero());
+  EXPECT_GT(collisionCost(q, pairs, 0.2, &g), 0.0);
+  for (size_t i = 0; i < q.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      ControlPoints a = q, b = q;
+      a[i][k] += 1e-6;
+      b[i][k] -= 1e-6;
+      const double fd =
+          (collisionCost(a, pairs, 0.2, nullptr) - collisionCost(b, pairs, 0.2, nullptr)) / 2e-6;
+      ASSERT_NEAR(g[i][k], fd, 1e-5 * std::max(1.0, std::abs(fd))) << i << " " << k;
+    }
+}
+
 TEST(SafetyZeroPoints, DescentOnTheCollisionCostLeavesTheObstacle) {
   ControlPoints q = straightThrough();
   std::vector<std::vector<GuidePair>> pairs;

@@ -1,0 +1,149 @@
+#include "planner/manager/local_planner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "planner/optimize/time_reallocation.hpp"
+#include "planner/search/path_postprocess.hpp"
+
+namespace quadsim::planner::manager {
+
+using search::Index;
+
+search::Index GridFrame::toIndex(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d v = (p - origin) / resolution;
+  return Index(static_cast<int>(std::floor(v.x())), static_cast<int>(std::floor(v.y())),
+               static_cast<int>(std::floor(v.z())));
+}
+
+Eigen::Vector3d GridFrame::centre(const search::Index& i) const {
+  return origin + (i.cast<double>() + Eigen::Vector3d::Constant(0.5)) * resolution;
+}
+
+const char* toString(LocalPlanStatus s) {
+  switch (s) {
+    case LocalPlanStatus::kSuccess:
+      return "success";
+    case LocalPlanStatus::kStartOccupied:
+      return "start_occupied";
+    case LocalPlanStatus::kGoalOccupied:
+      return "goal_occupied";
+    case LocalPlanStatus::kNoPath:
+      return "no_path";
+    case LocalPlanStatus::kCollision:
+      return "collision";
+    case LocalPlanStatus::kInfeasible:
+      return "infeasible";
+  }
+  return "unknown";
+}
+
+LocalPlanner::LocalPlanner(const LocalPlannerParams& p) : params_(p), mjps_(p.frontend) {
+  if (!(p.knot_span > 0)) throw std::invalid_argument("local planner: knot_span must be > 0");
+  if (!(p.reference_speed > 0 && p.reference_speed <= 1))
+    throw std::invalid_argument("local planner: reference_speed must be in (0, 1]");
+  if (p.max_attempts < 1) throw std::invalid_argument("local planner: max_attempts must be >= 1");
+  if (p.max_reallocations < 0)
+    throw std::invalid_argument("local planner: max_reallocations must be >= 0");
+  if (!(p.optimizer.max_velocity > 0 && p.optimizer.max_acceleration > 0))
+    throw std::invalid_argument("local planner: velocity and acceleration limits must be > 0");
+}
+
+trajectory::UniformBspline splineAlongPath(const std::vector<Eigen::Vector3d>& path, double speed,
+                                           double ts, const trajectory::BoundaryState& start,
+                                           const trajectory::BoundaryState& end) {
+  double length = 0;
+  for (size_t k = 0; k + 1 < path.size(); ++k) length += (path[k + 1] - path[k]).norm();
+  const int segments = std::max(3, static_cast<int>(std::ceil(length / (speed * ts))));
+  std::vector<Eigen::Vector3d> points;
+  size_t k = 0;
+  double before = 0;  // arc length at path[k]
+  for (int s = 0; s <= segments; ++s) {
+    const double at = length * s / segments;
+    while (k + 2 < path.size() && before + (path[k + 1] - path[k]).norm() < at) {
+      before += (path[k + 1] - path[k]).norm();
+      ++k;
+    }
+    const double leg = path.size() > 1 ? (path[k + 1] - path[k]).norm() : 0.0;
+    const double u = leg > 0 ? std::clamp((at - before) / leg, 0.0, 1.0) : 0.0;
+    points.push_back(path.size() > 1 ? Eigen::Vector3d(path[k] + u * (path[k + 1] - path[k]))
+                                     : path.front());
+  }
+  points.front() = start.position;
+  points.back() = end.position;
+  return trajectory::fitBspline(points, ts, start, end);
+}
+
+LocalPlanResult LocalPlanner::plan(const search::Grid3& grid, const GridFrame& frame,
+                                   const trajectory::BoundaryState& start,
+                                   const trajectory::BoundaryState& end,
+                                   const std::optional<trajectory::UniformBspline>& initial) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const auto ms = [](Clock::time_point a) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - a).count();
+  };
+  LocalPlanResult r;
+  const Index s = frame.toIndex(start.position), g = frame.toIndex(end.position);
+  const optimize::OccupiedFn occupied = [&](const Eigen::Vector3d& p) {
+    return grid.blocked(frame.toIndex(p));
+  };
+  const optimize::OptimizerParams& op = params_.optimizer;
+  const double vmax = op.max_velocity, amax = op.max_acceleration;
+
+  for (int attempt = 0; attempt < params_.max_attempts; ++attempt) {
+    // front end: the first search with the current λ, later ones fed back a raised λ
+    auto tf = Clock::now();
+    const search::SearchResult sr = attempt == 0
+                                        ? mjps_.search(grid, s, g, params_.search)
+                                        : mjps_.replanWithHigherLambda(grid, s, g, params_.search);
+    r.lambda = mjps_.lastLambdaUsed();
+    if (sr.status != search::SearchStatus::kFound) {
+      r.frontend_ms += ms(tf);
+      r.status = sr.status == search::SearchStatus::kStartOccupied  ? LocalPlanStatus::kStartOccupied
+                 : sr.status == search::SearchStatus::kGoalOccupied ? LocalPlanStatus::kGoalOccupied
+                                                                    : LocalPlanStatus::kNoPath;
+      break;
+    }
+    r.guide.clear();
+    for (const Index& i : search::shortcutPath(grid, sr.path)) r.guide.push_back(frame.centre(i));
+    r.guide.front() = start.position;
+    r.guide.back() = end.position;
+    r.frontend_ms += ms(tf);
+
+    // back end: optimize, then reallocate time and re-optimize while beyond the limits
+    auto tb = Clock::now();
+    ++r.attempts;
+    trajectory::UniformBspline spline =
+        attempt == 0 && initial ? *initial
+                                : splineAlongPath(r.guide, params_.reference_speed * vmax,
+                                                  params_.knot_span, start, end);
+    optimize::OptimizerResult o = optimize::optimizeBspline(spline, r.guide, occupied, op);
+    r.iterations += o.iterations;
+    optimize::FeasibilityCheck check = optimize::checkFeasibility(o.spline, vmax, amax);
+    for (int k = 0; k < params_.max_reallocations && o.status == optimize::OptimizerStatus::kSuccess &&
+                    !check.feasible;
+         ++k) {
+      ++r.reallocations;
+      spline = optimize::reallocateTime(o.spline, check.stretch * 1.02, start, end);
+      o = optimize::optimizeBspline(spline, r.guide, occupied, op);
+      r.iterations += o.iterations;
+      check = optimize::checkFeasibility(o.spline, vmax, amax);
+    }
+    r.optimizer_ms += ms(tb);
+    r.last = o;
+    r.spline = o.spline;
+    if (o.status == optimize::OptimizerStatus::kSuccess) {
+      r.status = check.feasible ? LocalPlanStatus::kSuccess : LocalPlanStatus::kInfeasible;
+      if (check.feasible) break;
+    } else {
+      r.status = LocalPlanStatus::kCollision;
+    }
+  }
+  if (r.status == LocalPlanStatus::kSuccess) mjps_.resetLambda();
+  r.total_ms = ms(t0);
+  return r;
+}
+
+}  // namespace quadsim::planner::manager

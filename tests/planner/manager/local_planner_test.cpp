@@ -1,0 +1,117 @@
+#include "planner/manager/local_planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace quadsim::planner::manager {
+namespace {
+
+using search::Grid3;
+using search::Index;
+
+const GridFrame kFrame{Eigen::Vector3d(-1.0, -3.0, 0.0), 0.1};  // x -1..7, y -3..3, z 0..2.5
+
+// full-height cylinders (inflated radius 0.25-0.5 m) between x = 1 and 5, clear of the ends
+Grid3 forest(int cylinders, unsigned seed) {
+  Grid3 g(Index(80, 60, 25));
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> ux(1.0, 5.0), uy(-2.0, 2.0), ur(0.25, 0.5);
+  for (int placed = 0; placed < cylinders;) {
+    const Eigen::Vector2d c(ux(rng), uy(rng));
+    const double r = ur(rng);
+    if (c.norm() < r + 0.6 || (c - Eigen::Vector2d(6, 0)).norm() < r + 0.6) continue;
+    ++placed;
+    for (int x = 0; x < 80; ++x)
+      for (int y = 0; y < 60; ++y)
+        if ((kFrame.centre(Index(x, y, 0)).head<2>() - c).norm() <= r)
+          for (int z = 0; z < 25; ++z) g.setBlocked(Index(x, y, z), true);
+  }
+  return g;
+}
+
+LocalPlannerParams limits(double vmax, double amax) {
+  LocalPlannerParams p;
+  p.optimizer.max_velocity = vmax;
+  p.optimizer.max_acceleration = amax;
+  return p;
+}
+
+// on forest problems, the plans sampled every 0.01 s are collision-free on the inflated grid,
+// within 1.05x the limits, and keep both boundary states
+TEST(LocalPlanner, ForestPlansAreCollisionFreeWithinLimitsAndKeepTheirEnds) {
+  const trajectory::BoundaryState start{{0, 0, 1}, {1.0, 0.2, 0}, {0.5, 0, 0}};
+  const trajectory::BoundaryState end{{6, 0, 1.2}, {0, 0, 0}, {0, 0, 0}};
+  int successes = 0;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    const Grid3 grid = forest(12, seed);
+    LocalPlanner planner(limits(2.0, 3.0));
+    const LocalPlanResult r = planner.plan(grid, kFrame, start, end);
+    if (r.status != LocalPlanStatus::kSuccess) {
+      ADD_FAILURE() << "seed " << seed << ": " << toString(r.status);
+      continue;
+    }
+    ++successes;
+    ASSERT_TRUE(r.spline);
+    const trajectory::UniformBspline& s = *r.spline;
+    EXPECT_GT(r.attempts, 0);
+    EXPECT_GE(r.guide.size(), 2u);
+    for (double t = 0; t <= s.duration(); t += 0.01) {
+      ASSERT_FALSE(grid.blocked(kFrame.toIndex(s.position(t)))) << "seed " << seed << " t " << t;
+      ASSERT_LE(s.velocity(t).cwiseAbs().maxCoeff(), 1.05 * 2.0) << "seed " << seed;
+      ASSERT_LE(s.acceleration(t).cwiseAbs().maxCoeff(), 1.05 * 3.0) << "seed " << seed;
+    }
+    const double T = s.duration();
+    EXPECT_NEAR((s.position(0) - start.position).norm(), 0, 1e-6);
+    EXPECT_NEAR((s.velocity(0) - start.velocity).norm(), 0, 1e-6);
+    EXPECT_NEAR((s.acceleration(0) - start.acceleration).norm(), 0, 1e-6);
+    EXPECT_NEAR((s.position(T) - end.position).norm(), 0, 1e-6);
+    EXPECT_NEAR((s.velocity(T) - end.velocity).norm(), 0, 1e-6);
+    EXPECT_NEAR((s.acceleration(T) - end.acceleration).norm(), 0, 1e-6);
+  }
+  EXPECT_EQ(successes, 10);
+}
+
+TEST(LocalPlanner, OccupiedEndsAndUnreachableGoalsAreReported) {
+  Grid3 grid(Index(80, 60, 25));
+  const trajectory::BoundaryState a{{0, 0, 1}, {}, {}}, b{{6, 0, 1}, {}, {}};
+  // a block around the goal
+  for (int x = 62; x <= 74; ++x)
+    for (int y = 24; y <= 36; ++y)
+      for (int z = 0; z < 25; ++z) grid.setBlocked(Index(x, y, z), true);
+  LocalPlanner planner(limits(2.0, 3.0));
+  EXPECT_EQ(planner.plan(grid, kFrame, a, b).status, LocalPlanStatus::kGoalOccupied);
+  EXPECT_EQ(planner.plan(grid, kFrame, b, a).status, LocalPlanStatus::kStartOccupied);
+  // hollow the block: the goal is free but walled in
+  for (int x = 63; x <= 73; ++x)
+    for (int y = 25; y <= 35; ++y)
+      for (int z = 1; z < 24; ++z) grid.setBlocked(Index(x, y, z), false);
+  const LocalPlanResult r = planner.plan(grid, kFrame, a, b);
+  EXPECT_EQ(r.status, LocalPlanStatus::kNoPath);
+  EXPECT_FALSE(r.spline);
+}
+
+TEST(LocalPlanner, RejectsBadParameters) {
+  LocalPlannerParams p;
+  p.knot_span = 0;
+  EXPECT_THROW(LocalPlanner{p}, std::invalid_argument);
+  p = {};
+  p.max_attempts = 0;
+  EXPECT_THROW(LocalPlanner{p}, std::invalid_argument);
+  p = {};
+  p.optimizer.max_velocity = -1;
+  EXPECT_THROW(LocalPlanner{p}, std::invalid_argument);
+}
+
+TEST(LocalPlanner, SplineAlongPathFollowsThePathAtTheGivenSpeed) {
+  const std::vector<Eigen::Vector3d> path{{0, 0, 1}, {2, 0, 1}, {2, 2, 1}};
+  const trajectory::BoundaryState a{path.front(), {}, {}}, b{path.back(), {}, {}};
+  const auto s = splineAlongPath(path, 1.0, 0.2, a, b);
+  EXPECT_NEAR(s.duration(), 4.0, 0.2 + 1e-9);  // 4 m at 1 m/s, whole knots
+  EXPECT_NEAR((s.position(0) - path.front()).norm(), 0, 1e-9);
+  EXPECT_NEAR((s.position(s.duration()) - path.back()).norm(), 0, 1e-9);
+  EXPECT_LT((s.position(s.duration() / 2) - Eigen::Vector3d(2, 0, 1)).norm(), 0.3);
+}
+
+}  // namespace
+}  // namespace quadsim::planner::manager
