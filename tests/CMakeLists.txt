@@ -28,7 +28,7 @@ quadsim_test(planner_optimize_tests
           planner/optimize/bspline_optimizer_test.cpp planner/optimize/time_reallocation_test.cpp
   LIBS quadsim_planner_optimize)
 quadsim_test(planner_manager_tests
-  SOURCES planner/manager/local_planner_test.cpp
+  SOURCES planner/manager/local_planner_test.cpp planner/manager/trajectory_manager_test.cpp
   LIBS quadsim_planner_manager)
 quadsim_test(worlds_tests
   SOURCES worlds/loader_test.cpp worlds/forest_test.cpp worlds/clearance_test.cpp worlds/mjcf_test.cpp

@@ -1,3 +1,3 @@
-add_library(quadsim_planner_trajectory uniform_bspline.cpp)
+add_library(quadsim_planner_trajectory uniform_bspline.cpp min_snap.cpp)
 target_include_directories(quadsim_planner_trajectory PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(quadsim_planner_trajectory PUBLIC Eigen3::Eigen)

@@ -7,6 +7,9 @@
 namespace quadsim::planner::manager {
 namespace {
 
+// BoundaryState{p, {}, {}} would leave Eigen vectors uninitialized: spell out zeros
+const Eigen::Vector3d Z = Eigen::Vector3d::Zero();
+
 using search::Grid3;
 using search::Index;
 
@@ -41,7 +44,7 @@ LocalPlannerParams limits(double vmax, double amax) {
 // within 1.05x the limits, and keep both boundary states
 TEST(LocalPlanner, ForestPlansAreCollisionFreeWithinLimitsAndKeepTheirEnds) {
   const trajectory::BoundaryState start{{0, 0, 1}, {1.0, 0.2, 0}, {0.5, 0, 0}};
-  const trajectory::BoundaryState end{{6, 0, 1.2}, {0, 0, 0}, {0, 0, 0}};
+  const trajectory::BoundaryState end{Eigen::Vector3d(6, 0, 1.2), Z, Z};
   int successes = 0;
   for (unsigned seed = 1; seed <= 10; ++seed) {
     const Grid3 grid = forest(12, seed);
@@ -74,7 +77,7 @@ TEST(LocalPlanner, ForestPlansAreCollisionFreeWithinLimitsAndKeepTheirEnds) {
 
 TEST(LocalPlanner, OccupiedEndsAndUnreachableGoalsAreReported) {
   Grid3 grid(Index(80, 60, 25));
-  const trajectory::BoundaryState a{{0, 0, 1}, {}, {}}, b{{6, 0, 1}, {}, {}};
+  const trajectory::BoundaryState a{Eigen::Vector3d(0, 0, 1), Z, Z}, b{Eigen::Vector3d(6, 0, 1), Z, Z};
   // a block around the goal
   for (int x = 62; x <= 74; ++x)
     for (int y = 24; y <= 36; ++y)
@@ -105,7 +108,7 @@ TEST(LocalPlanner, RejectsBadParameters) {
 
 TEST(LocalPlanner, SplineAlongPathFollowsThePathAtTheGivenSpeed) {
   const std::vector<Eigen::Vector3d> path{{0, 0, 1}, {2, 0, 1}, {2, 2, 1}};
-  const trajectory::BoundaryState a{path.front(), {}, {}}, b{path.back(), {}, {}};
+  const trajectory::BoundaryState a{path.front(), Z, Z}, b{path.back(), Z, Z};
   const auto s = splineAlongPath(path, 1.0, 0.2, a, b);
   EXPECT_NEAR(s.duration(), 4.0, 0.2 + 1e-9);  // 4 m at 1 m/s, whole knots
   EXPECT_NEAR((s.position(0) - path.front()).norm(), 0, 1e-9);

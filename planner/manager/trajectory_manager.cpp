@@ -1,0 +1,399 @@
+#include "planner/manager/trajectory_manager.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace quadsim::planner::manager {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+class PolynomialPiece final : public TrajectoryPiece {
+ public:
+  explicit PolynomialPiece(trajectory::PiecewisePolynomial p) : p_(std::move(p)) {}
+  double duration() const override { return p_.duration(); }
+  Eigen::Vector3d evaluate(double t, int order) const override { return p_.evaluate(t, order); }
+
+ private:
+  trajectory::PiecewisePolynomial p_;
+};
+
+class BsplinePiece final : public TrajectoryPiece {
+ public:
+  explicit BsplinePiece(trajectory::UniformBspline s) : s_(std::move(s)) {}
+  double duration() const override { return s_.duration(); }
+  Eigen::Vector3d evaluate(double t, int order) const override { return s_.evaluate(t, order); }
+
+ private:
+  trajectory::UniformBspline s_;
+};
+
+// per-axis quintic from (p0, v0, a0) to (p1, 0, 0) over T, then held
+class QuinticPiece final : public TrajectoryPiece {
+ public:
+  QuinticPiece(const trajectory::BoundaryState& s, const Eigen::Vector3d& p1, double T) : T_(T) {
+    const Eigen::Vector3d p0 = s.position, v0 = s.velocity, a0 = s.acceleration;
+    c_[0] = p0;
+    c_[1] = v0;
+    c_[2] = a0 / 2;
+    c_[3] = (20 * (p1 - p0) - 12 * v0 * T - 3 * a0 * T * T) / (2 * std::pow(T, 3));
+    c_[4] = (30 * (p0 - p1) + 16 * v0 * T + 3 * a0 * T * T) / (2 * std::pow(T, 4));
+    c_[5] = (12 * (p1 - p0) - 6 * v0 * T - a0 * T * T) / (2 * std::pow(T, 5));
+  }
+  double duration() const override { return T_; }
+  Eigen::Vector3d evaluate(double t, int order) const override {
+    t = std::clamp(t, 0.0, T_);
+    Eigen::Vector3d r = Eigen::Vector3d::Zero();
+    for (int j = order; j < 6; ++j) {
+      double f = 1;
+      for (int k = 0; k < order; ++k) f *= j - k;
+      r += c_[j] * f * std::pow(t, j - order);
+    }
+    return r;
+  }
+
+ private:
+  Eigen::Vector3d c_[6];
+  double T_;
+};
+
+class HoldPiece final : public TrajectoryPiece {
+ public:
+  HoldPiece(const Eigen::Vector3d& p, double d) : p_(p), d_(d) {}
+  double duration() const override { return d_; }
+  Eigen::Vector3d evaluate(double, int order) const override {
+    return order == 0 ? p_ : Eigen::Vector3d::Zero();
+  }
+
+ private:
+  Eigen::Vector3d p_;
+  double d_;
+};
+
+}  // namespace
+
+const char* toString(PieceKind k) {
+  switch (k) {
+    case PieceKind::kGlobal:
+      return "global";
+    case PieceKind::kLocal:
+      return "local";
+    case PieceKind::kBrake:
+      return "brake";
+    case PieceKind::kHold:
+      return "hold";
+  }
+  return "unknown";
+}
+
+const char* toString(UpdateOutcome o) {
+  switch (o) {
+    case UpdateOutcome::kClear:
+      return "clear";
+    case UpdateOutcome::kReplanned:
+      return "replanned";
+    case UpdateOutcome::kReplanFailed:
+      return "replan_failed";
+    case UpdateOutcome::kEmergencyStop:
+      return "emergency_stop";
+    case UpdateOutcome::kResumed:
+      return "resumed";
+    case UpdateOutcome::kHolding:
+      return "holding";
+  }
+  return "unknown";
+}
+
+std::shared_ptr<const TrajectoryPiece> makePiece(const trajectory::PiecewisePolynomial& p) {
+  return std::make_shared<PolynomialPiece>(p);
+}
+std::shared_ptr<const TrajectoryPiece> makePiece(const trajectory::UniformBspline& s) {
+  return std::make_shared<BsplinePiece>(s);
+}
+std::shared_ptr<const TrajectoryPiece> makeHold(const Eigen::Vector3d& p, double duration) {
+  return std::make_shared<HoldPiece>(p, duration);
+}
+
+std::shared_ptr<const TrajectoryPiece> makeBrake(const trajectory::BoundaryState& s,
+                                                 double max_accel) {
+  double T = std::max(0.3, 1.5 * s.velocity.norm() / max_accel + 0.1);
+  for (int round = 0; round < 20; ++round) {
+    // stop where constant deceleration would: p + v T / 2 (+ the acceleration's share)
+    const Eigen::Vector3d p1 = s.position + s.velocity * T / 2 + s.acceleration * T * T / 12;
+    auto q = std::make_shared<QuinticPiece>(s, p1, T);
+    double a = 0;
+    for (double t = 0; t <= T; t += T / 50) a = std::max(a, q->evaluate(t, 2).norm());
+    if (a <= max_accel * 1.0001 || round == 19) return q;
+    T *= 1.15;
+  }
+  return nullptr;  // not reached
+}
+
+// ---- Timeline -------------------------------------------------------------------------------
+
+void Timeline::append(std::shared_ptr<const TrajectoryPiece> source, PieceKind kind,
+                      double offset, double length) {
+  const double start = endTime();
+  const double len = length >= 0 ? length : source->duration() - offset;
+  pieces_.push_back(TimelinePiece{start, start + len, std::move(source), offset, kind});
+}
+
+void Timeline::setStart(double t0) {
+  const double shift = t0 - startTime();
+  for (auto& p : pieces_) {
+    p.start += shift;
+    p.end += shift;
+  }
+}
+
+void Timeline::replace(double from, double to, std::shared_ptr<const TrajectoryPiece> source,
+                       PieceKind kind) {
+  std::vector<TimelinePiece> out;
+  for (const TimelinePiece& p : pieces_) {
+    if (p.end <= from) {
+      out.push_back(p);
+    } else if (p.start < from) {
+      TimelinePiece cut = p;
+      cut.end = from;
+      out.push_back(cut);
+    }
+  }
+  const double length = source->duration();
+  out.push_back(TimelinePiece{from, from + length, source, 0.0, kind});
+  if (std::isfinite(to)) {
+    const double shift = length - (to - from);
+    for (const TimelinePiece& p : pieces_) {
+      if (p.end <= to) continue;
+      TimelinePiece moved = p;
+      if (moved.start < to) {
+        moved.offset += to - moved.start;
+        moved.start = to;
+      }
+      moved.start += shift;
+      moved.end += shift;
+      out.push_back(moved);
+    }
+  }
+  pieces_ = std::move(out);
+}
+
+std::vector<TimelinePiece> Timeline::tail(double from) const {
+  std::vector<TimelinePiece> out;
+  for (const TimelinePiece& p : pieces_) {
+    if (p.end <= from) continue;
+    TimelinePiece cut = p;
+    if (cut.start < from) {
+      cut.offset += from - cut.start;
+      cut.start = from;
+    }
+    out.push_back(cut);
+  }
+  return out;
+}
+
+void Timeline::appendPieces(const std::vector<TimelinePiece>& pieces, double at) {
+  if (pieces.empty()) return;
+  const double shift = at - pieces.front().start;
+  for (TimelinePiece p : pieces) {
+    p.start += shift;
+    p.end += shift;
+    pieces_.push_back(p);
+  }
+}
+
+Eigen::Vector3d Timeline::evaluate(double t, int order) const {
+  if (pieces_.empty()) return Eigen::Vector3d::Zero();
+  if (t >= pieces_.back().end) {
+    const TimelinePiece& p = pieces_.back();
+    return order == 0 ? p.source->evaluate(p.offset + (p.end - p.start), 0)
+                      : Eigen::Vector3d::Zero();
+  }
+  // the last piece starting at or before t (pieces are few: linear search from the back)
+  for (auto it = pieces_.rbegin(); it != pieces_.rend(); ++it)
+    if (it->start <= t || std::next(it) == pieces_.rend())
+      return it->source->evaluate(it->offset + std::max(0.0, t - it->start), order);
+  return Eigen::Vector3d::Zero();
+}
+
+// ---- TrajectoryManager ----------------------------------------------------------------------
+
+TrajectoryManager::TrajectoryManager(const ManagerParams& p) : params_(p), local_(p.local) {
+  if (!(p.horizon_s > 0 && p.check_step_s > 0 && p.lead_s >= 0 && p.margin_before_s >= 0 &&
+        p.margin_after_s >= 0 && p.emergency_time_s >= 0 && p.box_margin_m > 0 &&
+        p.z_max > p.z_min))
+    throw std::invalid_argument("trajectory manager: horizon, steps and margins out of range");
+}
+
+void TrajectoryManager::setGlobal(const trajectory::PiecewisePolynomial& global, double t0) {
+  global_ = makePiece(global);
+  timeline_.clear();
+  timeline_.append(global_, PieceKind::kGlobal);
+  timeline_.setStart(t0);
+  stopped_ = false;
+  suspended_.clear();
+}
+
+double TrajectoryManager::firstCollision(double from, double to, const MapView& map) const {
+  for (double t = from; t <= to + 1e-9; t += params_.check_step_s)
+    if (map.blocked(timeline_.evaluate(std::min(t, to), 0))) return std::min(t, to);
+  return -1;
+}
+
+UpdateReport TrajectoryManager::update(double now, const MapView& map) {
+  if (timeline_.pieces().empty()) return {};
+  if (stopped_) return resume(now, map);
+  const double t_hit =
+      firstCollision(now, std::min(now + params_.horizon_s, timeline_.endTime()), map);
+  if (t_hit < 0) return {};
+  return replaceCollision(now, t_hit, map);
+}
+
+std::optional<LocalPlanResult> TrajectoryManager::planBetween(
+    const trajectory::BoundaryState& a, const trajectory::BoundaryState& b,
+    const std::vector<Eigen::Vector3d>& through, double through_duration, const MapView& map) {
+  // the search grid: the part's bounding box plus a margin, within the altitude band
+  Eigen::Vector3d lo = a.position.cwiseMin(b.position), hi = a.position.cwiseMax(b.position);
+  for (const auto& p : through) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  lo -= Eigen::Vector3d::Constant(params_.box_margin_m);
+  hi += Eigen::Vector3d::Constant(params_.box_margin_m);
+  lo.z() = std::max(lo.z(), params_.z_min);
+  hi.z() = std::min(hi.z(), params_.z_max);
+  if (!(hi.z() > lo.z())) return std::nullopt;
+  const double res = map.resolution;
+  GridFrame frame;
+  frame.resolution = res;
+  frame.origin = map.origin + ((lo - map.origin) / res).array().floor().matrix() * res;
+  const search::Index size =
+      (((hi - frame.origin) / res).array().ceil().matrix()).cast<int>().cwiseMax(1);
+  search::Grid3 grid(size);
+  for (int z = 0; z < size.z(); ++z)
+    for (int y = 0; y < size.y(); ++y)
+      for (int x = 0; x < size.x(); ++x)
+        if (map.blocked(frame.centre(search::Index(x, y, z))))
+          grid.setBlocked(search::Index(x, y, z), true);
+  // initial trajectory: the current one between the joints (`through` is uniform in time over
+  // through_duration), re-fitted with the ends' states kept (eq. 6-8)
+  std::optional<trajectory::UniformBspline> initial;
+  if (through_duration > 0 && through.size() >= 2) {
+    const int K = std::max(3, static_cast<int>(std::ceil(through_duration /
+                                                         params_.local.knot_span)));
+    std::vector<Eigen::Vector3d> points;
+    for (int k = 0; k <= K; ++k) {
+      const double x = double(k) / K * (through.size() - 1);
+      const size_t i = std::min(static_cast<size_t>(x), through.size() - 2);
+      points.push_back(through[i] + (x - i) * (through[i + 1] - through[i]));
+    }
+    initial = trajectory::fitBspline(points, through_duration / K, a, b);
+  }
+  return local_.plan(grid, frame, a, b, initial);
+}
+
+UpdateReport TrajectoryManager::replaceCollision(double now, double t_hit, const MapView& map) {
+  UpdateReport report;
+  report.collision_time = t_hit;
+  const double end = timeline_.endTime();
+  // the joints: free trajectory before and after the colliding part
+  const double t_a = std::max(now + params_.lead_s, t_hit - params_.margin_before_s);
+  double t_b = -1, free_since = -1;
+  for (double t = t_hit; t <= end + 1e-9; t += params_.check_step_s) {
+    const double tt = std::min(t, end);
+    if (map.blocked(timeline_.evaluate(tt, 0))) {
+      free_since = -1;
+      continue;
+    }
+    if (free_since < 0) free_since = tt;
+    if (tt - free_since >= params_.margin_after_s || tt >= end) {
+      t_b = tt;
+      break;
+    }
+  }
+  std::optional<LocalPlanResult> plan;
+  if (t_a < t_hit && t_b > t_a) {
+    std::vector<Eigen::Vector3d> through;
+    const int n = std::max(4, static_cast<int>(std::ceil((t_b - t_a) / 0.1)));
+    for (int k = 0; k <= n; ++k) through.push_back(timeline_.evaluate(t_a + (t_b - t_a) * k / n, 0));
+    plan = planBetween(timeline_.state(t_a), timeline_.state(t_b), through, t_b - t_a, map);
+    report.detail = plan ? toString(plan->status) : "no_grid";
+  } else {
+    report.detail = t_b < 0 ? "goal_blocked" : "too_close";
+  }
+  if (plan) {
+    frontend_ms_.push_back(plan->frontend_ms);
+    optimizer_ms_.push_back(plan->optimizer_ms);
+  }
+  if (plan && plan->status == LocalPlanStatus::kSuccess) {
+    timeline_.replace(t_a, t_b, makePiece(*plan->spline), PieceKind::kLocal);
+    guides_.push_back(plan->guide);
+    ++replans_;
+    report.outcome = UpdateOutcome::kReplanned;
+  } else if (t_hit - now <= params_.emergency_time_s) {
+    // no plan and the collision is close: brake to a stop and hover; the rest waits
+    suspended_ = timeline_.tail(now);
+    auto brake = makeBrake(timeline_.state(now), params_.local.optimizer.max_acceleration);
+    const Eigen::Vector3d stop = brake->evaluate(brake->duration(), 0);
+    timeline_.replace(now, kInf, brake, PieceKind::kBrake);
+    timeline_.append(makeHold(stop, 1e6), PieceKind::kHold);
+    stopped_ = true;
+    report.outcome = UpdateOutcome::kEmergencyStop;
+  } else {
+    report.outcome = UpdateOutcome::kReplanFailed;
+  }
+  report.plan = std::move(plan);
+  return report;
+}
+
+UpdateReport TrajectoryManager::resume(double now, const MapView& map) {
+  UpdateReport report;
+  report.outcome = UpdateOutcome::kHolding;
+  if (suspended_.empty()) return report;
+  // the rejoin point: after the last blocked sample of the suspended trajectory within reach,
+  // free for margin_after
+  Timeline rest;
+  rest.appendPieces(suspended_, suspended_.front().start);
+  const double s0 = rest.startTime(), s1 = rest.endTime();
+  double last_blocked = -1;
+  for (double t = s0; t <= std::min(s1, s0 + 2 * params_.horizon_s) + 1e-9;
+       t += params_.check_step_s)
+    if (map.blocked(rest.evaluate(std::min(t, s1), 0))) last_blocked = t;
+  if (map.blocked(rest.evaluate(s1, 0))) {
+    report.detail = "goal_blocked";
+    return report;
+  }
+  // ... and far enough from where the vehicle is to get up to the speed there from rest
+  const double t_a = now + params_.lead_s;
+  const Eigen::Vector3d here = timeline_.evaluate(t_a, 0);
+  const double amax = params_.local.optimizer.max_acceleration;
+  double t_r = std::min(s1, std::max(s0, last_blocked) + params_.margin_after_s);
+  for (; t_r < s1; t_r += params_.check_step_s) {
+    const double v = rest.evaluate(t_r, 1).norm();
+    if ((rest.evaluate(t_r, 0) - here).norm() >= v * v / amax + 1.0) break;
+  }
+  t_r = std::min(t_r, s1);
+  std::vector<Eigen::Vector3d> through{here};
+  for (double t = s0; t <= t_r; t += 0.1) through.push_back(rest.evaluate(t, 0));
+  through.push_back(rest.evaluate(t_r, 0));
+  auto plan = planBetween(timeline_.state(t_a), rest.state(t_r), through, 0.0, map);
+  report.detail = plan ? toString(plan->status) : "no_grid";
+  if (plan) {
+    frontend_ms_.push_back(plan->frontend_ms);
+    optimizer_ms_.push_back(plan->optimizer_ms);
+  }
+  if (plan && plan->status == LocalPlanStatus::kSuccess) {
+    timeline_.replace(t_a, kInf, makePiece(*plan->spline), PieceKind::kLocal);
+    timeline_.appendPieces(rest.tail(t_r), timeline_.endTime());
+    guides_.push_back(plan->guide);
+    ++replans_;
+    stopped_ = false;
+    suspended_.clear();
+    report.outcome = UpdateOutcome::kResumed;
+  }
+  report.plan = std::move(plan);
+  return report;
+}
+
+}  // namespace quadsim::planner::manager

@@ -1,0 +1,149 @@
+#pragma once
+// The global trajectory manager (Fig. 1-2, eq. 1-2 of the paper): flies the global trajectory,
+// checks the part ahead against the map at each replan, and replaces only the colliding part
+// with a local plan whose ends keep position, velocity and acceleration continuous.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "planner/manager/local_planner.hpp"
+#include "planner/trajectory/min_snap.hpp"
+
+namespace quadsim::planner::manager {
+
+/// Anything that can be flown: a duration and derivatives 0-3 at a time in [0, duration()].
+class TrajectoryPiece {
+ public:
+  virtual ~TrajectoryPiece() = default;
+  virtual double duration() const = 0;
+  virtual Eigen::Vector3d evaluate(double t, int order) const = 0;
+};
+
+/// What a stretch of the flown trajectory is.
+enum class PieceKind { kGlobal, kLocal, kBrake, kHold };
+const char* toString(PieceKind k);
+
+/// One stretch of the timeline: [start, end) in manager time flies `source` from `offset`.
+struct TimelinePiece {
+  double start = 0, end = 0;  ///< s
+  std::shared_ptr<const TrajectoryPiece> source;
+  double offset = 0;  ///< source time at `start`
+  PieceKind kind = PieceKind::kGlobal;
+};
+
+/// The flown trajectory: consecutive pieces. Beyond the last piece it holds the final point.
+class Timeline {
+ public:
+  void clear() { pieces_.clear(); }
+  void append(std::shared_ptr<const TrajectoryPiece> source, PieceKind kind, double offset = 0,
+              double length = -1);
+  /// Replaces [from, to) by `source` (its whole duration): the pieces after `to` move by
+  /// source->duration() - (to - from). to = +inf drops everything after `from`.
+  void replace(double from, double to, std::shared_ptr<const TrajectoryPiece> source,
+               PieceKind kind);
+  /// The pieces from `from` on, cut at `from` and moved to start at `at` (for resuming).
+  std::vector<TimelinePiece> tail(double from) const;
+  void appendPieces(const std::vector<TimelinePiece>& pieces, double at);
+
+  Eigen::Vector3d evaluate(double t, int order) const;
+  double startTime() const { return pieces_.empty() ? 0 : pieces_.front().start; }
+  double endTime() const { return pieces_.empty() ? 0 : pieces_.back().end; }
+  const std::vector<TimelinePiece>& pieces() const { return pieces_; }
+  trajectory::BoundaryState state(double t) const {
+    return {evaluate(t, 0), evaluate(t, 1), evaluate(t, 2)};
+  }
+  void setStart(double t0);  ///< moves every piece so that the timeline starts at t0
+
+ private:
+  std::vector<TimelinePiece> pieces_;
+};
+
+/// The map as the manager sees it: blocked(p) is the inflated occupancy (unknown space: see
+/// ManagerParams::unknown_is_free, decided by whoever builds the view), voxels of `resolution`
+/// aligned to `origin`.
+struct MapView {
+  double resolution = 0.1;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  std::function<bool(const Eigen::Vector3d&)> blocked;
+};
+
+struct ManagerParams {
+  LocalPlannerParams local;
+  double horizon_s = 3.0;         ///< s of trajectory ahead of t_cur checked at each replan
+  double check_step_s = 0.02;     ///< s between collision-check samples
+  double lead_s = 0.25;           ///< s: a replaced part starts at least this far ahead (latency)
+  double margin_before_s = 0.6;   ///< s of free trajectory kept before a collision
+  double margin_after_s = 0.6;    ///< s of free trajectory required after it
+  double emergency_time_s = 1.2;  ///< s: a collision this close with no plan brakes to a stop
+  double box_margin_m = 2.0;      ///< m: the search grid spans the colliding part plus this
+  double z_min = 0.3, z_max = 3.0;  ///< m: altitude band of local plans (grid outside: blocked)
+};
+
+/// What one update did.
+enum class UpdateOutcome { kClear, kReplanned, kReplanFailed, kEmergencyStop, kResumed, kHolding };
+const char* toString(UpdateOutcome o);
+
+struct UpdateReport {
+  UpdateOutcome outcome = UpdateOutcome::kClear;
+  double collision_time = -1;  ///< manager time of the first collision found, -1: none
+  std::string detail;          ///< local planner status on failure
+  std::optional<LocalPlanResult> plan;  ///< the local plan tried, if any
+};
+
+/// Not thread-safe; the caller owns time (manager time = the caller's clock).
+class TrajectoryManager {
+ public:
+  explicit TrajectoryManager(const ManagerParams& params = {});
+
+  /// Starts flying `global` at time t0.
+  void setGlobal(const trajectory::PiecewisePolynomial& global, double t0);
+  /// The check of one replan cycle at time `now` (see the class comment and the README).
+  UpdateReport update(double now, const MapView& map);
+
+  const Timeline& timeline() const { return timeline_; }
+  Eigen::Vector3d evaluate(double t, int order) const { return timeline_.evaluate(t, order); }
+  double endTime() const { return timeline_.endTime(); }
+  bool braking() const { return stopped_; }
+  const std::shared_ptr<const TrajectoryPiece>& global() const { return global_; }
+  /// The local (replaced) pieces so far and their guide paths, for drawing.
+  const std::vector<std::vector<Eigen::Vector3d>>& guidePaths() const { return guides_; }
+  int replans() const { return replans_; }
+  const std::vector<double>& frontendMs() const { return frontend_ms_; }
+  const std::vector<double>& optimizerMs() const { return optimizer_ms_; }
+
+  /// The first time in [from, to] at which the timeline is blocked, or -1.
+  double firstCollision(double from, double to, const MapView& map) const;
+
+ private:
+  UpdateReport replaceCollision(double now, double t_hit, const MapView& map);
+  UpdateReport resume(double now, const MapView& map);
+  // a local plan from a to b on a grid around `through` (positions uniform in time over
+  // through_duration > 0: the initial guess; 0: the guess is fitted to the front-end path)
+  std::optional<LocalPlanResult> planBetween(const trajectory::BoundaryState& a,
+                                             const trajectory::BoundaryState& b,
+                                             const std::vector<Eigen::Vector3d>& through,
+                                             double through_duration, const MapView& map);
+
+  ManagerParams params_;
+  LocalPlanner local_;
+  Timeline timeline_;
+  std::shared_ptr<const TrajectoryPiece> global_;
+  bool stopped_ = false;                  // braking or holding after an emergency stop
+  std::vector<TimelinePiece> suspended_;  // the rest of the trajectory while stopped
+  std::vector<std::vector<Eigen::Vector3d>> guides_;
+  int replans_ = 0;
+  std::vector<double> frontend_ms_, optimizer_ms_;
+};
+
+/// Adapters.
+std::shared_ptr<const TrajectoryPiece> makePiece(const trajectory::PiecewisePolynomial& p);
+std::shared_ptr<const TrajectoryPiece> makePiece(const trajectory::UniformBspline& s);
+/// Brakes from state `s` to rest along a quintic (per axis) in the shortest time that keeps
+/// the acceleration norm within `max_accel`, then holds.
+std::shared_ptr<const TrajectoryPiece> makeBrake(const trajectory::BoundaryState& s,
+                                                 double max_accel);
+std::shared_ptr<const TrajectoryPiece> makeHold(const Eigen::Vector3d& p, double duration);
+
+}  // namespace quadsim::planner::manager

@@ -1,0 +1,148 @@
+#include "planner/manager/trajectory_manager.hpp"
+
+#include <gtest/gtest.h>
+
+namespace quadsim::planner::manager {
+namespace {
+
+// BoundaryState{p, {}, {}} would leave Eigen vectors uninitialized: spell out zeros
+const Eigen::Vector3d Z = Eigen::Vector3d::Zero();
+
+using trajectory::BoundaryState;
+
+trajectory::PiecewisePolynomial straightLine() {
+  return trajectory::minimumSnap({{0, 0, 1}, {12, 0, 1}}, BoundaryState{Eigen::Vector3d(0, 0, 1), Z, Z}, 2.0,
+                                 3.0);
+}
+
+MapView view(std::function<bool(const Eigen::Vector3d&)> blocked) {
+  MapView m;
+  m.resolution = 0.1;
+  m.blocked = std::move(blocked);
+  return m;
+}
+
+ManagerParams params() {
+  ManagerParams p;
+  p.local.optimizer.max_velocity = 2.0;
+  p.local.optimizer.max_acceleration = 3.0;
+  return p;
+}
+
+void expectSameState(const Timeline& a, double ta, const Timeline& b, double tb, double tol) {
+  for (int order = 0; order <= 2; ++order)
+    EXPECT_NEAR((a.evaluate(ta, order) - b.evaluate(tb, order)).norm(), 0, tol)
+        << "order " << order << " at " << ta << " / " << tb;
+}
+
+TEST(MinimumSnap, PassesTheWaypointsWithinLimitsAndIsSmooth) {
+  const std::vector<Eigen::Vector3d> w{{0, 0, 1}, {3, 1, 1.5}, {5, -1, 1}, {8, 0, 2}};
+  const auto p = trajectory::minimumSnap(w, BoundaryState{w[0], Z, Z}, 2.0, 3.0);
+  // long segments are split: every waypoint is a segment boundary, and derivatives are
+  // continuous at every interior boundary
+  ASSERT_GE(p.segments(), 3);
+  std::vector<double> boundaries{0};
+  for (double d : p.durations()) boundaries.push_back(boundaries.back() + d);
+  for (const auto& q : w) {
+    double nearest = 1e9;
+    for (double t : boundaries) nearest = std::min(nearest, (p.evaluate(t, 0) - q).norm());
+    EXPECT_LT(nearest, 1e-6) << q.transpose();
+  }
+  for (size_t k = 1; k + 1 < boundaries.size(); ++k)
+    for (int order = 1; order <= 4; ++order)
+      EXPECT_NEAR((p.evaluate(boundaries[k] - 1e-9, order) -
+                   p.evaluate(boundaries[k] + 1e-9, order)).norm(), 0, 1e-5);
+  EXPECT_NEAR((p.evaluate(p.duration(), 0) - w.back()).norm(), 0, 1e-6);
+  EXPECT_NEAR(p.evaluate(0, 1).norm() + p.evaluate(p.duration(), 1).norm(), 0, 1e-9);
+  for (double s = 0; s <= p.duration(); s += 0.01) {
+    EXPECT_LE(p.evaluate(s, 1).norm(), 2.0 + 1e-6);
+    EXPECT_LE(p.evaluate(s, 2).norm(), 3.0 + 1e-6);
+  }
+  EXPECT_THROW(trajectory::minimumSnap({w[0]}, BoundaryState{w[0], Z, Z}, 2, 3), std::invalid_argument);
+  EXPECT_THROW(trajectory::minimumSnap({w[0], w[0]}, BoundaryState{w[0], Z, Z}, 2, 3),
+               std::invalid_argument);
+}
+
+// a pillar on the global trajectory after take-off: only the colliding part changes, and the
+// joints keep position, velocity and acceleration
+TEST(TrajectoryManager, ObstacleOnTheTrajectoryIsAvoidedAndOnlyThatPartChanges) {
+  TrajectoryManager m(params());
+  m.setGlobal(straightLine(), 0.0);
+  const Timeline before = m.timeline();
+  EXPECT_EQ(m.update(0.0, view([](const Eigen::Vector3d&) { return false; })).outcome,
+            UpdateOutcome::kClear);
+  const auto pillar = [](const Eigen::Vector3d& p) {
+    return (p.head<2>() - Eigen::Vector2d(4.0, 0.05)).norm() < 0.5;
+  };
+  // the pillar lies about 2.7 s ahead from t = 1 s
+  const UpdateReport r = m.update(1.0, view(pillar));
+  ASSERT_EQ(r.outcome, UpdateOutcome::kReplanned) << r.detail;
+  EXPECT_EQ(m.replans(), 1);
+  const Timeline& after = m.timeline();
+  ASSERT_EQ(after.pieces().size(), 3u);
+  const TimelinePiece &head = after.pieces()[0], &local = after.pieces()[1],
+                      &rest = after.pieces()[2];
+  EXPECT_EQ(local.kind, PieceKind::kLocal);
+  // joints: the local piece's start and end states equal its neighbours' (eq. 2)
+  const double t_a = local.start, t_b_old = before.pieces()[0].start + rest.offset;
+  EXPECT_GT(t_a, 1.0);
+  expectSameState(after, t_a, before, t_a, 1e-6);
+  for (int order = 0; order <= 2; ++order) {
+    EXPECT_NEAR((local.source->evaluate(0, order) - head.source->evaluate(t_a, order)).norm(), 0,
+                1e-6);
+    EXPECT_NEAR((local.source->evaluate(local.source->duration(), order) -
+                 rest.source->evaluate(rest.offset, order))
+                    .norm(),
+                0, 1e-6);
+  }
+  // everything before t_a and after the old t_b is the old trajectory (shifted after)
+  for (double t = 0; t < t_a; t += 0.05) expectSameState(after, t, before, t, 1e-12);
+  const double shift = rest.start - t_b_old;
+  for (double t = t_b_old; t <= before.endTime(); t += 0.05)
+    expectSameState(after, t + shift, before, t, 1e-12);
+  // the new trajectory clears the pillar
+  EXPECT_LT(m.firstCollision(0, after.endTime(), view(pillar)), 0);
+  EXPECT_NEAR((after.evaluate(after.endTime(), 0) - Eigen::Vector3d(12, 0, 1)).norm(), 0, 1e-6);
+}
+
+// a wall across the whole corridor close ahead: no plan exists, so the vehicle brakes to a stop
+// and holds; when the wall disappears it resumes towards the goal
+TEST(TrajectoryManager, EmergencyStopRecoversWhenTheBlockerDisappears) {
+  TrajectoryManager m(params());
+  m.setGlobal(straightLine(), 0.0);
+  const double t_now = 3.0;
+  const double x_now = m.evaluate(t_now, 0).x();
+  const auto wall = [x_now](const Eigen::Vector3d& p) { return std::abs(p.x() - (x_now + 1.5)) < 0.3; };
+  const UpdateReport stop = m.update(t_now, view(wall));
+  ASSERT_EQ(stop.outcome, UpdateOutcome::kEmergencyStop) << stop.detail;
+  EXPECT_TRUE(m.braking());
+  // braking is continuous and comes to rest before the wall
+  expectSameState(m.timeline(), t_now, m.timeline(), t_now + 1e-9, 1e-6);
+  const Eigen::Vector3d stop_point = m.evaluate(m.timeline().pieces().back().start, 0);
+  EXPECT_LT(stop_point.x(), x_now + 1.2);
+  EXPECT_NEAR(m.evaluate(t_now + 10, 1).norm(), 0, 1e-9);
+  // still blocked: holds (no latch either way)
+  EXPECT_EQ(m.update(t_now + 2, view(wall)).outcome, UpdateOutcome::kHolding);
+  // the wall is gone: resume, ending at the goal
+  const UpdateReport go = m.update(t_now + 3, view([](const Eigen::Vector3d&) { return false; }));
+  ASSERT_EQ(go.outcome, UpdateOutcome::kResumed) << go.detail;
+  EXPECT_FALSE(m.braking());
+  expectSameState(m.timeline(), t_now + 3 + 0.25 - 1e-9, m.timeline(), t_now + 3 + 0.25, 1e-5);
+  EXPECT_NEAR((m.evaluate(m.endTime(), 0) - Eigen::Vector3d(12, 0, 1)).norm(), 0, 1e-6);
+}
+
+TEST(TrajectoryManager, GoalInsideAnObstacleIsReportedNotFlownInto) {
+  TrajectoryManager m(params());
+  m.setGlobal(straightLine(), 0.0);
+  const auto around_goal = [](const Eigen::Vector3d& p) {
+    return (p - Eigen::Vector3d(12, 0, 1)).norm() < 0.8;
+  };
+  // from a time where the goal is within the horizon
+  const UpdateReport r = m.update(m.endTime() - 2.5, view(around_goal));
+  EXPECT_NE(r.outcome, UpdateOutcome::kReplanned);
+  EXPECT_NE(r.outcome, UpdateOutcome::kClear);
+  EXPECT_FALSE(r.detail.empty());
+}
+
+}  // namespace
+}  // namespace quadsim::planner::manager
