@@ -2,7 +2,7 @@ add_library(quadsim_sim config.cpp reference.cpp mujoco_world.cpp depth_camera.c
             flight_video.cpp map_evaluation.cpp)
 target_include_directories(quadsim_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(quadsim_sim PRIVATE QUADSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(quadsim_sim PUBLIC quadsim_controllers quadsim_planner_map quadsim_worlds quadsim_render quadsim_mujoco
+target_link_libraries(quadsim_sim PUBLIC quadsim_controllers quadsim_planner_map quadsim_planner_manager quadsim_worlds quadsim_render quadsim_mujoco
                       nlohmann_json::nlohmann_json)
 
 add_executable(quadsim main.cpp)

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <random>
 
 #include "controllers/cascade.hpp"
+#include "planner/manager/trajectory_manager.hpp"
 #include "sim/depth_camera.hpp"
 #include "sim/reference.hpp"
 #include "worlds/clearance.hpp"
@@ -36,6 +38,34 @@ bool finite(const controllers::VehicleState& s) {
          s.body_rates.allFinite();
 }
 
+// the autonomous mission's setpoints: the manager's trajectory, in sim time from t0
+class ManagerReference final : public Reference {
+ public:
+  ManagerReference(const planner::manager::TrajectoryManager& m, double yaw) : m_(m), yaw_(yaw) {}
+  void setStart(double t0) { t0_ = t0; }
+  controllers::Setpoint sample(double t) const override {
+    controllers::Setpoint sp;
+    sp.position = m_.evaluate(t0_ + t, 0);
+    sp.velocity = m_.evaluate(t0_ + t, 1);
+    sp.acceleration = m_.evaluate(t0_ + t, 2);
+    sp.jerk = m_.evaluate(t0_ + t, 3);
+    sp.yaw = yaw_;
+    return sp;
+  }
+  double duration() const override { return m_.endTime() - t0_; }
+
+ private:
+  const planner::manager::TrajectoryManager& m_;
+  double yaw_, t0_ = 0;
+};
+
+std::vector<Eigen::Vector3d> samplePiece(const planner::manager::TrajectoryPiece& p) {
+  std::vector<Eigen::Vector3d> out;
+  for (double t = 0; t < p.duration(); t += 0.05) out.push_back(p.evaluate(t, 0));
+  out.push_back(p.evaluate(p.duration(), 0));
+  return out;
+}
+
 std::unique_ptr<Reference> makeMission(const FlightSetup& s, const Eigen::Vector3d& hover_point,
                                        double yaw) {
   const ReferenceConfig& r = s.config.reference;
@@ -45,6 +75,7 @@ std::unique_ptr<Reference> makeMission(const FlightSetup& s, const Eigen::Vector
     case ReferenceKind::kFigure8:
       return makeFigure8(hover_point, r.figure8_half_length_m, r.figure8_half_width_m,
                          r.figure8_max_speed_mps, r.figure8_loops, r.figure8_ramp_s, yaw);
+    case ReferenceKind::kPlanner:  // built by fly() around its trajectory manager
     case ReferenceKind::kWaypoints: {
       std::vector<Eigen::Vector3d> points{hover_point};
       for (const auto& p : worlds::missionPoints(s.world)) points.push_back(p);
@@ -72,6 +103,8 @@ const char* toString(ReferenceKind kind) {
       return "figure8";
     case ReferenceKind::kWaypoints:
       return "waypoints";
+    case ReferenceKind::kPlanner:
+      return "planner";
   }
   return "unknown";
 }
@@ -80,7 +113,9 @@ ReferenceKind parseReferenceKind(const std::string& text) {
   if (text == "hover") return ReferenceKind::kHover;
   if (text == "figure8") return ReferenceKind::kFigure8;
   if (text == "waypoints") return ReferenceKind::kWaypoints;
-  throw worlds::InputError("--reference: must be hover, figure8 or waypoints (got '" + text + "')");
+  if (text == "planner") return ReferenceKind::kPlanner;
+  throw worlds::InputError("--reference: must be hover, figure8, waypoints or planner (got '" +
+                           text + "')");
 }
 
 FlightResult fly(const FlightSetup& s) {
@@ -100,8 +135,9 @@ FlightResult fly(const FlightSetup& s) {
   FlightResult result;
 
   // perception: depth camera and voxel map
+  const bool autonomous = s.reference == ReferenceKind::kPlanner;
   std::unique_ptr<DepthCamera> camera;
-  if (cfg.perception.enabled) {
+  if (cfg.perception.enabled || autonomous) {
     camera =
         std::make_unique<DepthCamera>(mw, cfg.perception.camera, s.seed ^ 0x9e3779b97f4a7c15ULL);
     result.map =
@@ -118,7 +154,36 @@ FlightResult fly(const FlightSetup& s) {
   const Eigen::Vector3d hover_point = start + Eigen::Vector3d(0, 0, loop.takeoff_altitude_m);
   const double ground_z = mw.restHeight() - 0.1;  // aim slightly below the ground to touch down
   auto takeoff = makeRestToRest({start, hover_point}, yaw, loop.takeoff_speed_mps, 2.0);
-  auto mission = makeMission(s, hover_point, yaw);
+  // the autonomous mission: a minimum-snap global trajectory through the waypoints to the goal,
+  // flown by the trajectory manager, which replans what the map shows in collision
+  planner::manager::ManagerParams manager_params;
+  manager_params.local.optimizer.max_velocity = cfg.reference.waypoint_max_speed_mps;
+  manager_params.local.optimizer.max_acceleration = cfg.reference.waypoint_max_accel_mps2;
+  planner::manager::TrajectoryManager manager(manager_params);
+  std::unique_ptr<Reference> mission;
+  ManagerReference* manager_reference = nullptr;
+  std::optional<planner::trajectory::PiecewisePolynomial> global;
+  if (autonomous) {
+    std::vector<Eigen::Vector3d> points{hover_point};
+    for (const auto& p : worlds::missionPoints(s.world)) points.push_back(p);
+    if (points.size() < 2)
+      throw worlds::InputError("--reference planner: world '" + s.world.name +
+                               "' has neither waypoints nor a goal");
+    const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+    global = planner::trajectory::minimumSnap(points, {hover_point, zero, zero},
+                                              manager_params.local.optimizer.max_velocity,
+                                              manager_params.local.optimizer.max_acceleration);
+    manager.setGlobal(*global, 0.0);
+    auto r = std::make_unique<ManagerReference>(manager, yaw);
+    manager_reference = r.get();
+    mission = std::move(r);
+    result.global_path = samplePiece(*manager.global());
+  } else {
+    mission = makeMission(s, hover_point, yaw);
+  }
+  std::vector<Eigen::Vector3d> planned_path = result.global_path;
+  std::string last_plan_problem;
+  double next_replan = 0;
   const Eigen::Vector3d mission_end = mission->sample(mission->duration()).position;
   auto landing =
       makeRestToRest({mission_end, Eigen::Vector3d(mission_end.x(), mission_end.y(), ground_z)},
@@ -224,6 +289,10 @@ FlightResult fly(const FlightSetup& s) {
           break;
         case FlightState::kHover:
           if (t >= hover_until && !mission_done) {
+            if (manager_reference) {
+              manager.setGlobal(*global, t);
+              manager_reference->setStart(t);
+            }
             enter(FlightState::kMission, t, std::string("start ") + toString(s.reference),
                   mission.get());
           } else if (t >= hover_until && mission_done) {
@@ -231,7 +300,7 @@ FlightResult fly(const FlightSetup& s) {
           }
           break;
         case FlightState::kMission:
-          if (t - phase_start >= mission->duration()) {
+          if (t - phase_start >= mission->duration() && !manager.braking()) {
             mission_done = true;
             held = makeHold(mission_end, yaw, loop.hover_time_s);
             enter(FlightState::kHover, t, "reference finished", held.get());
@@ -362,9 +431,52 @@ FlightResult fly(const FlightSetup& s) {
       ++result.depth_frames;
       next_depth += 1.0 / cfg.perception.camera.rate_hz;
     }
+    // the trajectory manager: at 10 Hz and after each map update, during the mission
+    if (autonomous && fsm.state() == FlightState::kMission && result.map &&
+        (t >= next_replan || result.map->lastUpdate().changed)) {
+      const planner::map::VoxelMap& map = *result.map;
+      planner::manager::MapView view;
+      view.resolution = map.resolution();
+      view.origin = map.centerOf(planner::map::Index::Zero()) -
+                    Eigen::Vector3d::Constant(0.5 * map.resolution());
+      // unknown space counts as free (optimistic): the check at 10 Hz replans it once seen
+      view.blocked = [&map](const Eigen::Vector3d& p) { return map.inflatedOccupied(p); };
+      const auto report = manager.update(t, view);
+      using planner::manager::UpdateOutcome;
+      if (report.plan) {
+        result.frontend_ms.push_back(report.plan->frontend_ms);
+        result.optimizer_ms.push_back(report.plan->optimizer_ms);
+      }
+      if (report.outcome == UpdateOutcome::kReplanned || report.outcome == UpdateOutcome::kResumed) {
+        const auto& pieces = manager.timeline().pieces();
+        for (const auto& piece : pieces)
+          if (piece.kind == planner::manager::PieceKind::kLocal && piece.start >= t - 1e-9)
+            result.local_paths.push_back(samplePiece(*piece.source));
+        result.guide_paths.push_back(report.plan->guide);
+        ++result.replans;
+        last_plan_problem.clear();
+      } else if (report.outcome == UpdateOutcome::kEmergencyStop) {
+        ++result.emergency_stops;
+        last_plan_problem = report.detail;
+      } else if (report.outcome != UpdateOutcome::kClear) {
+        last_plan_problem = report.detail;
+      }
+      if (report.outcome != UpdateOutcome::kClear) {
+        planned_path.clear();
+        for (double u = t; u < std::min(manager.endTime(), t + 60.0); u += 0.05)
+          planned_path.push_back(manager.evaluate(u, 0));
+      }
+      next_replan = t + 0.1;
+    }
     if (s.on_frame && s.frame_rate_hz > 0 && t >= next_frame) {
-      s.on_frame(FrameContext{&mw, t, fsm.state(), &result.reference_path, &result.flown_path,
-                              result.map.get()});
+      FrameContext frame{&mw, t, fsm.state(), &result.reference_path, &result.flown_path,
+                         result.map.get()};
+      if (autonomous) {
+        frame.planned_path = &planned_path;
+        frame.local_paths = &result.local_paths;
+        frame.guide_paths = &result.guide_paths;
+      }
+      s.on_frame(frame);
       next_frame += 1.0 / s.frame_rate_hz;
     }
     if (s.on_progress && t >= next_progress) {
@@ -402,7 +514,9 @@ FlightResult fly(const FlightSetup& s) {
   } else if (emergency) {
     result.failure_reason = "emergency_" + emergency_reason;
   } else if (result.failure_reason.empty() && fsm.state() != FlightState::kLanded) {
-    result.failure_reason = "timeout";
+    // an autonomous mission stopped for want of a plan ends as no_plan
+    result.failure_reason = autonomous && manager.braking() ? "no_plan" : "timeout";
+    if (autonomous && !last_plan_problem.empty()) result.failure_detail = last_plan_problem;
   } else if (result.failure_reason.empty()) {
     const Eigen::Vector2d landed_xy = final_state.position.head<2>();
     if ((landed_xy - mission_end.head<2>()).norm() > 0.5) result.failure_reason = "not_at_goal";

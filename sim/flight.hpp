@@ -19,9 +19,11 @@
 namespace quadsim::sim {
 
 /// Which reference the Mission state tracks.
-enum class ReferenceKind { kHover, kFigure8, kWaypoints };
+enum class ReferenceKind { kHover, kFigure8, kWaypoints, kPlanner };
 const char* toString(ReferenceKind kind);
-/// Parses "hover", "figure8" or "waypoints"; throws worlds::InputError otherwise.
+/// Parses "hover", "figure8", "waypoints" or "planner" (the autonomous mission: the trajectory
+/// manager flies a minimum-snap trajectory through the world's waypoints to its goal and
+/// replans around what the depth camera maps); throws worlds::InputError otherwise.
 ReferenceKind parseReferenceKind(const std::string& text);
 
 /// One row of timeline.csv.
@@ -43,6 +45,10 @@ struct FrameContext {
   const std::vector<Eigen::Vector3d>* reference_path = nullptr;  ///< whole planned path
   const std::vector<Eigen::Vector3d>* flown_path = nullptr;      ///< flown so far
   const planner::map::VoxelMap* map = nullptr;  ///< the voxel map, when perception is on
+  /// autonomous missions: the trajectory flown now, its local (replaced) parts, guide paths
+  const std::vector<Eigen::Vector3d>* planned_path = nullptr;
+  const std::vector<std::vector<Eigen::Vector3d>>* local_paths = nullptr;
+  const std::vector<std::vector<Eigen::Vector3d>>* guide_paths = nullptr;
 };
 
 /// Everything a flight needs.
@@ -66,7 +72,9 @@ struct FlightSetup {
 /// Outcome and metrics of a flight.
 struct FlightResult {
   bool success = false;
-  std::string failure_reason;  ///< "" on success; collision, timeout, emergency_<why>, not_at_goal
+  std::string failure_reason;  ///< "" on success; collision, timeout, no_plan, emergency_<why>,
+                               ///< not_at_goal
+  std::string failure_detail;  ///< autonomous missions: the last planner problem, if any
   double sim_time_s = 0;       ///< simulated time until the run ended
   double flight_time_s = 0;    ///< take-off to landed
   double tracking_rms_m = 0;   ///< position error during Mission, RMS
@@ -92,6 +100,13 @@ struct FlightResult {
   std::shared_ptr<planner::map::VoxelMap> map;
   /// with record_depth_returns: packed voxel index (see packIndex) -> frames with a return in it
   std::unordered_map<std::uint64_t, int> depth_return_frames;
+  // autonomous missions: replans (local parts spliced in) and wall times per local plan
+  int replans = 0;
+  int emergency_stops = 0;
+  std::vector<double> frontend_ms, optimizer_ms;
+  std::vector<Eigen::Vector3d> global_path;                ///< the global trajectory, sampled
+  std::vector<std::vector<Eigen::Vector3d>> local_paths;   ///< each spliced local part, sampled
+  std::vector<std::vector<Eigen::Vector3d>> guide_paths;   ///< their front-end paths
 };
 
 /// Packs a voxel index into 64 bits (21 bits per axis, offset by 2^20).

@@ -46,6 +46,14 @@ nlohmann::json summaryJson(const FlightResult& r, const RunInfo& info) {
   j["path_length_m"] = r.path_length_m;
   j["final_position"] = {r.final_position.x(), r.final_position.y(), r.final_position.z()};
   j["events"] = r.events.size();
+  // the columns of the paper's Table I (planner figures are 0 without the autonomous mission)
+  j["failure_detail"] = r.failure_detail;
+  j["replans"] = r.replans;
+  j["emergency_stops"] = r.emergency_stops;
+  j["frontend_ms_median"] = median(r.frontend_ms);
+  j["optimize_ms_median"] = median(r.optimizer_ms);
+  j["mapping_ms_median"] = median(r.map_integrate_ms);
+  j["esdf_ms_median"] = 0.0;  // no ESDF is built by this planner
   return j;
 }
 
