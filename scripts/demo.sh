@@ -6,4 +6,4 @@ cd "$(dirname "$0")/.."
 bash scripts/setup-deps.sh
 bash scripts/build.sh
 mkdir -p out/demo
-build/bin/quadsim fly --world worlds/default.yaml --out out/demo --video out/demo/video.mp4 "$@"
+build/bin/quadsim fly --world worlds/default.yaml --planner mjps --out out/demo --video out/demo/video.mp4 "$@"

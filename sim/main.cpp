@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <sstream>
 #include <iostream>
 #include <optional>
 
@@ -27,7 +29,7 @@ namespace fs = std::filesystem;
 constexpr int kExitOk = 0, kExitInternal = 1, kExitBadInput = 2, kExitMissionFailed = 3;
 
 struct FlyOptions {
-  std::string world, reference = "waypoints", video, out = "out/fly", config, model;
+  std::string world, reference = "waypoints", video, out = "out/fly", config, model, planner;
   std::vector<std::string> sets;
   double duration = 0;
   std::uint64_t seed = 1;
@@ -58,6 +60,10 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
     setup.record_depth_returns = true;
   }
   setup.reference = sim::parseReferenceKind(o.reference);
+  if (!o.planner.empty()) {
+    if (o.planner != "mjps") throw worlds::InputError("--planner: only 'mjps' is available");
+    setup.reference = sim::ReferenceKind::kPlanner;
+  }
   if (o.duration < 0) throw worlds::InputError("--duration: must be >= 0");
   setup.duration_s = o.duration;
   setup.seed = o.seed;
@@ -137,6 +143,100 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
   return result.success ? kExitOk : kExitMissionFailed;
 }
 
+struct SweepOptions {
+  std::string type = "forest", seeds = "1-20", planner = "mjps", out = "out/sweep", config;
+  std::vector<std::string> sets;
+  double density = 0.28;
+  bool quiet = false;
+};
+
+// Wilson score interval for k successes of n at 95 %
+std::pair<double, double> wilson(int k, int n) {
+  if (n == 0) return {0, 1};
+  const double z = 1.96, p = double(k) / n, d = 1 + z * z / n;
+  const double c = (p + z * z / (2 * n)) / d;
+  const double h = z * std::sqrt(p * (1 - p) / n + z * z / (4.0 * n * n)) / d;
+  return {std::max(0.0, c - h), std::min(1.0, c + h)};
+}
+
+int runSweep(const SweepOptions& o) {
+  if (o.type != "forest") throw worlds::InputError("--type: only 'forest' is available");
+  if (o.planner != "mjps") throw worlds::InputError("--planner: only 'mjps' is available");
+  long first = 0, last = 0;
+  char dash = 0;
+  std::istringstream in(o.seeds);
+  if (!(in >> first >> dash >> last) || dash != '-' || first < 0 || last < first ||
+      last - first > 100000)
+    throw worlds::InputError("--seeds: expected A-B with 0 <= A <= B (got '" + o.seeds + "')");
+  makeDirectory(o.out);
+  const sim::Config config = loadConfig(o.config, o.sets);
+  std::ofstream runs(o.out + "/runs.jsonl");
+  if (!runs) throw worlds::InputError(o.out + "/runs.jsonl: cannot write");
+  const char* columns[] = {"path_length_m",      "avg_speed_mps",      "max_speed_mps",
+                           "optimize_ms_median", "frontend_ms_median", "mapping_ms_median",
+                           "esdf_ms_median",     "replans",            "min_clearance_m",
+                           "tracking_rms_m"};
+  std::map<std::string, std::vector<double>> values;
+  std::map<std::string, int> failures;
+  int successes = 0, done = 0;
+  const long total = last - first + 1;
+  for (long seed = first; seed <= last; ++seed) {
+    worlds::ForestParams forest;
+    forest.seed = static_cast<std::uint64_t>(seed);
+    forest.density = o.density;
+    worlds::validate(forest);
+    sim::FlightSetup setup;
+    setup.world = worlds::randomForest(forest);
+    setup.config = config;
+    setup.reference = sim::ReferenceKind::kPlanner;
+    setup.seed = static_cast<std::uint64_t>(seed);
+    const sim::FlightResult r = sim::fly(setup);
+    const std::string world_name = "forest_seed" + std::to_string(seed);
+    nlohmann::json j = sim::summaryJson(r, sim::RunInfo{world_name, "planner", setup.seed});
+    j["density"] = o.density;
+    runs << j.dump() << "\n";
+    runs.flush();
+    ++done;
+    if (r.success) {
+      ++successes;
+    } else {
+      ++failures[r.failure_reason];
+      // keep what is needed to replay it: quadsim fly --world DIR/seed_N/world.yaml --planner mjps
+      const std::string dir = o.out + "/seed_" + std::to_string(seed);
+      makeDirectory(dir);
+      std::ofstream(dir + "/world.yaml") << worlds::toYaml(setup.world);
+      sim::writeJson(dir + "/summary.json", j);
+      sim::writeTimeline(dir + "/timeline.csv", r);
+      sim::writeEvents(dir + "/events.jsonl", r);
+    }
+    for (const char* c : columns)
+      if (j[c].is_number()) values[c].push_back(j[c].get<double>());
+    if (!o.quiet) {
+      std::fprintf(stderr, "\r[sweep] %d/%ld runs, %d successes  (seed %ld: %s)      ", done,
+                   total, successes, seed, r.success ? "success" : r.failure_reason.c_str());
+      std::fflush(stderr);
+    }
+  }
+  if (!o.quiet) std::fprintf(stderr, "\n");
+  const auto [lo, hi] = wilson(successes, done);
+  nlohmann::json sweep{{"type", o.type},
+                       {"planner", o.planner},
+                       {"seeds", o.seeds},
+                       {"density", o.density},
+                       {"runs", done},
+                       {"successes", successes},
+                       {"success_rate", done ? double(successes) / done : 0.0},
+                       {"success_rate_ci95", {lo, hi}},
+                       {"ci_method", "Wilson score interval"},
+                       {"failures", failures}};
+  for (const char* c : columns) sweep[std::string(c) + "_median_of_runs"] = sim::median(values[c]);
+  sim::writeJson(o.out + "/sweep.json", sweep);
+  std::printf("sweep: %d/%d successes (%.1f %%, 95%% CI %.1f-%.1f %%); runs in %s/runs.jsonl\n",
+              successes, done, done ? 100.0 * successes / done : 0.0, 100 * lo, 100 * hi,
+              o.out.c_str());
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -157,6 +257,21 @@ int main(int argc, char** argv) {
   fly_cmd->add_option("--set", fly.sets, "override a config key: key.path=value (repeatable)");
   fly_cmd->add_option("--model", fly.model, "vehicle MJCF (default: models/quadrotor.xml)");
   fly_cmd->add_flag("--quiet", fly.quiet, "no progress line");
+  fly_cmd->add_option("--planner", fly.planner,
+                      "mjps: fly the autonomous mission (same as --reference planner)");
+
+  // quadsim sweep
+  SweepOptions sweep;
+  CLI::App* sweep_cmd =
+      app.add_subcommand("sweep", "success rate of the autonomous mission over seeded worlds");
+  sweep_cmd->add_option("--type", sweep.type, "world type (forest)")->capture_default_str();
+  sweep_cmd->add_option("--seeds", sweep.seeds, "seed range A-B")->capture_default_str();
+  sweep_cmd->add_option("--density", sweep.density, "pillars per m²")->capture_default_str();
+  sweep_cmd->add_option("--planner", sweep.planner, "planner (mjps)")->capture_default_str();
+  sweep_cmd->add_option("--out", sweep.out, "output directory")->capture_default_str();
+  sweep_cmd->add_option("--config", sweep.config, "YAML config file");
+  sweep_cmd->add_option("--set", sweep.sets, "override a config key: key.path=value");
+  sweep_cmd->add_flag("--quiet", sweep.quiet, "no progress line");
 
   // quadsim eval-map
   FlyOptions eval;
@@ -234,6 +349,13 @@ int main(int argc, char** argv) {
 
   try {
     if (fly_cmd->parsed()) return runFly(fly);
+    if (sweep_cmd->parsed()) {
+      try {
+        return runSweep(sweep);
+      } catch (const std::invalid_argument& e) {
+        throw worlds::InputError(e.what());
+      }
+    }
     if (eval_cmd->parsed()) {
       return runFly(eval, true);  // the map is evaluated even when the scan flight fails
     }

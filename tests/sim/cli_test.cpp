@@ -127,3 +127,43 @@ TEST_F(Cli, RandomWorldIsValidAndSeeded) {
 }
 
 }  // namespace
+
+namespace {
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// the autonomous mission: perception -> map -> trajectory manager -> cascade, default world
+TEST_F(Cli, AutonomousMissionThroughTheDefaultWorld) {
+  const std::string out = (dir_ / "auto").string();
+  const CliRun r =
+      quadsim("fly --world " + world("default.yaml") + " --planner mjps --out " + out + " --quiet");
+  EXPECT_EQ(r.code, 0) << r.output;
+  const std::string summary = readFile(fs::path(out) / "summary.json");
+  EXPECT_NE(summary.find("\"success\": true"), std::string::npos) << summary;
+  for (const char* key : {"\"replans\"", "\"frontend_ms_median\"", "\"optimize_ms_median\"",
+                          "\"mapping_ms_median\"", "\"esdf_ms_median\""})
+    EXPECT_NE(summary.find(key), std::string::npos) << key;
+  EXPECT_EQ(quadsim("fly --world " + world("default.yaml") + " --planner ego --quiet").code, 2);
+}
+
+TEST_F(Cli, SweepRejectsBadInputAndWritesItsOutputs) {
+  EXPECT_EQ(quadsim("sweep --seeds 5-1 --quiet --out " + (dir_ / "s0").string()).code, 2);
+  EXPECT_EQ(quadsim("sweep --seeds x --quiet --out " + (dir_ / "s0").string()).code, 2);
+  EXPECT_EQ(quadsim("sweep --type maze --quiet --out " + (dir_ / "s0").string()).code, 2);
+  EXPECT_EQ(quadsim("sweep --density -1 --seeds 1-1 --quiet --out " + (dir_ / "s0").string()).code,
+            2);
+  const fs::path out = dir_ / "sweep";
+  const CliRun r = quadsim("sweep --seeds 1-1 --quiet --out " + out.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  const std::string sweep = readFile(out / "sweep.json");
+  EXPECT_NE(sweep.find("\"runs\": 1"), std::string::npos) << sweep;
+  EXPECT_NE(sweep.find("\"success_rate_ci95\""), std::string::npos) << sweep;
+  EXPECT_NE(readFile(out / "runs.jsonl").find("\"seed\":1"), std::string::npos);
+}
+
+}  // namespace
