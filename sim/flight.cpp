@@ -41,22 +41,44 @@ bool finite(const controllers::VehicleState& s) {
 // the autonomous mission's setpoints: the manager's trajectory, in sim time from t0
 class ManagerReference final : public Reference {
  public:
-  ManagerReference(const planner::manager::TrajectoryManager& m, double yaw) : m_(m), yaw_(yaw) {}
-  void setStart(double t0) { t0_ = t0; }
+  ManagerReference(const planner::manager::TrajectoryManager& m, double yaw)
+      : m_(m), yaw0_(yaw), yaw_(yaw) {}
+  /// The mission starts at sim time t0; the yaw profile starts again (sampling for drawing may
+  /// have run it before).
+  void setStart(double t0) {
+    t0_ = t0;
+    yaw_ = yaw0_;
+    last_t_ = 0;
+  }
   controllers::Setpoint sample(double t) const override {
     controllers::Setpoint sp;
     sp.position = m_.evaluate(t0_ + t, 0);
     sp.velocity = m_.evaluate(t0_ + t, 1);
     sp.acceleration = m_.evaluate(t0_ + t, 2);
     sp.jerk = m_.evaluate(t0_ + t, 3);
+    // face where the trajectory goes 0.5 s from now, so that the depth camera (fixed to the
+    // body) sees the space the vehicle is about to fly through; unwrapped, turning at most
+    // kYawRate from the last sample
+    const Eigen::Vector3d ahead = m_.evaluate(t0_ + t + 0.5, 1);
+    const double dt = std::clamp(t - last_t_, 0.0, 0.1);
+    last_t_ = t;
+    if (ahead.head<2>().norm() > 0.3) {
+      double target = std::atan2(ahead.y(), ahead.x());
+      while (target - yaw_ > std::numbers::pi) target -= 2 * std::numbers::pi;
+      while (target - yaw_ < -std::numbers::pi) target += 2 * std::numbers::pi;
+      yaw_ += std::clamp(target - yaw_, -kYawRate * dt, kYawRate * dt);
+    }
     sp.yaw = yaw_;
     return sp;
   }
   double duration() const override { return m_.endTime() - t0_; }
 
  private:
+  static constexpr double kYawRate = 2.5;  // rad/s
   const planner::manager::TrajectoryManager& m_;
-  double yaw_, t0_ = 0;
+  double yaw0_;
+  mutable double yaw_, last_t_ = 0;  // sampled forward in time by the control loop
+  double t0_ = 0;
 };
 
 std::vector<Eigen::Vector3d> samplePiece(const planner::manager::TrajectoryPiece& p) {
@@ -184,6 +206,7 @@ FlightResult fly(const FlightSetup& s) {
   std::vector<Eigen::Vector3d> planned_path = result.global_path;
   std::string last_plan_problem;
   double next_replan = 0;
+  std::uint64_t planned_map_version = 0;  // the map version the manager last checked
   const Eigen::Vector3d mission_end = mission->sample(mission->duration()).position;
   auto landing =
       makeRestToRest({mission_end, Eigen::Vector3d(mission_end.x(), mission_end.y(), ground_z)},
@@ -433,7 +456,8 @@ FlightResult fly(const FlightSetup& s) {
     }
     // the trajectory manager: at 10 Hz and after each map update, during the mission
     if (autonomous && fsm.state() == FlightState::kMission && result.map &&
-        (t >= next_replan || result.map->lastUpdate().changed)) {
+        (t >= next_replan || result.map->version() != planned_map_version)) {
+      planned_map_version = result.map->version();
       const planner::map::VoxelMap& map = *result.map;
       planner::manager::MapView view;
       view.resolution = map.resolution();
@@ -461,7 +485,14 @@ FlightResult fly(const FlightSetup& s) {
       } else if (report.outcome != UpdateOutcome::kClear) {
         last_plan_problem = report.detail;
       }
+      if (s.on_plan_failure && report.plan && report.plan->status !=
+                                                   planner::manager::LocalPlanStatus::kSuccess &&
+          manager.lastProblem())
+        s.on_plan_failure(t, *manager.lastProblem());
       if (report.outcome != UpdateOutcome::kClear) {
+        result.planner_events.push_back({t, toString(report.outcome), report.detail,
+                                         report.collision_time, st.position,
+                                         report.plan ? report.plan->attempts : 0});
         planned_path.clear();
         for (double u = t; u < std::min(manager.endTime(), t + 60.0); u += 0.05)
           planned_path.push_back(manager.evaluate(u, 0));
@@ -498,6 +529,17 @@ FlightResult fly(const FlightSetup& s) {
                   "collision of " + c->vehicle_geom + " with " + c->obstacle);
       break;
     }
+  }
+
+  if (s.on_finish) {
+    FrameContext frame{&mw, std::min(step, max_steps) * dt, fsm.state(), &result.reference_path,
+                       &result.flown_path, result.map.get()};
+    if (autonomous) {
+      frame.planned_path = &planned_path;
+      frame.local_paths = &result.local_paths;
+      frame.guide_paths = &result.guide_paths;
+    }
+    s.on_finish(frame);
   }
 
   // outcome

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "controllers/flight_state_machine.hpp"
+#include "planner/manager/trajectory_manager.hpp"
 #include "planner/map/voxel_map.hpp"
 #include "sim/config.hpp"
 #include "sim/mujoco_world.hpp"
@@ -65,6 +66,11 @@ struct FlightSetup {
   bool record_depth_returns = false;
   double frame_rate_hz = 0;  ///< calls of on_frame per simulated second (0: none)
   std::function<void(const FrameContext&)> on_frame;
+  /// autonomous missions: called with the local problem of every manager update whose local
+  /// plan failed (diagnostics)
+  std::function<void(double, const planner::manager::LocalProblem&)> on_plan_failure;
+  /// called once at the end of the run, with the world still there (for a final top view)
+  std::function<void(const FrameContext&)> on_finish;
   /// called about once per simulated second with (time, planned end time, state)
   std::function<void(double, double, controllers::FlightState)> on_progress;
 };
@@ -100,6 +106,16 @@ struct FlightResult {
   std::shared_ptr<planner::map::VoxelMap> map;
   /// with record_depth_returns: packed voxel index (see packIndex) -> frames with a return in it
   std::unordered_map<std::uint64_t, int> depth_return_frames;
+  /// autonomous missions: every manager update that did something other than find the way clear
+  struct PlannerEvent {
+    double time = 0;            ///< s, sim time of the update
+    std::string outcome;        ///< replanned, replan_failed, emergency_stop, resumed, holding
+    std::string detail;         ///< local planner status (or why no plan was tried)
+    double collision_time = -1; ///< s, sim time of the collision found ahead (-1: none)
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< vehicle position
+    int attempts = 0;           ///< back-end attempts of the local plan
+  };
+  std::vector<PlannerEvent> planner_events;
   // autonomous missions: replans (local parts spliced in) and wall times per local plan
   int replans = 0;
   int emergency_stops = 0;

@@ -9,6 +9,24 @@
 
 namespace quadsim::sim {
 
+namespace {
+
+// the paths of a frame as overlays, `scale` times thicker (the top view is zoomed out)
+std::vector<render::Polyline> pathOverlays(const FrameContext& f, double scale) {
+  std::vector<render::Polyline> out;
+  out.push_back(render::Polyline{*f.reference_path, {0.15f, 0.45f, 1.0f, 0.9f}, 0.015 * scale});
+  if (f.local_paths)
+    for (const auto& p : *f.local_paths)
+      out.push_back(render::Polyline{p, {0.95f, 0.1f, 0.1f, 1.0f}, 0.018 * scale});
+  if (f.guide_paths)
+    for (const auto& p : *f.guide_paths)
+      out.push_back(render::Polyline{p, {0.1f, 0.85f, 0.2f, 0.8f}, 0.008 * scale});
+  out.push_back(render::Polyline{*f.flown_path, {1.0f, 0.55f, 0.1f, 1.0f}, 0.02 * scale});
+  return out;
+}
+
+}  // namespace
+
 FlightVideo::FlightVideo(const std::string& path, const VideoConfig& config,
                          const worlds::World& world)
     : config_(config), world_(world) {
@@ -30,9 +48,7 @@ void FlightVideo::onFrame(const FrameContext& frame) {
     chase_camera_ = mj_name2id(model, mjOBJ_CAMERA, "chase");
     if (chase_camera_ < 0) throw std::runtime_error("video: the model has no camera named 'chase'");
   }
-  std::vector<render::Polyline> overlays;
-  overlays.push_back(render::Polyline{*frame.reference_path, {0.15f, 0.45f, 1.0f, 0.9f}, 0.015});
-  overlays.push_back(render::Polyline{*frame.flown_path, {1.0f, 0.55f, 0.1f, 1.0f}, 0.02});
+  std::vector<render::Polyline> overlays = pathOverlays(frame, 1.0);
 
   // occupied voxels near the vehicle
   std::vector<render::Box> boxes;
@@ -59,8 +75,8 @@ void FlightVideo::onFrame(const FrameContext& frame) {
     top.region_min = world_.bounds_min;
     top.region_max = world_.bounds_max;
     const int iw = w * 2 / 5, ih = h * 2 / 5;
-    overlays[0].width = overlays[1].width = 0.06;  // thicker lines: the top view is zoomed out
-    renderer_->render(frame.world->data(), top, overlays, w - iw - 8, h - ih - 8, iw, ih, boxes);
+    renderer_->render(frame.world->data(), top, pathOverlays(frame, 3.5), w - iw - 8, h - ih - 8,
+                      iw, ih, boxes);
   }
   encoder_->addFrame(renderer_->read());
   render_seconds_ +=
@@ -70,5 +86,30 @@ void FlightVideo::onFrame(const FrameContext& frame) {
 void FlightVideo::finish() { encoder_->finish(); }
 
 long FlightVideo::frames() const { return encoder_->frames(); }
+
+render::Image renderTopView(const worlds::World& world, const FrameContext& frame, int width,
+                            int height) {
+  render::GlContext gl(width, height);
+  gl.makeCurrent();
+  mjModel* model = frame.world->model();
+  std::vector<render::Box> boxes;
+  if (frame.map) {
+    const double half = frame.map->resolution() / 2;
+    frame.map->forEachOccupied([&](const planner::map::Index& i) {
+      const Eigen::Vector3d c = frame.map->centerOf(i);
+      if (c.z() >= 0.2 && boxes.size() < 40000) boxes.push_back(render::Box{c, half});
+    });
+  }
+  const std::vector<render::Polyline> overlays = pathOverlays(frame, 3.0);
+  size_t geoms = boxes.size() + 1000;
+  for (const auto& p : overlays) geoms += p.points.size();
+  render::SceneRenderer renderer(model, width, height, static_cast<int>(geoms));
+  render::View top;
+  top.kind = render::View::Kind::kTop;
+  top.region_min = world.bounds_min;
+  top.region_max = world.bounds_max;
+  renderer.render(frame.world->data(), top, overlays, 0, 0, width, height, boxes);
+  return renderer.read();
+}
 
 }  // namespace quadsim::sim

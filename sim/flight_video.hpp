@@ -1,6 +1,7 @@
 #pragma once
-// Renders a flight to MP4: the chase view with a top-view inset, the reference path (blue) and
-// the flown path (orange) drawn into the scene.
+// Renders a flight to MP4: the chase view with a top-view inset, the reference (global) path in
+// blue, the flown path in orange and, for autonomous missions, the replaced local parts in red
+// and their guide paths in green (the paper's Fig. 16), with the occupied voxels.
 
 #include <memory>
 #include <string>
@@ -9,6 +10,7 @@
 #include "sim/flight.hpp"
 
 namespace quadsim::render {
+struct Image;
 class GlContext;
 class SceneRenderer;
 class VideoEncoder;
@@ -41,5 +43,10 @@ class FlightVideo {
   int chase_camera_ = -1;
   double render_seconds_ = 0;
 };
+
+/// A top view of the whole world at the frame's moment: world, occupied voxels of the map,
+/// paths as in the video. Makes its own GL context; throws std::runtime_error on failure.
+render::Image renderTopView(const worlds::World& world, const FrameContext& frame, int width,
+                            int height);
 
 }  // namespace quadsim::sim

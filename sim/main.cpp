@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "bench/bench.hpp"
+#include "render/video_encoder.hpp"
 #include "sim/config.hpp"
 #include "sim/flight.hpp"
 #include "sim/flight_video.hpp"
@@ -86,6 +87,13 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
     };
   }
 
+  // autonomous missions: a top view of the whole flight (world, map, paths) at the end
+  const bool topview = setup.reference == sim::ReferenceKind::kPlanner;
+  if (topview) {
+    setup.on_finish = [&](const sim::FrameContext& f) {
+      render::writePng(o.out + "/topview.png", sim::renderTopView(setup.world, f, 1600, 900));
+    };
+  }
   const sim::FlightResult result = sim::fly(setup);
   if (video) video->finish();
   if (!o.quiet) std::fprintf(stderr, "\n");
@@ -190,6 +198,10 @@ int runSweep(const SweepOptions& o) {
     setup.config = config;
     setup.reference = sim::ReferenceKind::kPlanner;
     setup.seed = static_cast<std::uint64_t>(seed);
+    render::Image topview;
+    setup.on_finish = [&](const sim::FrameContext& f) {
+      topview = sim::renderTopView(setup.world, f, 1600, 900);
+    };
     const sim::FlightResult r = sim::fly(setup);
     const std::string world_name = "forest_seed" + std::to_string(seed);
     nlohmann::json j = sim::summaryJson(r, sim::RunInfo{world_name, "planner", setup.seed});
@@ -208,6 +220,7 @@ int runSweep(const SweepOptions& o) {
       sim::writeJson(dir + "/summary.json", j);
       sim::writeTimeline(dir + "/timeline.csv", r);
       sim::writeEvents(dir + "/events.jsonl", r);
+      render::writePng(dir + "/topview.png", topview);
     }
     for (const char* c : columns)
       if (j[c].is_number()) values[c].push_back(j[c].get<double>());

@@ -105,6 +105,17 @@ void writeEvents(const std::string& path, const FlightResult& r) {
                      {"reason", e.reason}};
     out << j.dump() << "\n";
   }
+  for (const FlightResult::PlannerEvent& e : r.planner_events) {
+    out << nlohmann::json{{"t", e.time},
+                          {"type", "planner"},
+                          {"outcome", e.outcome},
+                          {"detail", e.detail},
+                          {"collision_ahead_t", e.collision_time},
+                          {"position", {e.position.x(), e.position.y(), e.position.z()}},
+                          {"attempts", e.attempts}}
+               .dump()
+        << "\n";
+  }
   if (r.collided) {
     out << nlohmann::json{{"t", r.collision_time_s},
                           {"type", "collision"},

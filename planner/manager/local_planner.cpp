@@ -75,6 +75,12 @@ trajectory::UniformBspline splineAlongPath(const std::vector<Eigen::Vector3d>& p
   return trajectory::fitBspline(points, ts, start, end);
 }
 
+double LocalPlanner::guessSpeed(int attempt) const {
+  // later attempts slow down: more time to get round what the faster guess could not
+  const int slower = std::max(0, attempt - 1);
+  return std::max(0.25, params_.reference_speed * std::pow(0.7, slower));
+}
+
 LocalPlanResult LocalPlanner::plan(const search::Grid3& grid, const GridFrame& frame,
                                    const trajectory::BoundaryState& start,
                                    const trajectory::BoundaryState& end,
@@ -117,7 +123,7 @@ LocalPlanResult LocalPlanner::plan(const search::Grid3& grid, const GridFrame& f
     ++r.attempts;
     trajectory::UniformBspline spline =
         attempt == 0 && initial ? *initial
-                                : splineAlongPath(r.guide, params_.reference_speed * vmax,
+                                : splineAlongPath(r.guide, guessSpeed(attempt) * vmax,
                                                   params_.knot_span, start, end);
     optimize::OptimizerResult o = optimize::optimizeBspline(spline, r.guide, occupied, op);
     r.iterations += o.iterations;

@@ -117,11 +117,12 @@ std::shared_ptr<const TrajectoryPiece> makeHold(const Eigen::Vector3d& p, double
 }
 
 std::shared_ptr<const TrajectoryPiece> makeBrake(const trajectory::BoundaryState& s,
-                                                 double max_accel) {
+                                                 double max_accel, double z_min, double z_max) {
   double T = std::max(0.3, 1.5 * s.velocity.norm() / max_accel + 0.1);
   for (int round = 0; round < 20; ++round) {
     // stop where constant deceleration would: p + v T / 2 (+ the acceleration's share)
-    const Eigen::Vector3d p1 = s.position + s.velocity * T / 2 + s.acceleration * T * T / 12;
+    Eigen::Vector3d p1 = s.position + s.velocity * T / 2 + s.acceleration * T * T / 12;
+    p1.z() = std::clamp(p1.z(), std::min(z_min, s.position.z()), std::max(z_max, s.position.z()));
     auto q = std::make_shared<QuinticPiece>(s, p1, T);
     double a = 0;
     for (double t = 0; t <= T; t += T / 50) a = std::max(a, q->evaluate(t, 2).norm());
@@ -244,8 +245,16 @@ double TrajectoryManager::firstCollision(double from, double to, const MapView& 
 UpdateReport TrajectoryManager::update(double now, const MapView& map) {
   if (timeline_.pieces().empty()) return {};
   if (stopped_) return resume(now, map);
+  // a vehicle inside the inflated map (see start_clear_m) is leaving it: the check starts where
+  // the trajectory is start_clear_m away from here
+  double from = now;
+  const Eigen::Vector3d here = timeline_.evaluate(now, 0);
+  if (map.blocked(here))
+    while (from < timeline_.endTime() &&
+           (timeline_.evaluate(from, 0) - here).norm() <= params_.start_clear_m)
+      from += params_.check_step_s;
   const double t_hit =
-      firstCollision(now, std::min(now + params_.horizon_s, timeline_.endTime()), map);
+      firstCollision(from, std::min(now + params_.horizon_s, timeline_.endTime()), map);
   if (t_hit < 0) return {};
   return replaceCollision(now, t_hit, map);
 }
@@ -276,6 +285,16 @@ std::optional<LocalPlanResult> TrajectoryManager::planBetween(
       for (int x = 0; x < size.x(); ++x)
         if (map.blocked(frame.centre(search::Index(x, y, z))))
           grid.setBlocked(search::Index(x, y, z), true);
+  // a start within the inflated map (after braking near an obstacle, or a map that grew around
+  // the vehicle) is cleared within start_clear_m, so that the plan can lead out of it
+  const search::Index s0 = frame.toIndex(a.position);
+  const int clear = static_cast<int>(std::ceil(params_.start_clear_m / res));
+  if (grid.blocked(s0))
+    for (int dz = -clear; dz <= clear; ++dz)
+      for (int dy = -clear; dy <= clear; ++dy)
+        for (int dx = -clear; dx <= clear; ++dx)
+          if (Eigen::Vector3d(dx, dy, dz).norm() * res <= params_.start_clear_m)
+            grid.setBlocked(s0 + search::Index(dx, dy, dz), false);
   // initial trajectory: the current one between the joints (`through` is uniform in time over
   // through_duration), re-fitted with the ends' states kept (eq. 6-8)
   std::optional<trajectory::UniformBspline> initial;
@@ -290,7 +309,9 @@ std::optional<LocalPlanResult> TrajectoryManager::planBetween(
     }
     initial = trajectory::fitBspline(points, through_duration / K, a, b);
   }
-  return local_.plan(grid, frame, a, b, initial);
+  LocalPlanResult r = local_.plan(grid, frame, a, b, initial);
+  last_problem_ = LocalProblem{std::move(grid), frame, a, b, initial, r};
+  return r;
 }
 
 UpdateReport TrajectoryManager::replaceCollision(double now, double t_hit, const MapView& map) {
@@ -334,7 +355,8 @@ UpdateReport TrajectoryManager::replaceCollision(double now, double t_hit, const
   } else if (t_hit - now <= params_.emergency_time_s) {
     // no plan and the collision is close: brake to a stop and hover; the rest waits
     suspended_ = timeline_.tail(now);
-    auto brake = makeBrake(timeline_.state(now), params_.local.optimizer.max_acceleration);
+    auto brake = makeBrake(timeline_.state(now), params_.local.optimizer.max_acceleration,
+                           params_.z_min, params_.z_max);
     const Eigen::Vector3d stop = brake->evaluate(brake->duration(), 0);
     timeline_.replace(now, kInf, brake, PieceKind::kBrake);
     timeline_.append(makeHold(stop, 1e6), PieceKind::kHold);

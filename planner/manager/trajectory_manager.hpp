@@ -76,9 +76,11 @@ struct ManagerParams {
   double lead_s = 0.25;           ///< s: a replaced part starts at least this far ahead (latency)
   double margin_before_s = 0.6;   ///< s of free trajectory kept before a collision
   double margin_after_s = 0.6;    ///< s of free trajectory required after it
-  double emergency_time_s = 1.2;  ///< s: a collision this close with no plan brakes to a stop
+  double emergency_time_s = 2.0;  ///< s: a collision this close with no plan brakes to a stop
   double box_margin_m = 2.0;      ///< m: the search grid spans the colliding part plus this
   double z_min = 0.3, z_max = 3.0;  ///< m: altitude band of local plans (grid outside: blocked)
+  double start_clear_m = 0.3;     ///< m: a start inside the inflated map is cleared this far
+                                  ///< (and the check ahead starts beyond it)
 };
 
 /// What one update did.
@@ -90,6 +92,15 @@ struct UpdateReport {
   double collision_time = -1;  ///< manager time of the first collision found, -1: none
   std::string detail;          ///< local planner status on failure
   std::optional<LocalPlanResult> plan;  ///< the local plan tried, if any
+};
+
+/// One local planning problem as the manager posed it (kept for diagnostics).
+struct LocalProblem {
+  search::Grid3 grid;
+  GridFrame frame;
+  trajectory::BoundaryState start, end;
+  std::optional<trajectory::UniformBspline> initial;
+  std::optional<LocalPlanResult> result;
 };
 
 /// Not thread-safe; the caller owns time (manager time = the caller's clock).
@@ -113,6 +124,9 @@ class TrajectoryManager {
   const std::vector<double>& frontendMs() const { return frontend_ms_; }
   const std::vector<double>& optimizerMs() const { return optimizer_ms_; }
 
+  /// The last local problem posed (grid, ends, initial guess, result), if any.
+  const std::optional<LocalProblem>& lastProblem() const { return last_problem_; }
+
   /// The first time in [from, to] at which the timeline is blocked, or -1.
   double firstCollision(double from, double to, const MapView& map) const;
 
@@ -135,15 +149,17 @@ class TrajectoryManager {
   std::vector<std::vector<Eigen::Vector3d>> guides_;
   int replans_ = 0;
   std::vector<double> frontend_ms_, optimizer_ms_;
+  std::optional<LocalProblem> last_problem_;
 };
 
 /// Adapters.
 std::shared_ptr<const TrajectoryPiece> makePiece(const trajectory::PiecewisePolynomial& p);
 std::shared_ptr<const TrajectoryPiece> makePiece(const trajectory::UniformBspline& s);
 /// Brakes from state `s` to rest along a quintic (per axis) in the shortest time that keeps
-/// the acceleration norm within `max_accel`, then holds.
+/// the acceleration norm within `max_accel`, stopping at an altitude within [z_min, z_max]
+/// (or at the current one when it is outside).
 std::shared_ptr<const TrajectoryPiece> makeBrake(const trajectory::BoundaryState& s,
-                                                 double max_accel);
+                                                 double max_accel, double z_min, double z_max);
 std::shared_ptr<const TrajectoryPiece> makeHold(const Eigen::Vector3d& p, double duration);
 
 }  // namespace quadsim::planner::manager

@@ -42,7 +42,8 @@ struct VoxelMapParams {
   /// 32, 16 and 8 voxel steps from the camera), approximating each skipped ray by one that
   /// runs within a voxel of it; image-border pixels always cast, so the frustum's edges clear.
   bool early_termination = false;
-  double inflation_radius = 0.29;  ///< m: vehicle radius (0.19) + margin (0.1)
+  double inflation_radius = 0.4;  ///< m: vehicle radius (0.19) + margin (0.21: surfaces seen
+                                  ///< at grazing angles leave free voxels up to a voxel deep)
   /// m: the window recentres when the vehicle is farther than this from the window centre
   double recenter_distance = 1.0;
 };

@@ -22,6 +22,7 @@ DepthImage wall(const CameraIntrinsics& k, float d) {
 VoxelMapParams smallMap() {
   VoxelMapParams p;
   p.window_size = Eigen::Vector3d(12.8, 12.8, 6.4);
+  p.inflation_radius = 0.29;  // 3 voxels: the expectations below count them
   return p;
 }
 

@@ -19,6 +19,24 @@ ControlPoints straightThrough() {
 }
 const std::vector<Eigen::Vector3d> kGuide{{-2, 0, 1}, {-0.6, 0.9, 1}, {0.6, 0.9, 1}, {2, 0, 1}};
 
+// dJc/dQ equals central finite differences (relative error <= 1e-5) at every coordinate
+void expectGradientMatchesFiniteDifferences(const ControlPoints& q,
+                                            const std::vector<std::vector<GuidePair>>& pairs,
+                                            double d_safe) {
+  ControlPoints g(q.size(), Eigen::Vector3d::Zero());
+  collisionCost(q, pairs, d_safe, &g);
+  for (size_t i = 0; i < q.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      ControlPoints a = q, b = q;
+      a[i][k] += 1e-6;
+      b[i][k] -= 1e-6;
+      const double fd =
+          (collisionCost(a, pairs, d_safe, nullptr) - collisionCost(b, pairs, d_safe, nullptr)) /
+          2e-6;
+      ASSERT_NEAR(g[i][k], fd, 1e-5 * std::max(1.0, std::abs(fd))) << i << " " << k;
+    }
+}
+
 TEST(SafetyZeroPoints, PairsForControlPointsInsideWithNegativeDistance) {
   const ControlPoints q = straightThrough();
   std::vector<std::vector<GuidePair>> pairs;
@@ -53,17 +71,7 @@ TEST(SafetyZeroPoints, CollisionGradientEqualsFiniteDifferences) {
   for (int t = 0; t < 20; ++t) {
     ControlPoints q = q0;
     for (auto& p : q) p += Eigen::Vector3d(n(rng), n(rng), n(rng));  // inside, near and far
-    ControlPoints g(q.size(), Eigen::Vector3d::Zero());
-    collisionCost(q, pairs, 0.3, &g);
-    for (size_t i = 0; i < q.size(); ++i)
-      for (int k = 0; k < 3; ++k) {
-        ControlPoints a = q, b = q;
-        a[i][k] += 1e-6;
-        b[i][k] -= 1e-6;
-        const double fd =
-            (collisionCost(a, pairs, 0.3, nullptr) - collisionCost(b, pairs, 0.3, nullptr)) / 2e-6;
-        ASSERT_NEAR(g[i][k], fd, 1e-5 * std::max(1.0, std::abs(fd))) << i << " " << k;
-      }
+    expectGradientMatchesFiniteDifferences(q, pairs, 0.3);
   }
 }
 
@@ -88,17 +96,8 @@ TEST(SafetyZeroPoints, CurveCollisionBetweenFreeControlPointsGetsACurvePair) {
   EXPECT_EQ(updateGuidePairs(q, guide, wall, 0.01, pairs), curve_witnesses);
   // the pairs' cost is positive and its gradient equals finite differences, over all four
   // control points of each guided curve point
-  ControlPoints g(q.size(), Eigen::Vector3d::Zero());
-  EXPECT_GT(collisionCost(q, pairs, 0.2, &g), 0.0);
-  for (size_t i = 0; i < q.size(); ++i)
-    for (int k = 0; k < 3; ++k) {
-      ControlPoints a = q, b = q;
-      a[i][k] += 1e-6;
-      b[i][k] -= 1e-6;
-      const double fd =
-          (collisionCost(a, pairs, 0.2, nullptr) - collisionCost(b, pairs, 0.2, nullptr)) / 2e-6;
-      ASSERT_NEAR(g[i][k], fd, 1e-5 * std::max(1.0, std::abs(fd))) << i << " " << k;
-    }
+  EXPECT_GT(collisionCost(q, pairs, 0.2, nullptr), 0.0);
+  expectGradientMatchesFiniteDifferences(q, pairs, 0.2);
 }
 
 TEST(SafetyZeroPoints, DescentOnTheCollisionCostLeavesTheObstacle) {
