@@ -119,6 +119,9 @@ std::shared_ptr<const TrajectoryPiece> makeHold(const Eigen::Vector3d& p, double
 std::shared_ptr<const TrajectoryPiece> makeBrake(const trajectory::BoundaryState& s,
                                                  double max_accel, double z_min, double z_max) {
   double T = std::max(0.3, 1.5 * s.velocity.norm() / max_accel + 0.1);
+  // the brake starts with the current acceleration, which may exceed max_accel (per-axis
+  // limits allow up to √3 times it): the limit checked is the larger of the two
+  const double limit = std::max(max_accel, s.acceleration.norm()) * 1.0001;
   for (int round = 0; round < 20; ++round) {
     // stop where constant deceleration would: p + v T / 2 (+ the acceleration's share)
     Eigen::Vector3d p1 = s.position + s.velocity * T / 2 + s.acceleration * T * T / 12;
@@ -126,7 +129,7 @@ std::shared_ptr<const TrajectoryPiece> makeBrake(const trajectory::BoundaryState
     auto q = std::make_shared<QuinticPiece>(s, p1, T);
     double a = 0;
     for (double t = 0; t <= T; t += T / 50) a = std::max(a, q->evaluate(t, 2).norm());
-    if (a <= max_accel * 1.0001 || round == 19) return q;
+    if (a <= limit || round == 19) return q;
     T *= 1.15;
   }
   return nullptr;  // not reached

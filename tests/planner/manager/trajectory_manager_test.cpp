@@ -146,3 +146,24 @@ TEST(TrajectoryManager, GoalInsideAnObstacleIsReportedNotFlownInto) {
 
 }  // namespace
 }  // namespace quadsim::planner::manager
+
+namespace quadsim::planner::manager {
+namespace {
+
+// a brake from a state accelerating beyond the limit (per-axis limits allow up to √3 times it)
+// still stops soon, where it should, and keeps its start state
+TEST(Brake, StopsSoonFromAnyStateAndKeepsItsStart) {
+  const trajectory::BoundaryState s{Eigen::Vector3d(1, 2, 1.5), Eigen::Vector3d(2.0, 1.0, -0.5),
+                                    Eigen::Vector3d(3.0, 3.0, -2.0)};
+  const auto b = makeBrake(s, 3.0, 0.3, 3.0);
+  EXPECT_LT(b->duration(), 3.0);
+  EXPECT_NEAR((b->evaluate(0, 0) - s.position).norm(), 0, 1e-9);
+  EXPECT_NEAR((b->evaluate(0, 1) - s.velocity).norm(), 0, 1e-9);
+  EXPECT_NEAR((b->evaluate(0, 2) - s.acceleration).norm(), 0, 1e-9);
+  EXPECT_NEAR(b->evaluate(b->duration(), 1).norm(), 0, 1e-9);
+  EXPECT_LT((b->evaluate(b->duration(), 0) - s.position).norm(), 3.0);
+  EXPECT_GE(b->evaluate(b->duration(), 0).z(), 0.3 - 1e-9);
+}
+
+}  // namespace
+}  // namespace quadsim::planner::manager
