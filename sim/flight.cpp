@@ -463,8 +463,12 @@ FlightResult fly(const FlightSetup& s) {
       view.resolution = map.resolution();
       view.origin = map.centerOf(planner::map::Index::Zero()) -
                     Eigen::Vector3d::Constant(0.5 * map.resolution());
-      // unknown space counts as free (optimistic): the check at 10 Hz replans it once seen
+      // unknown space counts as free (optimistic) except near the vehicle (ManagerParams::
+      // unknown_near_m): the check at 10 Hz replans it once seen
       view.blocked = [&map](const Eigen::Vector3d& p) { return map.inflatedOccupied(p); };
+      view.unknown = [&map](const Eigen::Vector3d& p) {
+        return map.state(p) == planner::map::Occupancy::kUnknown;
+      };
       const auto report = manager.update(t, view);
       using planner::manager::UpdateOutcome;
       if (report.plan) {

@@ -32,7 +32,7 @@ struct LocalPlannerParams {
   double knot_span = 0.2;          ///< s, t_s of trajectories fitted to a guide path, > 0
   double reference_speed = 0.75;   ///< fraction of max_velocity for fitted guesses, (0, 1];
                                    ///< each attempt after the second 0.7 times slower
-  int max_attempts = 3;            ///< back-end attempts, each after the first with λ raised
+  int max_attempts = 4;            ///< back-end attempts, each after the first with λ raised
   int max_reallocations = 3;       ///< time reallocations (each followed by a re-optimization)
 };
 

@@ -245,8 +245,20 @@ double TrajectoryManager::firstCollision(double from, double to, const MapView& 
   return -1;
 }
 
-UpdateReport TrajectoryManager::update(double now, const MapView& map) {
+UpdateReport TrajectoryManager::update(double now, const MapView& raw) {
   if (timeline_.pieces().empty()) return {};
+  // the view used for this update: unknown space near the vehicle counts as blocked
+  MapView map = raw;
+  if (raw.unknown && params_.unknown_near_m > params_.unknown_clear_m) {
+    const Eigen::Vector3d at = timeline_.evaluate(now, 0);
+    const double near2 = params_.unknown_near_m * params_.unknown_near_m;
+    const double clear2 = params_.unknown_clear_m * params_.unknown_clear_m;
+    map.blocked = [&raw, at, near2, clear2](const Eigen::Vector3d& p) {
+      if (raw.blocked(p)) return true;
+      const double d2 = (p - at).squaredNorm();
+      return d2 <= near2 && d2 > clear2 && raw.unknown(p);
+    };
+  }
   if (stopped_) return resume(now, map);
   // a vehicle inside the inflated map (see start_clear_m) is leaving it: the check starts where
   // the trajectory is start_clear_m away from here

@@ -67,6 +67,8 @@ struct MapView {
   double resolution = 0.1;
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   std::function<bool(const Eigen::Vector3d&)> blocked;
+  /// optional: space never observed (see ManagerParams::unknown_near_m)
+  std::function<bool(const Eigen::Vector3d&)> unknown;
 };
 
 struct ManagerParams {
@@ -79,6 +81,11 @@ struct ManagerParams {
   double emergency_time_s = 2.0;  ///< s: a collision this close with no plan brakes to a stop
   double box_margin_m = 2.0;      ///< m: the search grid spans the colliding part plus this
   double z_min = 0.3, z_max = 3.0;  ///< m: altitude band of local plans (grid outside: blocked)
+  /// m: unknown space (MapView::unknown) closer than this to the vehicle counts as blocked
+  /// (beyond unknown_clear_m, where the camera cannot see): the vehicle never flies into space
+  /// it has not seen within its stopping distance; farther away unknown counts as free
+  double unknown_near_m = 1.5;
+  double unknown_clear_m = 0.5;
   double start_clear_m = 0.3;     ///< m: a start inside the inflated map is cleared this far
                                   ///< (and the check ahead starts beyond it)
 };
