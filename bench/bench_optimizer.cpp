@@ -140,7 +140,7 @@ int runOptimizerBenchmark(const std::string& json_path, int trials) {
       "cold start (new M-JPS tables per trial); straight-line initial spline at 1.5 m/s, 0.2 s "
       "knots; planner::manager::LocalPlanner: M-JPS + shortcuts, optimizer (`densities`: L-BFGS, "
       "`gradient_descent`: Barzilai-Borwein gradient descent on the same worlds), time "
-      "reallocation, up to 3 attempts with λ fed back; success = sampled every 0.01 s "
+      "reallocation, up to 4 attempts with λ fed back (slower guesses after the second); success = sampled every 0.01 s "
       "collision-free on the inflated grid and within 1.05x the limits";
   return writeReport(json_path, j);
 }

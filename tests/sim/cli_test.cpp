@@ -167,3 +167,22 @@ TEST_F(Cli, SweepRejectsBadInputAndWritesItsOutputs) {
 }
 
 }  // namespace
+
+namespace {
+
+// a regression flight (not the success-rate criterion, which `quadsim sweep` measures):
+// the autonomous mission through the random forest of seed 2 reaches the goal without contact,
+// replanning on the way
+TEST_F(Cli, AutonomousMissionThroughARandomForest) {
+  const std::string world = (dir_ / "forest.yaml").string();
+  ASSERT_EQ(quadsim("world random --type forest --seed 2 --out " + world).code, 0);
+  const std::string out = (dir_ / "forest_run").string();
+  const CliRun r = quadsim("fly --world " + world + " --planner mjps --quiet --out " + out);
+  EXPECT_EQ(r.code, 0) << r.output;
+  const std::string summary = readFile(fs::path(out) / "summary.json");
+  EXPECT_NE(summary.find("\"collided\": false"), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("\"replans\": 0,"), std::string::npos) << summary;
+  EXPECT_TRUE(fs::exists(fs::path(out) / "topview.png"));
+}
+
+}  // namespace

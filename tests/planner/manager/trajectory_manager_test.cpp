@@ -167,3 +167,39 @@ TEST(Brake, StopsSoonFromAnyStateAndKeepsItsStart) {
 
 }  // namespace
 }  // namespace quadsim::planner::manager
+
+namespace quadsim::planner::manager {
+namespace {
+
+// unknown space counts as blocked only near the vehicle (between unknown_clear_m and
+// unknown_near_m), as free farther away
+TEST(TrajectoryManager, UnknownSpaceIsBlockedOnlyNearTheVehicle) {
+  ManagerParams p;
+  p.local.optimizer.max_velocity = 2.0;
+  p.local.optimizer.max_acceleration = 3.0;
+  TrajectoryManager m(p);
+  m.setGlobal(trajectory::minimumSnap({{0, 0, 1}, {12, 0, 1}},
+                                      trajectory::BoundaryState{Eigen::Vector3d(0, 0, 1),
+                                                                Eigen::Vector3d::Zero(),
+                                                                Eigen::Vector3d::Zero()},
+                                      2.0, 3.0),
+              0.0);
+  const double t = 3.0;
+  const double x = m.evaluate(t, 0).x();
+  // a patch of unknown space on the trajectory, 3 m ahead: free for now
+  MapView far;
+  far.blocked = [](const Eigen::Vector3d&) { return false; };
+  far.unknown = [x](const Eigen::Vector3d& q) { return std::abs(q.x() - (x + 3.0)) < 0.3; };
+  EXPECT_EQ(m.update(t, far).outcome, UpdateOutcome::kClear);
+  // the same patch 1 m ahead: blocked, so the manager acts (replans round it or brakes)
+  MapView near = far;
+  near.unknown = [x](const Eigen::Vector3d& q) {
+    return std::abs(q.x() - (x + 1.0)) < 0.3 && std::abs(q.y()) < 0.5;
+  };
+  const UpdateReport r = m.update(t, near);
+  EXPECT_NE(r.outcome, UpdateOutcome::kClear);
+  EXPECT_GT(r.collision_time, t);
+}
+
+}  // namespace
+}  // namespace quadsim::planner::manager
