@@ -410,6 +410,10 @@ UpdateReport TrajectoryManager::resume(double now, const MapView& map) {
     const double v = rest.evaluate(t_r, 1).norm();
     if ((rest.evaluate(t_r, 0) - here).norm() >= v * v / amax + 1.0) break;
   }
+  // successive tries rejoin 0, 1, 2 or 3 s later (a point just past an obstacle can be
+  // unreachable from where the vehicle stopped while a later one is not), at a free point
+  t_r = std::min(s1, t_r + static_cast<double>(resume_tries_++ % 4));
+  while (t_r < s1 && map.blocked(rest.evaluate(t_r, 0))) t_r += params_.check_step_s;
   t_r = std::min(t_r, s1);
   std::vector<Eigen::Vector3d> through{here};
   for (double t = s0; t <= t_r; t += 0.1) through.push_back(rest.evaluate(t, 0));
@@ -427,6 +431,7 @@ UpdateReport TrajectoryManager::resume(double now, const MapView& map) {
     ++replans_;
     stopped_ = false;
     suspended_.clear();
+    resume_tries_ = 0;
     report.outcome = UpdateOutcome::kResumed;
   }
   report.plan = std::move(plan);

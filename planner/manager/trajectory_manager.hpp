@@ -153,6 +153,7 @@ class TrajectoryManager {
   std::shared_ptr<const TrajectoryPiece> global_;
   bool stopped_ = false;                  // braking or holding after an emergency stop
   std::vector<TimelinePiece> suspended_;  // the rest of the trajectory while stopped
+  int resume_tries_ = 0;                  // plans tried since the stop
   std::vector<std::vector<Eigen::Vector3d>> guides_;
   int replans_ = 0;
   std::vector<double> frontend_ms_, optimizer_ms_;
