@@ -79,7 +79,7 @@ struct ManagerParams {
   double margin_before_s = 0.6;   ///< s of free trajectory kept before a collision
   double margin_after_s = 0.6;    ///< s of free trajectory required after it
   double emergency_time_s = 2.0;  ///< s: a collision this close with no plan brakes to a stop
-  double box_margin_m = 2.0;      ///< m: the search grid spans the colliding part plus this
+  double box_margin_m = 3.5;      ///< m: the search grid spans the colliding part plus this
   double z_min = 0.3, z_max = 3.0;  ///< m: altitude band of local plans (grid outside: blocked)
   /// m: unknown space (MapView::unknown) closer than this to the vehicle counts as blocked
   /// (beyond unknown_clear_m, where the camera cannot see): the vehicle never flies into space
