@@ -475,11 +475,11 @@ FlightResult fly(const FlightSetup& s) {
         result.frontend_ms.push_back(report.plan->frontend_ms);
         result.optimizer_ms.push_back(report.plan->optimizer_ms);
       }
-      if (report.outcome == UpdateOutcome::kReplanned || report.outcome == UpdateOutcome::kResumed) {
-        const auto& pieces = manager.timeline().pieces();
-        for (const auto& piece : pieces)
-          if (piece.kind == planner::manager::PieceKind::kLocal && piece.start >= t - 1e-9)
-            result.local_paths.push_back(samplePiece(*piece.source));
+      if (report.outcome == UpdateOutcome::kReplanned ||
+          report.outcome == UpdateOutcome::kResumed) {
+        // the part just spliced in (earlier ones are drawn already)
+        result.local_paths.push_back(
+            samplePiece(*planner::manager::makePiece(*report.plan->spline)));
         result.guide_paths.push_back(report.plan->guide);
         ++result.replans;
         last_plan_problem.clear();
@@ -489,8 +489,8 @@ FlightResult fly(const FlightSetup& s) {
       } else if (report.outcome != UpdateOutcome::kClear) {
         last_plan_problem = report.detail;
       }
-      if (s.on_plan_failure && report.plan && report.plan->status !=
-                                                   planner::manager::LocalPlanStatus::kSuccess &&
+      if (s.on_plan_failure && report.plan &&
+          report.plan->status != planner::manager::LocalPlanStatus::kSuccess &&
           manager.lastProblem())
         s.on_plan_failure(t, *manager.lastProblem());
       if (report.outcome != UpdateOutcome::kClear) {
@@ -504,8 +504,8 @@ FlightResult fly(const FlightSetup& s) {
       next_replan = t + 0.1;
     }
     if (s.on_frame && s.frame_rate_hz > 0 && t >= next_frame) {
-      FrameContext frame{&mw, t, fsm.state(), &result.reference_path, &result.flown_path,
-                         result.map.get()};
+      FrameContext frame{
+          &mw, t, fsm.state(), &result.reference_path, &result.flown_path, result.map.get()};
       if (autonomous) {
         frame.planned_path = &planned_path;
         frame.local_paths = &result.local_paths;
@@ -536,8 +536,12 @@ FlightResult fly(const FlightSetup& s) {
   }
 
   if (s.on_finish) {
-    FrameContext frame{&mw, std::min(step, max_steps) * dt, fsm.state(), &result.reference_path,
-                       &result.flown_path, result.map.get()};
+    FrameContext frame{&mw,
+                       std::min(step, max_steps) * dt,
+                       fsm.state(),
+                       &result.reference_path,
+                       &result.flown_path,
+                       result.map.get()};
     if (autonomous) {
       frame.planned_path = &planned_path;
       frame.local_paths = &result.local_paths;

@@ -107,7 +107,7 @@ LocalPlanResult LocalPlanner::plan(const search::Grid3& grid, const GridFrame& f
     r.lambda = mjps_.lastLambdaUsed();
     if (sr.status != search::SearchStatus::kFound) {
       r.frontend_ms += ms(tf);
-      r.status = sr.status == search::SearchStatus::kStartOccupied  ? LocalPlanStatus::kStartOccupied
+      r.status = sr.status == search::SearchStatus::kStartOccupied ? LocalPlanStatus::kStartOccupied
                  : sr.status == search::SearchStatus::kGoalOccupied ? LocalPlanStatus::kGoalOccupied
                                                                     : LocalPlanStatus::kNoPath;
       break;
@@ -122,14 +122,14 @@ LocalPlanResult LocalPlanner::plan(const search::Grid3& grid, const GridFrame& f
     auto tb = Clock::now();
     ++r.attempts;
     trajectory::UniformBspline spline =
-        attempt == 0 && initial ? *initial
-                                : splineAlongPath(r.guide, guessSpeed(attempt) * vmax,
-                                                  params_.knot_span, start, end);
+        attempt == 0 && initial
+            ? *initial
+            : splineAlongPath(r.guide, guessSpeed(attempt) * vmax, params_.knot_span, start, end);
     optimize::OptimizerResult o = optimize::optimizeBspline(spline, r.guide, occupied, op);
     r.iterations += o.iterations;
     optimize::FeasibilityCheck check = optimize::checkFeasibility(o.spline, vmax, amax);
-    for (int k = 0; k < params_.max_reallocations && o.status == optimize::OptimizerStatus::kSuccess &&
-                    !check.feasible;
+    for (int k = 0; k < params_.max_reallocations &&
+                    o.status == optimize::OptimizerStatus::kSuccess && !check.feasible;
          ++k) {
       ++r.reallocations;
       spline = optimize::reallocateTime(o.spline, check.stretch * 1.02, start, end);

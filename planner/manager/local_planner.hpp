@@ -29,11 +29,11 @@ struct LocalPlannerParams {
   search::MJpsParams frontend;
   search::SearchParams search;
   optimize::OptimizerParams optimizer;
-  double knot_span = 0.2;          ///< s, t_s of trajectories fitted to a guide path, > 0
-  double reference_speed = 0.75;   ///< fraction of max_velocity for fitted guesses, (0, 1];
-                                   ///< each attempt after the second 0.7 times slower
-  int max_attempts = 4;            ///< back-end attempts, each after the first with λ raised
-  int max_reallocations = 3;       ///< time reallocations (each followed by a re-optimization)
+  double knot_span = 0.2;         ///< s, t_s of trajectories fitted to a guide path, > 0
+  double reference_speed = 0.75;  ///< fraction of max_velocity for fitted guesses, (0, 1];
+                                  ///< each attempt after the second 0.7 times slower
+  int max_attempts = 4;           ///< back-end attempts, each after the first with λ raised
+  int max_reallocations = 3;      ///< time reallocations (each followed by a re-optimization)
 };
 
 enum class LocalPlanStatus {
@@ -49,15 +49,15 @@ const char* toString(LocalPlanStatus s);
 /// Outcome of one plan, with the statistics of Table I.
 struct LocalPlanResult {
   LocalPlanStatus status = LocalPlanStatus::kNoPath;
-  std::optional<trajectory::UniformBspline> spline;  ///< on success; on kCollision / kInfeasible the
-                                                     ///< last attempt's (not to be flown)
-  std::vector<Eigen::Vector3d> guide;                ///< the last front-end path, m
-  int attempts = 0;                                  ///< back-end attempts made
-  int reallocations = 0;                             ///< time reallocations made
-  int iterations = 0;                                ///< solver iterations, all attempts
-  double lambda = 0;                                 ///< λ of the last front-end search
+  std::optional<trajectory::UniformBspline> spline;  ///< on success; on kCollision / kInfeasible
+                                                     ///< the last attempt's (not to be flown)
+  std::vector<Eigen::Vector3d> guide;  ///< the last front-end path, m
+  int attempts = 0;                    ///< back-end attempts made
+  int reallocations = 0;               ///< time reallocations made
+  int iterations = 0;                  ///< solver iterations, all attempts
+  double lambda = 0;                   ///< λ of the last front-end search
   double frontend_ms = 0, optimizer_ms = 0, total_ms = 0;
-  std::optional<optimize::OptimizerResult> last;     ///< the last optimization (terms, status)
+  std::optional<optimize::OptimizerResult> last;  ///< the last optimization (terms, status)
 };
 
 /// The front end and back end of one vehicle. Keeps its M-JPS (and with it the obstacle and
@@ -73,8 +73,7 @@ class LocalPlanner {
   /// global trajectory, or a straight line); without it, and on later attempts, the initial
   /// trajectory is fitted to the front-end path at reference_speed.
   LocalPlanResult plan(const search::Grid3& grid, const GridFrame& frame,
-                       const trajectory::BoundaryState& start,
-                       const trajectory::BoundaryState& end,
+                       const trajectory::BoundaryState& start, const trajectory::BoundaryState& end,
                        const std::optional<trajectory::UniformBspline>& initial = std::nullopt);
 
   search::MJps& frontend() { return mjps_; }

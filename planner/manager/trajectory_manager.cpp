@@ -137,8 +137,8 @@ std::shared_ptr<const TrajectoryPiece> makeBrake(const trajectory::BoundaryState
 
 // ---- Timeline -------------------------------------------------------------------------------
 
-void Timeline::append(std::shared_ptr<const TrajectoryPiece> source, PieceKind kind,
-                      double offset, double length) {
+void Timeline::append(std::shared_ptr<const TrajectoryPiece> source, PieceKind kind, double offset,
+                      double length) {
   const double start = endTime();
   const double len = length >= 0 ? length : source->duration() - offset;
   pieces_.push_back(TimelinePiece{start, start + len, std::move(source), offset, kind});
@@ -314,8 +314,8 @@ std::optional<LocalPlanResult> TrajectoryManager::planBetween(
   // through_duration), re-fitted with the ends' states kept (eq. 6-8)
   std::optional<trajectory::UniformBspline> initial;
   if (through_duration > 0 && through.size() >= 2) {
-    const int K = std::max(3, static_cast<int>(std::ceil(through_duration /
-                                                         params_.local.knot_span)));
+    const int K =
+        std::max(3, static_cast<int>(std::ceil(through_duration / params_.local.knot_span)));
     std::vector<Eigen::Vector3d> points;
     for (int k = 0; k <= K; ++k) {
       const double x = double(k) / K * (through.size() - 1);
@@ -352,19 +352,15 @@ UpdateReport TrajectoryManager::replaceCollision(double now, double t_hit, const
   if (t_a < t_hit && t_b > t_a) {
     std::vector<Eigen::Vector3d> through;
     const int n = std::max(4, static_cast<int>(std::ceil((t_b - t_a) / 0.1)));
-    for (int k = 0; k <= n; ++k) through.push_back(timeline_.evaluate(t_a + (t_b - t_a) * k / n, 0));
+    for (int k = 0; k <= n; ++k)
+      through.push_back(timeline_.evaluate(t_a + (t_b - t_a) * k / n, 0));
     plan = planBetween(timeline_.state(t_a), timeline_.state(t_b), through, t_b - t_a, map);
     report.detail = plan ? toString(plan->status) : "no_grid";
   } else {
     report.detail = t_b < 0 ? "goal_blocked" : "too_close";
   }
-  if (plan) {
-    frontend_ms_.push_back(plan->frontend_ms);
-    optimizer_ms_.push_back(plan->optimizer_ms);
-  }
   if (plan && plan->status == LocalPlanStatus::kSuccess) {
     timeline_.replace(t_a, t_b, makePiece(*plan->spline), PieceKind::kLocal);
-    guides_.push_back(plan->guide);
     ++replans_;
     report.outcome = UpdateOutcome::kReplanned;
   } else if (t_hit - now <= params_.emergency_time_s) {
@@ -420,14 +416,9 @@ UpdateReport TrajectoryManager::resume(double now, const MapView& map) {
   through.push_back(rest.evaluate(t_r, 0));
   auto plan = planBetween(timeline_.state(t_a), rest.state(t_r), through, 0.0, map);
   report.detail = plan ? toString(plan->status) : "no_grid";
-  if (plan) {
-    frontend_ms_.push_back(plan->frontend_ms);
-    optimizer_ms_.push_back(plan->optimizer_ms);
-  }
   if (plan && plan->status == LocalPlanStatus::kSuccess) {
     timeline_.replace(t_a, kInf, makePiece(*plan->spline), PieceKind::kLocal);
     timeline_.appendPieces(rest.tail(t_r), timeline_.endTime());
-    guides_.push_back(plan->guide);
     ++replans_;
     stopped_ = false;
     suspended_.clear();

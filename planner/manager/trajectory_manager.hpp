@@ -73,21 +73,21 @@ struct MapView {
 
 struct ManagerParams {
   LocalPlannerParams local;
-  double horizon_s = 3.0;         ///< s of trajectory ahead of t_cur checked at each replan
-  double check_step_s = 0.02;     ///< s between collision-check samples
-  double lead_s = 0.25;           ///< s: a replaced part starts at least this far ahead (latency)
-  double margin_before_s = 0.6;   ///< s of free trajectory kept before a collision
-  double margin_after_s = 0.6;    ///< s of free trajectory required after it
-  double emergency_time_s = 2.0;  ///< s: a collision this close with no plan brakes to a stop
-  double box_margin_m = 3.5;      ///< m: the search grid spans the colliding part plus this
+  double horizon_s = 3.0;           ///< s of trajectory ahead of t_cur checked at each replan
+  double check_step_s = 0.02;       ///< s between collision-check samples
+  double lead_s = 0.25;             ///< s: a replaced part starts at least this far ahead (latency)
+  double margin_before_s = 0.6;     ///< s of free trajectory kept before a collision
+  double margin_after_s = 0.6;      ///< s of free trajectory required after it
+  double emergency_time_s = 2.0;    ///< s: a collision this close with no plan brakes to a stop
+  double box_margin_m = 3.5;        ///< m: the search grid spans the colliding part plus this
   double z_min = 0.3, z_max = 3.0;  ///< m: altitude band of local plans (grid outside: blocked)
   /// m: unknown space (MapView::unknown) closer than this to the vehicle counts as blocked
   /// (beyond unknown_clear_m, where the camera cannot see): the vehicle never flies into space
   /// it has not seen within its stopping distance; farther away unknown counts as free
   double unknown_near_m = 1.5;
   double unknown_clear_m = 0.5;
-  double start_clear_m = 0.3;     ///< m: a start inside the inflated map is cleared this far
-                                  ///< (and the check ahead starts beyond it)
+  double start_clear_m = 0.3;  ///< m: a start inside the inflated map is cleared this far
+                               ///< (and the check ahead starts beyond it)
 };
 
 /// What one update did.
@@ -96,8 +96,8 @@ const char* toString(UpdateOutcome o);
 
 struct UpdateReport {
   UpdateOutcome outcome = UpdateOutcome::kClear;
-  double collision_time = -1;  ///< manager time of the first collision found, -1: none
-  std::string detail;          ///< local planner status on failure
+  double collision_time = -1;           ///< manager time of the first collision found, -1: none
+  std::string detail;                   ///< local planner status on failure
   std::optional<LocalPlanResult> plan;  ///< the local plan tried, if any
 };
 
@@ -125,11 +125,8 @@ class TrajectoryManager {
   double endTime() const { return timeline_.endTime(); }
   bool braking() const { return stopped_; }
   const std::shared_ptr<const TrajectoryPiece>& global() const { return global_; }
-  /// The local (replaced) pieces so far and their guide paths, for drawing.
-  const std::vector<std::vector<Eigen::Vector3d>>& guidePaths() const { return guides_; }
+  /// Local parts spliced in so far (each report with a plan carries its guide path and times).
   int replans() const { return replans_; }
-  const std::vector<double>& frontendMs() const { return frontend_ms_; }
-  const std::vector<double>& optimizerMs() const { return optimizer_ms_; }
 
   /// The last local problem posed (grid, ends, initial guess, result), if any.
   const std::optional<LocalProblem>& lastProblem() const { return last_problem_; }
@@ -154,9 +151,7 @@ class TrajectoryManager {
   bool stopped_ = false;                  // braking or holding after an emergency stop
   std::vector<TimelinePiece> suspended_;  // the rest of the trajectory while stopped
   int resume_tries_ = 0;                  // plans tried since the stop
-  std::vector<std::vector<Eigen::Vector3d>> guides_;
   int replans_ = 0;
-  std::vector<double> frontend_ms_, optimizer_ms_;
   std::optional<LocalProblem> last_problem_;
 };
 

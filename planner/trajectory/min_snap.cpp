@@ -94,8 +94,7 @@ Eigen::Vector3d PiecewisePolynomial::evaluate(double t, int order) const {
 PiecewisePolynomial minimumSnap(const std::vector<Eigen::Vector3d>& waypoints,
                                 const BoundaryState& start, double vmax, double amax) {
   if (waypoints.size() < 2) throw std::invalid_argument("minimum snap: needs at least 2 waypoints");
-  if (!(vmax > 0 && amax > 0))
-    throw std::invalid_argument("minimum snap: limits must be positive");
+  if (!(vmax > 0 && amax > 0)) throw std::invalid_argument("minimum snap: limits must be positive");
   if (!start.velocity.allFinite() || !start.acceleration.allFinite())
     throw std::invalid_argument("minimum snap: start state must be finite");
   // long segments are split at points of their trapezoidal profile (distance along the segment
