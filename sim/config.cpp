@@ -201,6 +201,78 @@ std::vector<Field> fields(Config& c) {
                      "m, vehicle radius + margin"));
   f.push_back(number("perception.map.recenter_distance_m", &m.recenter_distance, 0, 20,
                      "m, window moves beyond this"));
+
+  planner::manager::ManagerParams& mp = c.planner;
+  f.push_back(number("planner.horizon_s", &mp.horizon_s, 0.5, 30,
+                     "s of trajectory ahead checked against the map"));
+  f.push_back(
+      number("planner.lead_s", &mp.lead_s, 0, 2, "s: a replaced part starts this far ahead"));
+  f.push_back(number("planner.margin_before_s", &mp.margin_before_s, 0, 5,
+                     "s of free trajectory kept before a collision"));
+  f.push_back(number("planner.margin_after_s", &mp.margin_after_s, 0, 5,
+                     "s of free trajectory required after it"));
+  f.push_back(number("planner.emergency_time_s", &mp.emergency_time_s, 0, 10,
+                     "s: brake when no plan exists and the collision is this close"));
+  f.push_back(number("planner.box_margin_m", &mp.box_margin_m, 0.5, 20,
+                     "m, local search grid beyond the colliding part (x, y)"));
+  f.push_back(number("planner.vertical_margin_m", &mp.vertical_margin_m, 0.1, 20,
+                     "m, local search grid above and below the colliding part"));
+  f.push_back(number("planner.z_min_m", &mp.z_min, -1000, 1000, "m, lowest planned altitude"));
+  f.push_back(number("planner.z_max_m", &mp.z_max, -1000, 1000, "m, highest planned altitude"));
+  f.push_back(number("planner.unknown_near_m", &mp.unknown_near_m, 0, 20,
+                     "m: unknown space nearer than this counts as blocked"));
+  f.push_back(number("planner.unknown_clear_m", &mp.unknown_clear_m, 0, 20,
+                     "m: ... but not nearer than this (outside the camera's view)"));
+  f.push_back(number("planner.start_clear_m", &mp.start_clear_m, 0, 2,
+                     "m a vehicle inside the inflated map may move to leave it"));
+  planner::manager::LocalPlannerParams& lp = mp.local;
+  f.push_back(number("planner.knot_span_s", &lp.knot_span, 0.02, 2, "s, B-spline knot span t_s"));
+  f.push_back(number("planner.reference_speed", &lp.reference_speed, 0.05, 1,
+                     "fraction of the speed limit for initial guesses"));
+  f.push_back(integer("planner.max_attempts", &lp.max_attempts, 1, 20,
+                      "back-end attempts per plan (λ raised after each failure)"));
+  f.push_back(integer("planner.max_reallocations", &lp.max_reallocations, 0, 20,
+                      "time reallocations per attempt"));
+  f.push_back(number("planner.frontend.lambda", &lp.frontend.lambda, 0, 100,
+                     "initial density weight λ of eq. 10"));
+  f.push_back(number("planner.frontend.lambda_heur", &lp.frontend.lambda_heur, 0.1, 100,
+                     "λ_Heur of eq. 10"));
+  f.push_back(number("planner.frontend.lambda_max", &lp.frontend.lambda_max, 0, 100,
+                     "feedback never raises λ above this"));
+  f.push_back(number("planner.frontend.lambda_step", &lp.frontend.lambda_step, 0.01, 100,
+                     "feedback raises λ by this"));
+  f.push_back(integer("planner.frontend.density_half_size", &lp.frontend.density_half_size, 0, 10,
+                      "voxels: region R of eq. 9 is a (2h+1)^3 cube"));
+  f.push_back(number("planner.frontend.max_time_ms", &lp.search.max_time_ms, 0, 1e5,
+                     "ms, search time budget (0: none)"));
+  planner::optimize::OptimizerParams& op = lp.optimizer;
+  f.push_back(number("planner.optimizer.lambda_smoothness", &op.lambda_smoothness, 0, 1e9,
+                     "λ1 of eq. 13 (jerk)"));
+  f.push_back(number("planner.optimizer.lambda_collision", &op.lambda_collision, 1e-6, 1e12,
+                     "λ2 of eq. 13 (collision)"));
+  f.push_back(number("planner.optimizer.lambda_feasibility", &op.lambda_feasibility, 0, 1e12,
+                     "λ3 of eq. 13 (velocity, acceleration)"));
+  f.push_back(number("planner.optimizer.d_safe_m", &op.d_safe, 0, 2,
+                     "m kept beyond the inflated obstacles, eq. 16"));
+  f.push_back(Field{"planner.optimizer.solver", "lbfgs or gradient_descent",
+                    [&op](const YAML::Node& n, const YamlContext& ctx) {
+                      const std::string v = worlds::readString(n, ctx);
+                      if (v == "lbfgs")
+                        op.solver = planner::optimize::Solver::kLbfgs;
+                      else if (v == "gradient_descent")
+                        op.solver = planner::optimize::Solver::kGradientDescent;
+                      else
+                        ctx.fail(n, "must be one of: lbfgs, gradient_descent (got '" + v + "')");
+                    },
+                    [&op] {
+                      return std::string(op.solver == planner::optimize::Solver::kLbfgs
+                                             ? "lbfgs"
+                                             : "gradient_descent");
+                    }});
+  f.push_back(integer("planner.optimizer.max_iterations", &op.max_iterations, 1, 100000,
+                      "iterations per round"));
+  f.push_back(integer("planner.optimizer.max_rounds", &op.max_rounds, 1, 100,
+                      "rounds (new collisions get guide pairs)"));
   return f;
 }
 
@@ -283,6 +355,14 @@ void validate(const Config& c) {
     controllers::validate(c.controller);
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
+  }
+  if (!(c.planner.z_max > c.planner.z_min)) throw InputError("planner: need z_min_m < z_max_m");
+  if (!(c.planner.local.frontend.lambda <= c.planner.local.frontend.lambda_max))
+    throw InputError("planner.frontend: need lambda <= lambda_max");
+  try {
+    planner::manager::TrajectoryManager check(c.planner);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("planner: ") + e.what());
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include "controllers/cascade.hpp"
 #include "controllers/flight_state_machine.hpp"
+#include "planner/manager/trajectory_manager.hpp"
 #include "planner/map/voxel_map.hpp"
 #include "sim/depth_camera.hpp"
 
@@ -73,6 +74,8 @@ struct Config {
   ReferenceConfig reference;
   VideoConfig video;
   PerceptionConfig perception;
+  /// the autonomous mission's planner (velocity and acceleration limits: reference.waypoint_*)
+  planner::manager::ManagerParams planner;
 };
 
 /// One configurable field, for listing and documentation.

@@ -178,7 +178,7 @@ FlightResult fly(const FlightSetup& s) {
   auto takeoff = makeRestToRest({start, hover_point}, yaw, loop.takeoff_speed_mps, 2.0);
   // the autonomous mission: a minimum-snap global trajectory through the waypoints to the goal,
   // flown by the trajectory manager, which replans what the map shows in collision
-  planner::manager::ManagerParams manager_params;
+  planner::manager::ManagerParams manager_params = cfg.planner;
   manager_params.local.optimizer.max_velocity = cfg.reference.waypoint_max_speed_mps;
   manager_params.local.optimizer.max_acceleration = cfg.reference.waypoint_max_accel_mps2;
   planner::manager::TrajectoryManager manager(manager_params);
@@ -469,6 +469,7 @@ FlightResult fly(const FlightSetup& s) {
       view.unknown = [&map](const Eigen::Vector3d& p) {
         return map.state(p) == planner::map::Occupancy::kUnknown;
       };
+      view.clearance = [&map](const Eigen::Vector3d& p) { return map.obstacleDistance(p); };
       const auto report = manager.update(t, view);
       using planner::manager::UpdateOutcome;
       if (report.plan) {

@@ -116,8 +116,10 @@ std::shared_ptr<const TrajectoryPiece> makeHold(const Eigen::Vector3d& p, double
   return std::make_shared<HoldPiece>(p, duration);
 }
 
-std::shared_ptr<const TrajectoryPiece> makeBrake(const trajectory::BoundaryState& s,
-                                                 double max_accel, double z_min, double z_max) {
+namespace {
+
+std::shared_ptr<const TrajectoryPiece> brakeWithin(const trajectory::BoundaryState& s,
+                                                   double max_accel, double z_min, double z_max) {
   double T = std::max(0.3, 1.5 * s.velocity.norm() / max_accel + 0.1);
   // the brake starts with the current acceleration, which may exceed max_accel (per-axis
   // limits allow up to √3 times it): the limit checked is the larger of the two
@@ -133,6 +135,22 @@ std::shared_ptr<const TrajectoryPiece> makeBrake(const trajectory::BoundaryState
     T *= 1.15;
   }
   return nullptr;  // not reached
+}
+
+}  // namespace
+
+std::shared_ptr<const TrajectoryPiece> makeBrake(
+    const trajectory::BoundaryState& s, double max_accel, double z_min, double z_max,
+    const std::function<bool(const Eigen::Vector3d&)>& blocked) {
+  std::shared_ptr<const TrajectoryPiece> q;
+  for (double factor : {1.0, 1.35, 1.7}) {
+    q = brakeWithin(s, factor * max_accel, z_min, z_max);
+    if (!blocked) return q;
+    bool free = true;
+    for (int k = 1; k <= 40 && free; ++k) free = !blocked(q->evaluate(q->duration() * k / 40, 0));
+    if (free) return q;
+  }
+  return q;
 }
 
 // ---- Timeline -------------------------------------------------------------------------------
@@ -245,6 +263,23 @@ double TrajectoryManager::firstCollision(double from, double to, const MapView& 
   return -1;
 }
 
+MapView TrajectoryManager::escapeView(const MapView& map, const Eigen::Vector3d& at) const {
+  MapView view = map;
+  const double reach = params_.start_clear_m;
+  if (!map.clearance) {
+    view.blocked = [map, at, reach](const Eigen::Vector3d& p) {
+      return map.blocked(p) && (p - at).norm() > reach;
+    };
+    return view;
+  }
+  // half a voxel of slack: `at` is anywhere in its voxel, distances are between centres
+  const double depth = map.clearance(at) - 0.5 * map.resolution;
+  view.blocked = [map, at, reach, depth](const Eigen::Vector3d& p) {
+    return map.blocked(p) && ((p - at).norm() > reach || map.clearance(p) < depth);
+  };
+  return view;
+}
+
 UpdateReport TrajectoryManager::update(double now, const MapView& raw) {
   if (timeline_.pieces().empty()) return {};
   // the view used for this update: unknown space near the vehicle counts as blocked
@@ -259,57 +294,51 @@ UpdateReport TrajectoryManager::update(double now, const MapView& raw) {
       return d2 <= near2 && d2 > clear2 && raw.unknown(p);
     };
   }
-  if (stopped_) return resume(now, map);
-  // a vehicle inside the inflated map (see start_clear_m) is leaving it: the check starts where
-  // the trajectory is start_clear_m away from here
-  double from = now;
+  // a vehicle inside the inflated map (see start_clear_m) is leaving it: near here, only
+  // points closer to the obstacle than here count as blocked
   const Eigen::Vector3d here = timeline_.evaluate(now, 0);
-  if (map.blocked(here))
-    while (from < timeline_.endTime() &&
-           (timeline_.evaluate(from, 0) - here).norm() <= params_.start_clear_m)
-      from += params_.check_step_s;
+  if (map.blocked(here)) map = escapeView(map, here);
+  if (stopped_) return resume(now, map);
   const double t_hit =
-      firstCollision(from, std::min(now + params_.horizon_s, timeline_.endTime()), map);
+      firstCollision(now, std::min(now + params_.horizon_s, timeline_.endTime()), map);
   if (t_hit < 0) return {};
   return replaceCollision(now, t_hit, map);
 }
 
-std::optional<LocalPlanResult> TrajectoryManager::planBetween(
-    const trajectory::BoundaryState& a, const trajectory::BoundaryState& b,
-    const std::vector<Eigen::Vector3d>& through, double through_duration, const MapView& map) {
+LocalPlanResult TrajectoryManager::planBetween(const trajectory::BoundaryState& a,
+                                               const trajectory::BoundaryState& b,
+                                               const std::vector<Eigen::Vector3d>& through,
+                                               double through_duration, const MapView& map) {
   // the search grid: the part's bounding box plus a margin, within the altitude band
   Eigen::Vector3d lo = a.position.cwiseMin(b.position), hi = a.position.cwiseMax(b.position);
   for (const auto& p : through) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  lo -= Eigen::Vector3d::Constant(params_.box_margin_m);
-  hi += Eigen::Vector3d::Constant(params_.box_margin_m);
-  lo.z() = std::max(lo.z(), params_.z_min);
-  hi.z() = std::min(hi.z(), params_.z_max);
-  if (!(hi.z() > lo.z())) return std::nullopt;
+  lo -= Eigen::Vector3d(params_.box_margin_m, params_.box_margin_m, params_.vertical_margin_m);
+  hi += Eigen::Vector3d(params_.box_margin_m, params_.box_margin_m, params_.vertical_margin_m);
   const double res = map.resolution;
+  // ... which also holds both ends (a brake may stop a vehicle outside the band)
+  lo.z() =
+      std::min(std::max(lo.z(), params_.z_min), std::min(a.position.z(), b.position.z()) - res);
+  hi.z() =
+      std::max(std::min(hi.z(), params_.z_max), std::max(a.position.z(), b.position.z()) + res);
   GridFrame frame;
   frame.resolution = res;
   frame.origin = map.origin + ((lo - map.origin) / res).array().floor().matrix() * res;
   const search::Index size =
       (((hi - frame.origin) / res).array().ceil().matrix()).cast<int>().cwiseMax(1);
+  // a start within the inflated map (after braking near an obstacle, or a map that grew around
+  // the vehicle) may lead out of it: see escapeView()
+  const bool escape = map.blocked(a.position);
+  const MapView view = escape ? escapeView(map, a.position) : MapView{};
+  const MapView& m = escape ? view : map;
   search::Grid3 grid(size);
   for (int z = 0; z < size.z(); ++z)
     for (int y = 0; y < size.y(); ++y)
       for (int x = 0; x < size.x(); ++x)
-        if (map.blocked(frame.centre(search::Index(x, y, z))))
+        if (m.blocked(frame.centre(search::Index(x, y, z))))
           grid.setBlocked(search::Index(x, y, z), true);
-  // a start within the inflated map (after braking near an obstacle, or a map that grew around
-  // the vehicle) is cleared within start_clear_m, so that the plan can lead out of it
-  const search::Index s0 = frame.toIndex(a.position);
-  const int clear = static_cast<int>(std::ceil(params_.start_clear_m / res));
-  if (grid.blocked(s0))
-    for (int dz = -clear; dz <= clear; ++dz)
-      for (int dy = -clear; dy <= clear; ++dy)
-        for (int dx = -clear; dx <= clear; ++dx)
-          if (Eigen::Vector3d(dx, dy, dz).norm() * res <= params_.start_clear_m)
-            grid.setBlocked(s0 + search::Index(dx, dy, dz), false);
   // initial trajectory: the current one between the joints (`through` is uniform in time over
   // through_duration), re-fitted with the ends' states kept (eq. 6-8)
   std::optional<trajectory::UniformBspline> initial;
@@ -355,7 +384,7 @@ UpdateReport TrajectoryManager::replaceCollision(double now, double t_hit, const
     for (int k = 0; k <= n; ++k)
       through.push_back(timeline_.evaluate(t_a + (t_b - t_a) * k / n, 0));
     plan = planBetween(timeline_.state(t_a), timeline_.state(t_b), through, t_b - t_a, map);
-    report.detail = plan ? toString(plan->status) : "no_grid";
+    report.detail = toString(plan->status);
   } else {
     report.detail = t_b < 0 ? "goal_blocked" : "too_close";
   }
@@ -367,7 +396,7 @@ UpdateReport TrajectoryManager::replaceCollision(double now, double t_hit, const
     // no plan and the collision is close: brake to a stop and hover; the rest waits
     suspended_ = timeline_.tail(now);
     auto brake = makeBrake(timeline_.state(now), params_.local.optimizer.max_acceleration,
-                           params_.z_min, params_.z_max);
+                           params_.z_min, params_.z_max, map.blocked);
     const Eigen::Vector3d stop = brake->evaluate(brake->duration(), 0);
     timeline_.replace(now, kInf, brake, PieceKind::kBrake);
     timeline_.append(makeHold(stop, 1e6), PieceKind::kHold);
@@ -414,10 +443,10 @@ UpdateReport TrajectoryManager::resume(double now, const MapView& map) {
   std::vector<Eigen::Vector3d> through{here};
   for (double t = s0; t <= t_r; t += 0.1) through.push_back(rest.evaluate(t, 0));
   through.push_back(rest.evaluate(t_r, 0));
-  auto plan = planBetween(timeline_.state(t_a), rest.state(t_r), through, 0.0, map);
-  report.detail = plan ? toString(plan->status) : "no_grid";
-  if (plan && plan->status == LocalPlanStatus::kSuccess) {
-    timeline_.replace(t_a, kInf, makePiece(*plan->spline), PieceKind::kLocal);
+  LocalPlanResult plan = planBetween(timeline_.state(t_a), rest.state(t_r), through, 0.0, map);
+  report.detail = toString(plan.status);
+  if (plan.status == LocalPlanStatus::kSuccess) {
+    timeline_.replace(t_a, kInf, makePiece(*plan.spline), PieceKind::kLocal);
     timeline_.appendPieces(rest.tail(t_r), timeline_.endTime());
     ++replans_;
     stopped_ = false;

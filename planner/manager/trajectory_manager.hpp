@@ -69,6 +69,11 @@ struct MapView {
   std::function<bool(const Eigen::Vector3d&)> blocked;
   /// optional: space never observed (see ManagerParams::unknown_near_m)
   std::function<bool(const Eigen::Vector3d&)> unknown;
+  /// optional: distance from p to the nearest occupied voxel (any value above the inflation
+  /// radius where none is within it). With it, a vehicle inside the inflated map may only move
+  /// to points at least as far from the obstacle (see ManagerParams::start_clear_m); without it,
+  /// anywhere within start_clear_m.
+  std::function<double(const Eigen::Vector3d&)> clearance;
 };
 
 struct ManagerParams {
@@ -86,8 +91,13 @@ struct ManagerParams {
   /// it has not seen within its stopping distance; farther away unknown counts as free
   double unknown_near_m = 1.5;
   double unknown_clear_m = 0.5;
-  double start_clear_m = 0.3;  ///< m: a start inside the inflated map is cleared this far
-                               ///< (and the check ahead starts beyond it)
+  /// m: a vehicle (or a plan's start) inside the inflated map may move this far within it, to
+  /// points no closer to the obstacle than it is (MapView::clearance), so that it can leave
+  double start_clear_m = 0.3;
+  /// m: the local search grid spans the colliding part's altitudes plus this much above and
+  /// below (within [z_min, z_max]): climbing or descending far takes the vehicle out of its
+  /// camera's view (±29° vertically), where it flies into space it has not seen
+  double vertical_margin_m = 0.8;
 };
 
 /// What one update did.
@@ -136,13 +146,15 @@ class TrajectoryManager {
 
  private:
   UpdateReport replaceCollision(double now, double t_hit, const MapView& map);
+  // `map` where points within start_clear_m of `at` no closer to the obstacle count as free
+  MapView escapeView(const MapView& map, const Eigen::Vector3d& at) const;
   UpdateReport resume(double now, const MapView& map);
   // a local plan from a to b on a grid around `through` (positions uniform in time over
   // through_duration > 0: the initial guess; 0: the guess is fitted to the front-end path)
-  std::optional<LocalPlanResult> planBetween(const trajectory::BoundaryState& a,
-                                             const trajectory::BoundaryState& b,
-                                             const std::vector<Eigen::Vector3d>& through,
-                                             double through_duration, const MapView& map);
+  LocalPlanResult planBetween(const trajectory::BoundaryState& a,
+                              const trajectory::BoundaryState& b,
+                              const std::vector<Eigen::Vector3d>& through, double through_duration,
+                              const MapView& map);
 
   ManagerParams params_;
   LocalPlanner local_;
@@ -160,9 +172,12 @@ std::shared_ptr<const TrajectoryPiece> makePiece(const trajectory::PiecewisePoly
 std::shared_ptr<const TrajectoryPiece> makePiece(const trajectory::UniformBspline& s);
 /// Brakes from state `s` to rest along a quintic (per axis) in the shortest time that keeps
 /// the acceleration norm within `max_accel`, stopping at an altitude within [z_min, z_max]
-/// (or at the current one when it is outside).
-std::shared_ptr<const TrajectoryPiece> makeBrake(const trajectory::BoundaryState& s,
-                                                 double max_accel, double z_min, double z_max);
+/// (or at the current one when it is outside). With `blocked`, a brake that runs into blocked
+/// space is replaced by a harder one (up to 1.7 max_accel, the per-axis limits allow √3
+/// times) that does not, where one exists; otherwise the hardest is returned.
+std::shared_ptr<const TrajectoryPiece> makeBrake(
+    const trajectory::BoundaryState& s, double max_accel, double z_min, double z_max,
+    const std::function<bool(const Eigen::Vector3d&)>& blocked = {});
 std::shared_ptr<const TrajectoryPiece> makeHold(const Eigen::Vector3d& p, double duration);
 
 }  // namespace quadsim::planner::manager

@@ -86,6 +86,10 @@ VoxelMap::VoxelMap(const VoxelMapParams& p, const Eigen::Vector3d& center) : par
       for (int x = -r; x <= r; ++x)
         if (std::sqrt(double(x * x + y * y + z * z)) * p.resolution <= p.inflation_radius + 1e-9)
           kernel_.emplace_back(x, y, z);
+  nearest_first_ = kernel_;
+  std::stable_sort(
+      nearest_first_.begin(), nearest_first_.end(),
+      [](const Index& a, const Index& b) { return a.squaredNorm() < b.squaredNorm(); });
 }
 
 Index VoxelMap::toIndex(const Eigen::Vector3d& p) const {
@@ -117,6 +121,17 @@ Occupancy VoxelMap::state(const Index& i) const {
 
 bool VoxelMap::inflatedOccupied(const Index& i) const {
   return inWindow(i) && inflation_[slot(i)] > 0;
+}
+
+double VoxelMap::obstacleDistance(const Index& i) const {
+  const double beyond = params_.inflation_radius + params_.resolution;
+  if (!inflatedOccupied(i)) return beyond;
+  for (const Index& k : nearest_first_) {
+    const Index j = i + k;
+    if (inWindow(j) && occupiedAt(slot(j)))
+      return std::sqrt(double(k.squaredNorm())) * params_.resolution;
+  }
+  return beyond;
 }
 
 void VoxelMap::beginUpdate() {

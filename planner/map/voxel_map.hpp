@@ -101,6 +101,12 @@ class VoxelMap {
   /// Whether an occupied voxel lies within inflation_radius of voxel `i` (outside: false).
   bool inflatedOccupied(const Index& i) const;
   bool inflatedOccupied(const Eigen::Vector3d& p) const { return inflatedOccupied(toIndex(p)); }
+  /// Distance between the centres of voxel `i` and of the nearest occupied voxel, when one
+  /// lies within inflation_radius (0 when `i` itself is occupied); otherwise, and outside the
+  /// window, inflation_radius + resolution. Used to tell whether a move leads deeper into the
+  /// inflated map or out of it.
+  double obstacleDistance(const Index& i) const;
+  double obstacleDistance(const Eigen::Vector3d& p) const { return obstacleDistance(toIndex(p)); }
   /// Whether the segment a-b crosses an inflated-occupied voxel (or, if `unknown_is_occupied`,
   /// an unknown one; outside the window counts as unknown).
   bool segmentBlocked(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
@@ -134,6 +140,7 @@ class VoxelMap {
   std::vector<int> row_ix_;                   // their voxel indices (x block, y block, z block)
   std::vector<std::uint8_t> row_class_;       // 1 valid return, 2 too near, 4 leaves the window
   std::vector<Index> kernel_;                 // offsets within the inflation radius
+  std::vector<Index> nearest_first_;          // the same, by distance
   std::vector<std::pair<size_t, Index>> hits_, frees_;  // this frame's updates
   std::vector<Eigen::Vector3f> ray_ends_;               // voxel units
   std::vector<std::uint8_t> ray_hit_;

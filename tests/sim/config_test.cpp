@@ -100,3 +100,31 @@ TEST(Config, ListsEveryField) {
 
 }  // namespace
 }  // namespace quadsim::sim
+
+namespace quadsim::sim {
+namespace {
+
+TEST(Config, PlannerSettings) {
+  Config c;
+  applyConfigText(c,
+                  "planner:\n  horizon_s: 4\n  max_attempts: 6\n  frontend: {lambda: 2}\n"
+                  "  optimizer: {solver: gradient_descent, d_safe_m: 0.1}\n",
+                  "cfg.yaml");
+  EXPECT_DOUBLE_EQ(c.planner.horizon_s, 4);
+  EXPECT_EQ(c.planner.local.max_attempts, 6);
+  EXPECT_DOUBLE_EQ(c.planner.local.frontend.lambda, 2);
+  EXPECT_EQ(c.planner.local.optimizer.solver, planner::optimize::Solver::kGradientDescent);
+  EXPECT_DOUBLE_EQ(c.planner.local.optimizer.d_safe, 0.1);
+  EXPECT_NE(errorOf("planner: {z_min_m: 2, z_max_m: 1}\n").find("need z_min_m < z_max_m"),
+            std::string::npos);
+  EXPECT_NE(errorOf("planner: {frontend: {lambda: 5}}\n").find("lambda <= lambda_max"),
+            std::string::npos);
+  EXPECT_NE(errorOf("planner: {optimizer: {solver: newton}}\n")
+                .find("cfg.yaml:1:31: planner.optimizer.solver: must be one of"),
+            std::string::npos)
+      << errorOf("planner: {optimizer: {solver: newton}}\n");
+  EXPECT_NE(setError("planner.max_attempts=0").find("must be in [1, 20]"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace quadsim::sim

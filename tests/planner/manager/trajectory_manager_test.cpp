@@ -11,8 +11,8 @@ const Eigen::Vector3d Z = Eigen::Vector3d::Zero();
 using trajectory::BoundaryState;
 
 trajectory::PiecewisePolynomial straightLine() {
-  return trajectory::minimumSnap({{0, 0, 1}, {12, 0, 1}}, BoundaryState{Eigen::Vector3d(0, 0, 1), Z, Z}, 2.0,
-                                 3.0);
+  return trajectory::minimumSnap({{0, 0, 1}, {12, 0, 1}},
+                                 BoundaryState{Eigen::Vector3d(0, 0, 1), Z, Z}, 2.0, 3.0);
 }
 
 MapView view(std::function<bool(const Eigen::Vector3d&)> blocked) {
@@ -50,15 +50,18 @@ TEST(MinimumSnap, PassesTheWaypointsWithinLimitsAndIsSmooth) {
   }
   for (size_t k = 1; k + 1 < boundaries.size(); ++k)
     for (int order = 1; order <= 4; ++order)
-      EXPECT_NEAR((p.evaluate(boundaries[k] - 1e-9, order) -
-                   p.evaluate(boundaries[k] + 1e-9, order)).norm(), 0, 1e-5);
+      EXPECT_NEAR(
+          (p.evaluate(boundaries[k] - 1e-9, order) - p.evaluate(boundaries[k] + 1e-9, order))
+              .norm(),
+          0, 1e-5);
   EXPECT_NEAR((p.evaluate(p.duration(), 0) - w.back()).norm(), 0, 1e-6);
   EXPECT_NEAR(p.evaluate(0, 1).norm() + p.evaluate(p.duration(), 1).norm(), 0, 1e-9);
   for (double s = 0; s <= p.duration(); s += 0.01) {
     EXPECT_LE(p.evaluate(s, 1).norm(), 2.0 + 1e-6);
     EXPECT_LE(p.evaluate(s, 2).norm(), 3.0 + 1e-6);
   }
-  EXPECT_THROW(trajectory::minimumSnap({w[0]}, BoundaryState{w[0], Z, Z}, 2, 3), std::invalid_argument);
+  EXPECT_THROW(trajectory::minimumSnap({w[0]}, BoundaryState{w[0], Z, Z}, 2, 3),
+               std::invalid_argument);
   EXPECT_THROW(trajectory::minimumSnap({w[0], w[0]}, BoundaryState{w[0], Z, Z}, 2, 3),
                std::invalid_argument);
 }
@@ -112,7 +115,9 @@ TEST(TrajectoryManager, EmergencyStopRecoversWhenTheBlockerDisappears) {
   m.setGlobal(straightLine(), 0.0);
   const double t_now = 3.0;
   const double x_now = m.evaluate(t_now, 0).x();
-  const auto wall = [x_now](const Eigen::Vector3d& p) { return std::abs(p.x() - (x_now + 1.5)) < 0.3; };
+  const auto wall = [x_now](const Eigen::Vector3d& p) {
+    return std::abs(p.x() - (x_now + 1.5)) < 0.3;
+  };
   const UpdateReport stop = m.update(t_now, view(wall));
   ASSERT_EQ(stop.outcome, UpdateOutcome::kEmergencyStop) << stop.detail;
   EXPECT_TRUE(m.braking());
@@ -178,11 +183,11 @@ TEST(TrajectoryManager, UnknownSpaceIsBlockedOnlyNearTheVehicle) {
   p.local.optimizer.max_velocity = 2.0;
   p.local.optimizer.max_acceleration = 3.0;
   TrajectoryManager m(p);
-  m.setGlobal(trajectory::minimumSnap({{0, 0, 1}, {12, 0, 1}},
-                                      trajectory::BoundaryState{Eigen::Vector3d(0, 0, 1),
-                                                                Eigen::Vector3d::Zero(),
-                                                                Eigen::Vector3d::Zero()},
-                                      2.0, 3.0),
+  m.setGlobal(trajectory::minimumSnap(
+                  {{0, 0, 1}, {12, 0, 1}},
+                  trajectory::BoundaryState{Eigen::Vector3d(0, 0, 1), Eigen::Vector3d::Zero(),
+                                            Eigen::Vector3d::Zero()},
+                  2.0, 3.0),
               0.0);
   const double t = 3.0;
   const double x = m.evaluate(t, 0).x();
@@ -199,6 +204,71 @@ TEST(TrajectoryManager, UnknownSpaceIsBlockedOnlyNearTheVehicle) {
   const UpdateReport r = m.update(t, near);
   EXPECT_NE(r.outcome, UpdateOutcome::kClear);
   EXPECT_GT(r.collision_time, t);
+}
+
+}  // namespace
+}  // namespace quadsim::planner::manager
+
+namespace quadsim::planner::manager {
+namespace {
+
+// a wall whose inflated zone is x > 4.6 (obstacle surface at x = 5, inflation 0.4)
+MapView wallAhead() {
+  MapView m;
+  m.resolution = 0.1;
+  m.blocked = [](const Eigen::Vector3d& p) { return p.x() > 4.6; };
+  m.clearance = [](const Eigen::Vector3d& p) { return std::clamp(5.0 - p.x(), 0.0, 0.5); };
+  return m;
+}
+
+// a vehicle inside the inflated map may leave it, but not go deeper: a trajectory that goes on
+// toward the obstacle is a collision at once, one leading away is clear
+TEST(TrajectoryManager, InsideTheInflatedMapOnlyMovesAwayFromTheObstacle) {
+  const BoundaryState rest{Eigen::Vector3d(4.75, 0, 1), Z, Z};
+  TrajectoryManager toward(params());
+  toward.setGlobal(trajectory::minimumSnap({{4.75, 0, 1}, {9, 0, 1}}, rest, 2.0, 3.0), 0.0);
+  const UpdateReport r = toward.update(0.0, wallAhead());
+  EXPECT_NE(r.outcome, UpdateOutcome::kClear);
+  EXPECT_GE(r.collision_time, 0.0);
+  EXPECT_LT(r.collision_time, 1.0);
+
+  TrajectoryManager away(params());
+  away.setGlobal(trajectory::minimumSnap({{4.75, 0, 1}, {1, 0, 1}}, rest, 2.0, 3.0), 0.0);
+  EXPECT_EQ(away.update(0.0, wallAhead()).outcome, UpdateOutcome::kClear);
+}
+
+// a brake that would run into blocked space brakes harder where that stops it in time
+TEST(Brake, BrakesHarderToStopShortOfBlockedSpace) {
+  const BoundaryState s{Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(2.0, 0, 0), Z};
+  const auto soft = makeBrake(s, 3.0, 0.3, 3.0);
+  const double soft_stop = soft->evaluate(soft->duration(), 0).x();
+  // blocked from a bit before the soft brake's stop
+  const double wall = soft_stop - 0.15;
+  const auto hard =
+      makeBrake(s, 3.0, 0.3, 3.0, [wall](const Eigen::Vector3d& p) { return p.x() > wall; });
+  EXPECT_LT(hard->evaluate(hard->duration(), 0).x(), wall);
+  EXPECT_NEAR((hard->evaluate(0, 1) - s.velocity).norm(), 0, 1e-9);
+  for (double t = 0; t <= hard->duration(); t += 0.01)
+    EXPECT_LE(hard->evaluate(t, 2).norm(), 1.7 * 3.0 * 1.001) << t;
+  // nothing in the way: the soft brake
+  const auto free = makeBrake(s, 3.0, 0.3, 3.0, [](const Eigen::Vector3d&) { return false; });
+  EXPECT_NEAR(free->evaluate(free->duration(), 0).x(), soft_stop, 1e-9);
+}
+
+// a vehicle held above the altitude band (a brake can stop it there) still gets plans
+TEST(TrajectoryManager, PlansFromAboveTheAltitudeBand) {
+  ManagerParams p = params();
+  p.z_max = 2.0;
+  TrajectoryManager m(p);
+  const BoundaryState high{Eigen::Vector3d(0, 0, 2.0), Z, Z};
+  m.setGlobal(trajectory::minimumSnap({{0, 0, 2.0}, {8, 0, 2.0}}, high, 2.0, 3.0), 0.0);
+  const auto post = [](const Eigen::Vector3d& q) { return std::hypot(q.x() - 4.0, q.y()) < 0.6; };
+  MapView map;
+  map.resolution = 0.1;
+  map.blocked = post;
+  const UpdateReport r = m.update(0.0, map);
+  ASSERT_EQ(r.outcome, UpdateOutcome::kReplanned) << r.detail;
+  for (double t = 0; t <= m.endTime(); t += 0.01) EXPECT_FALSE(post(m.evaluate(t, 0))) << t;
 }
 
 }  // namespace

@@ -149,3 +149,35 @@ TEST(VoxelMap, RejectsBadParameters) {
 
 }  // namespace
 }  // namespace quadsim::planner::map
+
+namespace quadsim::planner::map {
+namespace {
+
+// the distance to the nearest occupied voxel, against brute force over the occupied set
+TEST(VoxelMap, ObstacleDistanceIsTheNearestOccupiedVoxelWithinTheRadius) {
+  VoxelMap map(smallMap(), Eigen::Vector3d(1, 1, 1));
+  const std::vector<Index> occupied{map.toIndex(Eigen::Vector3d(1.0, 1.0, 1.0)),
+                                    map.toIndex(Eigen::Vector3d(1.25, 1.1, 1.0))};
+  for (const Index& i : occupied) map.setState(i, Occupancy::kOccupied);
+  const double r = smallMap().inflation_radius, res = smallMap().resolution;
+  int within = 0;
+  for (int dz = -4; dz <= 4; ++dz)
+    for (int dy = -4; dy <= 4; ++dy)
+      for (int dx = -4; dx <= 4; ++dx) {
+        const Index i = occupied[0] + Index(dx, dy, dz);
+        double best = 1e9;
+        for (const Index& o : occupied) best = std::min(best, (i - o).cast<double>().norm() * res);
+        const double d = map.obstacleDistance(i);
+        if (best <= r + 1e-9) {
+          ++within;
+          EXPECT_NEAR(d, best, 1e-9) << i.transpose();
+          EXPECT_TRUE(map.inflatedOccupied(i));
+        } else {
+          EXPECT_NEAR(d, r + res, 1e-9) << i.transpose();
+        }
+      }
+  EXPECT_GT(within, 100);
+}
+
+}  // namespace
+}  // namespace quadsim::planner::map
