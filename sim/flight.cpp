@@ -67,6 +67,10 @@ class ManagerReference final : public Reference {
       while (target - yaw_ > std::numbers::pi) target -= 2 * std::numbers::pi;
       while (target - yaw_ < -std::numbers::pi) target += 2 * std::numbers::pi;
       yaw_ += std::clamp(target - yaw_, -kYawRate * dt, kYawRate * dt);
+    } else if (m_.braking()) {
+      // held after an emergency stop: turn slowly to map the space around (unknown space near
+      // the vehicle counts as blocked, so a vehicle that only looked ahead can be boxed in)
+      yaw_ += kScanRate * dt;
     }
     sp.yaw = yaw_;
     return sp;
@@ -74,7 +78,8 @@ class ManagerReference final : public Reference {
   double duration() const override { return m_.endTime() - t0_; }
 
  private:
-  static constexpr double kYawRate = 2.5;  // rad/s
+  static constexpr double kYawRate = 2.5;   // rad/s
+  static constexpr double kScanRate = 0.8;  // rad/s, while held
   const planner::manager::TrajectoryManager& m_;
   double yaw0_;
   mutable double yaw_, last_t_ = 0;  // sampled forward in time by the control loop

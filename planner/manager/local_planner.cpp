@@ -97,7 +97,8 @@ LocalPlanResult LocalPlanner::plan(const search::Grid3& grid, const GridFrame& f
   };
   const optimize::OptimizerParams& op = params_.optimizer;
   const double vmax = op.max_velocity, amax = op.max_acceleration;
-
+  // every problem starts from the configured λ; each failed attempt raises it (feedback)
+  mjps_.resetLambda();
   for (int attempt = 0; attempt < params_.max_attempts; ++attempt) {
     // front end: the first search with the current λ, later ones fed back a raised λ
     auto tf = Clock::now();
@@ -147,7 +148,6 @@ LocalPlanResult LocalPlanner::plan(const search::Grid3& grid, const GridFrame& f
       r.status = LocalPlanStatus::kCollision;
     }
   }
-  if (r.status == LocalPlanStatus::kSuccess) mjps_.resetLambda();
   r.total_ms = ms(t0);
   return r;
 }

@@ -51,11 +51,11 @@ struct LocalPlanResult {
   LocalPlanStatus status = LocalPlanStatus::kNoPath;
   std::optional<trajectory::UniformBspline> spline;  ///< on success; on kCollision / kInfeasible
                                                      ///< the last attempt's (not to be flown)
-  std::vector<Eigen::Vector3d> guide;  ///< the last front-end path, m
-  int attempts = 0;                    ///< back-end attempts made
-  int reallocations = 0;               ///< time reallocations made
-  int iterations = 0;                  ///< solver iterations, all attempts
-  double lambda = 0;                   ///< λ of the last front-end search
+  std::vector<Eigen::Vector3d> guide;                ///< the last front-end path, m
+  int attempts = 0;                                  ///< back-end attempts made
+  int reallocations = 0;                             ///< time reallocations made
+  int iterations = 0;                                ///< solver iterations, all attempts
+  double lambda = 0;                                 ///< λ of the last front-end search
   double frontend_ms = 0, optimizer_ms = 0, total_ms = 0;
   std::optional<optimize::OptimizerResult> last;  ///< the last optimization (terms, status)
 };

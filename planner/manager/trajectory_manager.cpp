@@ -239,6 +239,12 @@ Eigen::Vector3d Timeline::evaluate(double t, int order) const {
   return Eigen::Vector3d::Zero();
 }
 
+PieceKind Timeline::kindAt(double t) const {
+  for (auto it = pieces_.rbegin(); it != pieces_.rend(); ++it)
+    if (it->start <= t || std::next(it) == pieces_.rend()) return it->kind;
+  return PieceKind::kGlobal;
+}
+
 // ---- TrajectoryManager ----------------------------------------------------------------------
 
 TrajectoryManager::TrajectoryManager(const ManagerParams& p) : params_(p), local_(p.local) {
@@ -250,6 +256,11 @@ TrajectoryManager::TrajectoryManager(const ManagerParams& p) : params_(p), local
 
 void TrajectoryManager::setGlobal(const trajectory::PiecewisePolynomial& global, double t0) {
   global_ = makePiece(global);
+  global_z_min_ = global_z_max_ = global.evaluate(0, 0).z();
+  for (double t = 0; t <= global.duration(); t += 0.05) {
+    global_z_min_ = std::min(global_z_min_, global.evaluate(t, 0).z());
+    global_z_max_ = std::max(global_z_max_, global.evaluate(t, 0).z());
+  }
   timeline_.clear();
   timeline_.append(global_, PieceKind::kGlobal);
   timeline_.setStart(t0);
@@ -272,8 +283,10 @@ MapView TrajectoryManager::escapeView(const MapView& map, const Eigen::Vector3d&
     };
     return view;
   }
-  // half a voxel of slack: `at` is anywhere in its voxel, distances are between centres
-  const double depth = map.clearance(at) - 0.5 * map.resolution;
+  // distances are between voxel centres, so that of `at` is its voxel's: points as far as that
+  // (moving along the obstacle) are free, nearer ones blocked; no slack, or successive
+  // replans could creep ever closer
+  const double depth = map.clearance(at) - 1e-9;
   view.blocked = [map, at, reach, depth](const Eigen::Vector3d& p) {
     return map.blocked(p) && ((p - at).norm() > reach || map.clearance(p) < depth);
   };
@@ -315,14 +328,16 @@ LocalPlanResult TrajectoryManager::planBetween(const trajectory::BoundaryState& 
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  lo -= Eigen::Vector3d(params_.box_margin_m, params_.box_margin_m, params_.vertical_margin_m);
-  hi += Eigen::Vector3d(params_.box_margin_m, params_.box_margin_m, params_.vertical_margin_m);
+  lo.head<2>() -= Eigen::Vector2d::Constant(params_.box_margin_m);
+  hi.head<2>() += Eigen::Vector2d::Constant(params_.box_margin_m);
+  // vertically: the global trajectory's altitudes plus the margin (not the part's, which would
+  // let successive replans drift ever higher or lower), within [z_min, z_max], and both ends
+  // (a brake may stop a vehicle outside the band)
   const double res = map.resolution;
-  // ... which also holds both ends (a brake may stop a vehicle outside the band)
-  lo.z() =
-      std::min(std::max(lo.z(), params_.z_min), std::min(a.position.z(), b.position.z()) - res);
-  hi.z() =
-      std::max(std::min(hi.z(), params_.z_max), std::max(a.position.z(), b.position.z()) + res);
+  lo.z() = std::min(std::max(global_z_min_ - params_.vertical_margin_m, params_.z_min),
+                    std::min(a.position.z(), b.position.z()) - res);
+  hi.z() = std::max(std::min(global_z_max_ + params_.vertical_margin_m, params_.z_max),
+                    std::max(a.position.z(), b.position.z()) + res);
   GridFrame frame;
   frame.resolution = res;
   frame.origin = map.origin + ((lo - map.origin) / res).array().floor().matrix() * res;
@@ -362,31 +377,55 @@ UpdateReport TrajectoryManager::replaceCollision(double now, double t_hit, const
   UpdateReport report;
   report.collision_time = t_hit;
   const double end = timeline_.endTime();
-  // the joints: free trajectory before and after the colliding part
-  const double t_a = std::max(now + params_.lead_s, t_hit - params_.margin_before_s);
-  double t_b = -1, free_since = -1;
-  for (double t = t_hit; t <= end + 1e-9; t += params_.check_step_s) {
-    const double tt = std::min(t, end);
-    if (map.blocked(timeline_.evaluate(tt, 0))) {
-      free_since = -1;
-      continue;
+  // the joints: free trajectory before and after the colliding part; when no plan joins them,
+  // up to two more tries with joints 1 s farther out on each side (a short part leaves no room
+  // to turn at speed)
+  const auto joints = [&](double extra) {
+    const double t_a = std::max(now + params_.lead_s, t_hit - params_.margin_before_s - extra);
+    double t_b = -1, free_since = -1;
+    for (double t = t_hit; t <= end + 1e-9; t += params_.check_step_s) {
+      const double tt = std::min(t, end);
+      if (map.blocked(timeline_.evaluate(tt, 0))) {
+        free_since = -1;
+        continue;
+      }
+      if (free_since < 0) free_since = tt;
+      // the joint is on the global trajectory: a local part planned on an older map (whose
+      // detour may no longer make sense) is planned again with the rest
+      if ((tt - free_since >= params_.margin_after_s + extra &&
+           timeline_.kindAt(tt) == PieceKind::kGlobal) ||
+          tt >= end) {
+        t_b = tt;
+        break;
+      }
     }
-    if (free_since < 0) free_since = tt;
-    if (tt - free_since >= params_.margin_after_s || tt >= end) {
-      t_b = tt;
+    return std::make_pair(t_a, t_b);
+  };
+  std::optional<LocalPlanResult> plan;
+  double t_a = -1, t_b = -1;
+  double frontend_ms = 0, optimizer_ms = 0, total_ms = 0;  // over all tries
+  for (int k = 0; k < 3; ++k) {
+    const auto [a, b] = joints(k);
+    if (k > 0 && a == t_a && b == t_b) break;  // nothing farther out
+    t_a = a;
+    t_b = b;
+    if (!(t_a < t_hit && t_b > t_a)) {
+      report.detail = t_b < 0 ? "goal_blocked" : "too_close";
       break;
     }
-  }
-  std::optional<LocalPlanResult> plan;
-  if (t_a < t_hit && t_b > t_a) {
     std::vector<Eigen::Vector3d> through;
     const int n = std::max(4, static_cast<int>(std::ceil((t_b - t_a) / 0.1)));
-    for (int k = 0; k <= n; ++k)
-      through.push_back(timeline_.evaluate(t_a + (t_b - t_a) * k / n, 0));
+    for (int i = 0; i <= n; ++i)
+      through.push_back(timeline_.evaluate(t_a + (t_b - t_a) * i / n, 0));
     plan = planBetween(timeline_.state(t_a), timeline_.state(t_b), through, t_b - t_a, map);
+    frontend_ms += plan->frontend_ms;
+    optimizer_ms += plan->optimizer_ms;
+    total_ms += plan->total_ms;
+    plan->frontend_ms = frontend_ms;
+    plan->optimizer_ms = optimizer_ms;
+    plan->total_ms = total_ms;
     report.detail = toString(plan->status);
-  } else {
-    report.detail = t_b < 0 ? "goal_blocked" : "too_close";
+    if (plan->status == LocalPlanStatus::kSuccess) break;
   }
   if (plan && plan->status == LocalPlanStatus::kSuccess) {
     timeline_.replace(t_a, t_b, makePiece(*plan->spline), PieceKind::kLocal);
@@ -438,7 +477,8 @@ UpdateReport TrajectoryManager::resume(double now, const MapView& map) {
   // successive tries rejoin 0, 1, 2 or 3 s later (a point just past an obstacle can be
   // unreachable from where the vehicle stopped while a later one is not), at a free point
   t_r = std::min(s1, t_r + static_cast<double>(resume_tries_++ % 4));
-  while (t_r < s1 && map.blocked(rest.evaluate(t_r, 0))) t_r += params_.check_step_s;
+  while (t_r < s1 && (map.blocked(rest.evaluate(t_r, 0)) || rest.kindAt(t_r) != PieceKind::kGlobal))
+    t_r += params_.check_step_s;
   t_r = std::min(t_r, s1);
   std::vector<Eigen::Vector3d> through{here};
   for (double t = s0; t <= t_r; t += 0.1) through.push_back(rest.evaluate(t, 0));

@@ -48,6 +48,8 @@ class Timeline {
   void appendPieces(const std::vector<TimelinePiece>& pieces, double at);
 
   Eigen::Vector3d evaluate(double t, int order) const;
+  /// The kind of the piece flown at t (beyond the end: the last piece's).
+  PieceKind kindAt(double t) const;
   double startTime() const { return pieces_.empty() ? 0 : pieces_.front().start; }
   double endTime() const { return pieces_.empty() ? 0 : pieces_.back().end; }
   const std::vector<TimelinePiece>& pieces() const { return pieces_; }
@@ -94,7 +96,7 @@ struct ManagerParams {
   /// m: a vehicle (or a plan's start) inside the inflated map may move this far within it, to
   /// points no closer to the obstacle than it is (MapView::clearance), so that it can leave
   double start_clear_m = 0.3;
-  /// m: the local search grid spans the colliding part's altitudes plus this much above and
+  /// m: local search grids span the global trajectory's altitudes plus this much above and
   /// below (within [z_min, z_max]): climbing or descending far takes the vehicle out of its
   /// camera's view (±29° vertically), where it flies into space it has not seen
   double vertical_margin_m = 0.8;
@@ -160,9 +162,10 @@ class TrajectoryManager {
   LocalPlanner local_;
   Timeline timeline_;
   std::shared_ptr<const TrajectoryPiece> global_;
-  bool stopped_ = false;                  // braking or holding after an emergency stop
-  std::vector<TimelinePiece> suspended_;  // the rest of the trajectory while stopped
-  int resume_tries_ = 0;                  // plans tried since the stop
+  double global_z_min_ = 0, global_z_max_ = 0;  // altitudes the global trajectory spans
+  bool stopped_ = false;                        // braking or holding after an emergency stop
+  std::vector<TimelinePiece> suspended_;        // the rest of the trajectory while stopped
+  int resume_tries_ = 0;                        // plans tried since the stop
   int replans_ = 0;
   std::optional<LocalProblem> last_problem_;
 };

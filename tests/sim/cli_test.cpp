@@ -186,3 +186,47 @@ TEST_F(Cli, AutonomousMissionThroughARandomForest) {
 }
 
 }  // namespace
+
+namespace {
+
+// the criterion: the autonomous mission over a fixed set of 20 seeded random forests
+// at the default density (0.28 pillars/m²) succeeds in at least 90 % of them. Two sweeps of
+// ten seeds run side by side (one per core); a failure lists the failed seeds and reasons.
+TEST_F(Cli, TwentySeededForestsSucceedAtLeastNinetyPercent) {
+  const fs::path a = dir_ / "seeds_1_10", b = dir_ / "seeds_11_20";
+  const auto start = [](const fs::path& out, const std::string& seeds) {
+    const std::string cmd = std::string(QUADSIM_BINARY) + " sweep --type forest --density 0.28" +
+                            " --planner mjps --quiet --seeds " + seeds + " --out " + out.string() +
+                            " 2>&1";
+    return popen(cmd.c_str(), "r");
+  };
+  FILE* pa = start(a, "1-10");
+  FILE* pb = start(b, "11-20");
+  ASSERT_TRUE(pa && pb);
+  std::string output;
+  char buf[4096];
+  for (FILE* p : {pa, pb}) {
+    while (std::fgets(buf, sizeof(buf), p)) output += buf;
+    const int status = pclose(p);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << output;
+  }
+  int runs = 0, successes = 0;
+  std::string failed;
+  for (const fs::path& dir : {a, b}) {
+    std::istringstream lines(readFile(dir / "runs.jsonl"));
+    for (std::string line; std::getline(lines, line);) {
+      ++runs;
+      if (line.find("\"success\":true") != std::string::npos) {
+        ++successes;
+      } else {
+        const size_t seed = line.find("\"seed\":"), reason = line.find("\"failure_reason\":");
+        failed += line.substr(seed, line.find(',', seed) - seed) + " " +
+                  line.substr(reason, line.find(',', reason) - reason) + "; ";
+      }
+    }
+  }
+  EXPECT_EQ(runs, 20) << output;
+  EXPECT_GE(successes, 18) << successes << "/" << runs << " succeeded; failed: " << failed;
+}
+
+}  // namespace

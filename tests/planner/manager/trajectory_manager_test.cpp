@@ -273,3 +273,40 @@ TEST(TrajectoryManager, PlansFromAboveTheAltitudeBand) {
 
 }  // namespace
 }  // namespace quadsim::planner::manager
+
+namespace quadsim::planner::manager {
+namespace {
+
+// a collision found on a local part joins the new plan to the global trajectory: the older
+// local part (planned on an older map) is planned again with it, not kept after the joint
+TEST(TrajectoryManager, ReplansRejoinTheGlobalTrajectory) {
+  TrajectoryManager m(params());
+  m.setGlobal(straightLine(), 0.0);
+  const auto pillar = [](const Eigen::Vector3d& p) {
+    return (p.head<2>() - Eigen::Vector2d(5.0, 0.05)).norm() < 0.5;
+  };
+  ASSERT_EQ(m.update(1.5, view(pillar)).outcome, UpdateOutcome::kReplanned);
+  ASSERT_EQ(m.timeline().pieces()[1].kind, PieceKind::kLocal);
+  const TimelinePiece first = m.timeline().pieces()[1];
+  // a second obstacle on the local part, where it passes the pillar
+  const Eigen::Vector3d on_local = first.source->evaluate(first.source->duration() / 2, 0);
+  const auto both = [&](const Eigen::Vector3d& p) {
+    return pillar(p) || (p - on_local).norm() < 0.3;
+  };
+  const UpdateReport r = m.update(1.6, view(both));
+  ASSERT_EQ(r.outcome, UpdateOutcome::kReplanned) << r.detail;
+  // the new local part is the last one; after it only the global trajectory, and the old
+  // local part appears (cut) only before it
+  const auto& pieces = m.timeline().pieces();
+  size_t last_local = 0;
+  for (size_t k = 0; k < pieces.size(); ++k)
+    if (pieces[k].kind == PieceKind::kLocal) last_local = k;
+  EXPECT_NE(pieces[last_local].source, first.source);
+  ASSERT_LT(last_local + 1, pieces.size());
+  for (size_t k = last_local + 1; k < pieces.size(); ++k)
+    EXPECT_EQ(pieces[k].kind, PieceKind::kGlobal) << k;
+  EXPECT_LT(m.firstCollision(1.6, m.endTime(), view(both)), 0);
+}
+
+}  // namespace
+}  // namespace quadsim::planner::manager
