@@ -482,7 +482,8 @@ FlightResult fly(const FlightSetup& s) {
         result.optimizer_ms.push_back(report.plan->optimizer_ms);
       }
       if (report.outcome == UpdateOutcome::kReplanned ||
-          report.outcome == UpdateOutcome::kResumed) {
+          report.outcome == UpdateOutcome::kResumed ||
+          report.outcome == UpdateOutcome::kRepositioned) {
         // the part just spliced in (earlier ones are drawn already)
         result.local_paths.push_back(
             samplePiece(*planner::manager::makePiece(*report.plan->spline)));

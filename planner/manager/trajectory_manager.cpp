@@ -100,6 +100,8 @@ const char* toString(UpdateOutcome o) {
       return "emergency_stop";
     case UpdateOutcome::kResumed:
       return "resumed";
+    case UpdateOutcome::kRepositioned:
+      return "repositioned";
     case UpdateOutcome::kHolding:
       return "holding";
   }
@@ -311,7 +313,20 @@ UpdateReport TrajectoryManager::update(double now, const MapView& raw) {
   // points closer to the obstacle than here count as blocked
   const Eigen::Vector3d here = timeline_.evaluate(now, 0);
   if (map.blocked(here)) map = escapeView(map, here);
-  if (stopped_) return resume(now, map);
+  if (stopped_) {
+    // a move toward the rejoin point (see kRepositioned) may run into what the map shows now:
+    // brake again from here (a brake is not braked again: it is the best there was)
+    const double t_hit = firstCollision(now, std::min(now + params_.horizon_s, endOfMotion()), map);
+    if (t_hit >= 0 && timeline_.kindAt(t_hit) == PieceKind::kLocal) {
+      UpdateReport report;
+      report.collision_time = t_hit;
+      report.detail = "held_trajectory_blocked";
+      brakeAndHold(now, map);
+      report.outcome = UpdateOutcome::kEmergencyStop;
+      return report;
+    }
+    return resume(now, map);
+  }
   const double t_hit =
       firstCollision(now, std::min(now + params_.horizon_s, timeline_.endTime()), map);
   if (t_hit < 0) return {};
@@ -434,18 +449,28 @@ UpdateReport TrajectoryManager::replaceCollision(double now, double t_hit, const
   } else if (t_hit - now <= params_.emergency_time_s) {
     // no plan and the collision is close: brake to a stop and hover; the rest waits
     suspended_ = timeline_.tail(now);
-    auto brake = makeBrake(timeline_.state(now), params_.local.optimizer.max_acceleration,
-                           params_.z_min, params_.z_max, map.blocked);
-    const Eigen::Vector3d stop = brake->evaluate(brake->duration(), 0);
-    timeline_.replace(now, kInf, brake, PieceKind::kBrake);
-    timeline_.append(makeHold(stop, 1e6), PieceKind::kHold);
-    stopped_ = true;
+    brakeAndHold(now, map);
     report.outcome = UpdateOutcome::kEmergencyStop;
   } else {
     report.outcome = UpdateOutcome::kReplanFailed;
   }
   report.plan = std::move(plan);
   return report;
+}
+
+void TrajectoryManager::brakeAndHold(double now, const MapView& map) {
+  auto brake = makeBrake(timeline_.state(now), params_.local.optimizer.max_acceleration,
+                         params_.z_min, params_.z_max, map.blocked);
+  const Eigen::Vector3d stop = brake->evaluate(brake->duration(), 0);
+  timeline_.replace(now, kInf, brake, PieceKind::kBrake);
+  timeline_.append(makeHold(stop, 1e6), PieceKind::kHold);
+  stopped_ = true;
+}
+
+double TrajectoryManager::endOfMotion() const {
+  const auto& pieces = timeline_.pieces();
+  return !pieces.empty() && pieces.back().kind == PieceKind::kHold ? pieces.back().start
+                                                                   : timeline_.endTime();
 }
 
 UpdateReport TrajectoryManager::resume(double now, const MapView& map) {
@@ -475,17 +500,31 @@ UpdateReport TrajectoryManager::resume(double now, const MapView& map) {
     if ((rest.evaluate(t_r, 0) - here).norm() >= v * v / amax + 1.0) break;
   }
   // successive tries rejoin 0, 1, 2 or 3 s later (a point just past an obstacle can be
-  // unreachable from where the vehicle stopped while a later one is not), at a free point
-  t_r = std::min(s1, t_r + static_cast<double>(resume_tries_++ % 4));
+  // unreachable from where the vehicle stopped while a later one is not), at a free point;
+  // every other round of four tries instead moves to that point and stops there (rest to
+  // rest: no end velocity to meet), to try again from nearer
+  const int tries = resume_tries_++;
+  const bool reposition = (tries / 4) % 2 == 1;
+  t_r = std::min(s1, t_r + static_cast<double>(tries % 4));
   while (t_r < s1 && (map.blocked(rest.evaluate(t_r, 0)) || rest.kindAt(t_r) != PieceKind::kGlobal))
     t_r += params_.check_step_s;
   t_r = std::min(t_r, s1);
   std::vector<Eigen::Vector3d> through{here};
   for (double t = s0; t <= t_r; t += 0.1) through.push_back(rest.evaluate(t, 0));
   through.push_back(rest.evaluate(t_r, 0));
-  LocalPlanResult plan = planBetween(timeline_.state(t_a), rest.state(t_r), through, 0.0, map);
+  const trajectory::BoundaryState rejoin =
+      reposition ? trajectory::BoundaryState{rest.evaluate(t_r, 0), Eigen::Vector3d::Zero(),
+                                             Eigen::Vector3d::Zero()}
+                 : rest.state(t_r);
+  LocalPlanResult plan = planBetween(timeline_.state(t_a), rejoin, through, 0.0, map);
   report.detail = toString(plan.status);
-  if (plan.status == LocalPlanStatus::kSuccess) {
+  if (plan.status == LocalPlanStatus::kSuccess && reposition) {
+    // still held: the rest waits; the next updates try to rejoin from the new stop
+    timeline_.replace(t_a, kInf, makePiece(*plan.spline), PieceKind::kLocal);
+    timeline_.append(makeHold(rejoin.position, 1e6), PieceKind::kHold);
+    ++replans_;
+    report.outcome = UpdateOutcome::kRepositioned;
+  } else if (plan.status == LocalPlanStatus::kSuccess) {
     timeline_.replace(t_a, kInf, makePiece(*plan.spline), PieceKind::kLocal);
     timeline_.appendPieces(rest.tail(t_r), timeline_.endTime());
     ++replans_;

@@ -103,7 +103,17 @@ struct ManagerParams {
 };
 
 /// What one update did.
-enum class UpdateOutcome { kClear, kReplanned, kReplanFailed, kEmergencyStop, kResumed, kHolding };
+/// kRepositioned: held after a stop, the vehicle moves to a point of the remaining trajectory
+/// and stops there (when rejoining at speed failed), to try to rejoin from nearer.
+enum class UpdateOutcome {
+  kClear,
+  kReplanned,
+  kReplanFailed,
+  kEmergencyStop,
+  kResumed,
+  kHolding,
+  kRepositioned
+};
 const char* toString(UpdateOutcome o);
 
 struct UpdateReport {
@@ -151,6 +161,8 @@ class TrajectoryManager {
   // `map` where points within start_clear_m of `at` no closer to the obstacle count as free
   MapView escapeView(const MapView& map, const Eigen::Vector3d& at) const;
   UpdateReport resume(double now, const MapView& map);
+  void brakeAndHold(double now, const MapView& map);  // from the state at `now`
+  double endOfMotion() const;                         // start of the final hold (or the end)
   // a local plan from a to b on a grid around `through` (positions uniform in time over
   // through_duration > 0: the initial guess; 0: the guess is fitted to the front-end path)
   LocalPlanResult planBetween(const trajectory::BoundaryState& a,

@@ -41,6 +41,8 @@ class Grid3 {
     if (c != (b ? 1 : 0)) ++version_;
     c = b ? 1 : 0;
   }
+  /// The cells, x fastest, then y, then z (0 free, 1 blocked).
+  const std::uint8_t* data() const { return cells_.data(); }
   /// Increases with every change of a voxel (caches built on the grid compare it).
   std::uint64_t version() const { return version_; }
 

@@ -74,7 +74,35 @@ std::uint32_t Jps::forcedLaterals(const Grid3& grid, const Index& p, const Index
 }
 
 bool Jps::forced(const Grid3& grid, const Index& p, const Index& x, const Index& d) const {
+  // every cell forcedLaterals() looks behind lies in p's neighbourhood
+  if (open_[grid.linear(p)]) return false;
   return forcedLaterals(grid, p, x, d) != 0;
+}
+
+void Jps::computeOpen(const Grid3& grid, const Index& lo_in, const Index& hi_in) {
+  const Index n = grid.size();
+  const Index lo = lo_in.cwiseMax(Index::Zero()), hi = hi_in.cwiseMin(n - Index::Ones());
+  if ((hi.array() < lo.array()).any()) return;
+  // per row of the box: OR the nine rows around it (y +-1, z +-1; outside the grid: blocked),
+  // then "any blocked" over x +-1
+  const std::uint8_t* c = grid.data();
+  const long sy = n.x(), sz = static_cast<long>(n.x()) * n.y();
+  open_row_.assign(static_cast<size_t>(n.x()) + 2, 1);  // x = -1 and x = n.x(): blocked
+  std::uint8_t* r = open_row_.data() + 1;
+  for (int z = lo.z(); z <= hi.z(); ++z)
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      const int x0 = std::max(lo.x() - 1, 0), x1 = std::min(hi.x() + 1, n.x() - 1);
+      const bool edge = z == 0 || z + 1 == n.z() || y == 0 || y + 1 == n.y();
+      for (int x = x0; x <= x1; ++x) r[x] = edge;
+      if (!edge)
+        for (int dz = -1; dz <= 1; ++dz)
+          for (int dy = -1; dy <= 1; ++dy) {
+            const std::uint8_t* row = c + (z + dz) * sz + (y + dy) * sy;
+            for (int x = x0; x <= x1; ++x) r[x] |= row[x];
+          }
+      const long base = z * sz + y * sy;
+      for (int x = lo.x(); x <= hi.x(); ++x) open_[base + x] = !(r[x - 1] | r[x] | r[x + 1]);
+    }
 }
 
 namespace {
@@ -178,6 +206,8 @@ void Jps::invalidate(const Grid3& grid, const Index& lo, const Index& hi) {
         for (auto& t : straight_) t[i] = 0;
         for (auto& t : planar_) t[i] = 0;
       }
+  // a changed voxel changes the openness of its neighbours
+  computeOpen(grid, lo - Index::Ones(), hi + Index::Ones());
 }
 
 void Jps::adoptVersion(const Grid3& grid) {
@@ -269,6 +299,8 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
   if (table_grid_ != &grid || table_version_ != grid.version()) {
     for (auto& t : straight_) t.assign(static_cast<size_t>(grid.cellCount()), 0);
     for (auto& t : planar_) t.assign(static_cast<size_t>(grid.cellCount()), 0);
+    open_.assign(static_cast<size_t>(grid.cellCount()), 0);
+    computeOpen(grid, Index::Zero(), grid.size() - Index::Ones());
     table_grid_ = &grid;
     table_version_ = grid.version();
   }
@@ -302,7 +334,7 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
     } else {
       const Index d = signOf(x - grid.fromLinear(node.parent));
       forSubOffsets(d, false, true, [&](const Index& sub) { successors.push_back(sub); });
-      const std::uint32_t mask = forcedLaterals(grid, x - d, x, d);
+      const std::uint32_t mask = open_[grid.linear(x - d)] ? 0u : forcedLaterals(grid, x - d, x, d);
       int bit = 0;
       forLaterals(d, [&](const Index& l) {
         if ((mask >> bit++) & 1)

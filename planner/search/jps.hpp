@@ -63,7 +63,13 @@ class Jps {
   /// straight run along one of the two axes from it finds one).
   int planarRun(const Grid3& grid, const Index& x, const Index& d);
 
+  /// open_ over [lo, hi] (clamped): 1 where a voxel and its 26 neighbours are all free
+  void computeOpen(const Grid3& grid, const Index& lo, const Index& hi);
+
   SearchArena arena_;
+  // per voxel: it and all 26 neighbours free (then nothing is forced for a move leaving it,
+  // the common case in open space), kept with the run table
+  std::vector<std::uint8_t> open_, open_row_;
   // run table: per direction one signed byte per voxel (0: not known), see straightRun; runs
   // are at most a lattice period long, so they fit
   std::vector<std::int8_t> straight_[6], planar_[12];

@@ -310,3 +310,48 @@ TEST(TrajectoryManager, ReplansRejoinTheGlobalTrajectory) {
 
 }  // namespace
 }  // namespace quadsim::planner::manager
+
+namespace quadsim::planner::manager {
+namespace {
+
+// after an emergency stop in front of a wall with a hole off to the side, the held vehicle
+// gets going again through the hole (rejoining at speed, or moving to a point past the wall
+// and stopping there first); every trajectory it is given stays continuous and off the wall
+TEST(TrajectoryManager, HeldVehicleGetsThroughAWallWithAHole) {
+  TrajectoryManager m(params());
+  m.setGlobal(straightLine(), 0.0);
+  const double t_now = 3.0;
+  const double x_wall = m.evaluate(t_now, 0).x() + 1.5;
+  const auto closed = [x_wall](const Eigen::Vector3d& p) { return std::abs(p.x() - x_wall) < 0.3; };
+  ASSERT_EQ(m.update(t_now, view(closed)).outcome, UpdateOutcome::kEmergencyStop);
+  // as a voxel map answers: by the centre of the 0.1 m voxel holding p
+  const auto holed = [x_wall](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d c = ((p / 0.1).array().floor() + 0.5).matrix() * 0.1;
+    return std::abs(c.x() - x_wall) < 0.3 &&
+           !(std::abs(c.y() - 2.0) < 0.6 && std::abs(c.z() - 1) < 0.6);
+  };
+  bool going = false;
+  for (int k = 0; k < 40 && !going; ++k) {
+    const double t = t_now + 2.0 + 0.1 * k;
+    const Timeline before = m.timeline();
+    const UpdateReport r = m.update(t, view(holed));
+    if (r.outcome == UpdateOutcome::kResumed || r.outcome == UpdateOutcome::kRepositioned) {
+      // continuous where the new part starts, and clear of the wall from there on
+      const double t_a = t + 0.25;
+      expectSameState(m.timeline(), t_a, before, t_a, 1e-5);
+      const double hit = m.firstCollision(t, m.endTime(), view(holed));
+      EXPECT_LT(hit, 0) << toString(r.outcome) << " at " << t << ": blocked at " << hit << " ("
+                        << toString(m.timeline().kindAt(hit)) << ", "
+                        << m.evaluate(hit, 0).transpose() << ")";
+      going = r.outcome == UpdateOutcome::kResumed;
+    } else {
+      EXPECT_EQ(r.outcome, UpdateOutcome::kHolding) << r.detail;
+    }
+  }
+  EXPECT_TRUE(going);
+  EXPECT_FALSE(m.braking());
+  EXPECT_NEAR((m.evaluate(m.endTime(), 0) - Eigen::Vector3d(12, 0, 1)).norm(), 0, 1e-6);
+}
+
+}  // namespace
+}  // namespace quadsim::planner::manager
