@@ -336,15 +336,28 @@ UpdateReport TrajectoryManager::update(double now, const MapView& raw) {
 LocalPlanResult TrajectoryManager::planBetween(const trajectory::BoundaryState& a,
                                                const trajectory::BoundaryState& b,
                                                const std::vector<Eigen::Vector3d>& through,
-                                               double through_duration, const MapView& map) {
+                                               double through_duration, const MapView& map,
+                                               double box_margin) {
+  if (box_margin <= 0) {
+    // no path within the box: the way round may lie beyond it (a chain of obstacles across
+    // the box), so once more with twice the margin
+    LocalPlanResult r = planBetween(a, b, through, through_duration, map, params_.box_margin_m);
+    if (r.status != LocalPlanStatus::kNoPath) return r;
+    LocalPlanResult wide =
+        planBetween(a, b, through, through_duration, map, 2 * params_.box_margin_m);
+    wide.frontend_ms += r.frontend_ms;
+    wide.optimizer_ms += r.optimizer_ms;
+    wide.total_ms += r.total_ms;
+    return wide;
+  }
   // the search grid: the part's bounding box plus a margin, within the altitude band
   Eigen::Vector3d lo = a.position.cwiseMin(b.position), hi = a.position.cwiseMax(b.position);
   for (const auto& p : through) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  lo.head<2>() -= Eigen::Vector2d::Constant(params_.box_margin_m);
-  hi.head<2>() += Eigen::Vector2d::Constant(params_.box_margin_m);
+  lo.head<2>() -= Eigen::Vector2d::Constant(box_margin);
+  hi.head<2>() += Eigen::Vector2d::Constant(box_margin);
   // vertically: the global trajectory's altitudes plus the margin (not the part's, which would
   // let successive replans drift ever higher or lower), within [z_min, z_max], and both ends
   // (a brake may stop a vehicle outside the band)
@@ -503,8 +516,9 @@ UpdateReport TrajectoryManager::resume(double now, const MapView& map) {
   // unreachable from where the vehicle stopped while a later one is not), at a free point;
   // every other round of four tries instead moves to that point and stops there (rest to
   // rest: no end velocity to meet), to try again from nearer
+  // (a move under way, braking or repositioning, is let finish: only rejoins are tried)
   const int tries = resume_tries_++;
-  const bool reposition = (tries / 4) % 2 == 1;
+  const bool reposition = (tries / 4) % 2 == 1 && now >= endOfMotion();
   t_r = std::min(s1, t_r + static_cast<double>(tries % 4));
   while (t_r < s1 && (map.blocked(rest.evaluate(t_r, 0)) || rest.kindAt(t_r) != PieceKind::kGlobal))
     t_r += params_.check_step_s;

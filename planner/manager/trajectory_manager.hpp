@@ -87,6 +87,7 @@ struct ManagerParams {
   double margin_after_s = 0.6;      ///< s of free trajectory required after it
   double emergency_time_s = 2.0;    ///< s: a collision this close with no plan brakes to a stop
   double box_margin_m = 3.5;        ///< m: the search grid spans the colliding part plus this
+                                    ///< (and twice this when no path lies within)
   double z_min = 0.3, z_max = 3.0;  ///< m: altitude band of local plans (grid outside: blocked)
   /// m: unknown space (MapView::unknown) closer than this to the vehicle counts as blocked
   /// (beyond unknown_clear_m, where the camera cannot see): the vehicle never flies into space
@@ -168,7 +169,7 @@ class TrajectoryManager {
   LocalPlanResult planBetween(const trajectory::BoundaryState& a,
                               const trajectory::BoundaryState& b,
                               const std::vector<Eigen::Vector3d>& through, double through_duration,
-                              const MapView& map);
+                              const MapView& map, double box_margin = 0);  // 0: see the .cpp
 
   ManagerParams params_;
   LocalPlanner local_;
