@@ -133,6 +133,18 @@ struct LocalProblem {
   std::optional<LocalPlanResult> result;
 };
 
+/// One update (call it at the replan rate and after map changes):
+/// - unknown space between unknown_clear_m and unknown_near_m of the vehicle counts as blocked;
+///   a vehicle inside the inflated map may only move to points no nearer the obstacle
+///   (within start_clear_m), so that it can leave it;
+/// - flying: the trajectory `horizon_s` ahead is checked; the first blocked sample's part is
+///   replaced by a local plan between free joints margin_before_s / margin_after_s around it
+///   (1 s and 2 s farther out when that fails; the far joint always on the global trajectory),
+///   continuous in position, velocity and acceleration at both; with no plan and the collision
+///   within emergency_time_s it brakes (harder where the brake would hit something) and holds;
+/// - held: rejoin tries at points 0-3 s past the blocked part of the rest of the trajectory;
+///   every other round of four tries moves rest-to-rest to that point instead (kRepositioned),
+///   and a move under way is checked like any trajectory and let finish.
 /// Not thread-safe; the caller owns time (manager time = the caller's clock).
 class TrajectoryManager {
  public:
