@@ -234,17 +234,20 @@ Eigen::Vector3d Timeline::evaluate(double t, int order) const {
     return order == 0 ? p.source->evaluate(p.offset + (p.end - p.start), 0)
                       : Eigen::Vector3d::Zero();
   }
-  // the last piece starting at or before t (pieces are few: linear search from the back)
+  const TimelinePiece& p = pieceAt(t);
+  return p.source->evaluate(p.offset + std::max(0.0, t - p.start), order);
+}
+
+const TimelinePiece& Timeline::pieceAt(double t) const {
+  // the last piece starting at or before t, else the first (pieces are few: linear search
+  // from the back)
   for (auto it = pieces_.rbegin(); it != pieces_.rend(); ++it)
-    if (it->start <= t || std::next(it) == pieces_.rend())
-      return it->source->evaluate(it->offset + std::max(0.0, t - it->start), order);
-  return Eigen::Vector3d::Zero();
+    if (it->start <= t) return *it;
+  return pieces_.front();
 }
 
 PieceKind Timeline::kindAt(double t) const {
-  for (auto it = pieces_.rbegin(); it != pieces_.rend(); ++it)
-    if (it->start <= t || std::next(it) == pieces_.rend()) return it->kind;
-  return PieceKind::kGlobal;
+  return pieces_.empty() ? PieceKind::kGlobal : pieceAt(t).kind;
 }
 
 // ---- TrajectoryManager ----------------------------------------------------------------------
@@ -260,8 +263,9 @@ void TrajectoryManager::setGlobal(const trajectory::PiecewisePolynomial& global,
   global_ = makePiece(global);
   global_z_min_ = global_z_max_ = global.evaluate(0, 0).z();
   for (double t = 0; t <= global.duration(); t += 0.05) {
-    global_z_min_ = std::min(global_z_min_, global.evaluate(t, 0).z());
-    global_z_max_ = std::max(global_z_max_, global.evaluate(t, 0).z());
+    const double z = global.evaluate(t, 0).z();
+    global_z_min_ = std::min(global_z_min_, z);
+    global_z_max_ = std::max(global_z_max_, z);
   }
   timeline_.clear();
   timeline_.append(global_, PieceKind::kGlobal);
@@ -336,20 +340,23 @@ UpdateReport TrajectoryManager::update(double now, const MapView& raw) {
 LocalPlanResult TrajectoryManager::planBetween(const trajectory::BoundaryState& a,
                                                const trajectory::BoundaryState& b,
                                                const std::vector<Eigen::Vector3d>& through,
-                                               double through_duration, const MapView& map,
-                                               double box_margin) {
-  if (box_margin <= 0) {
-    // no path within the box: the way round may lie beyond it (a chain of obstacles across
-    // the box), so once more with twice the margin
-    LocalPlanResult r = planBetween(a, b, through, through_duration, map, params_.box_margin_m);
-    if (r.status != LocalPlanStatus::kNoPath) return r;
-    LocalPlanResult wide =
-        planBetween(a, b, through, through_duration, map, 2 * params_.box_margin_m);
-    wide.frontend_ms += r.frontend_ms;
-    wide.optimizer_ms += r.optimizer_ms;
-    wide.total_ms += r.total_ms;
-    return wide;
-  }
+                                               double through_duration, const MapView& map) {
+  LocalPlanResult r = planInBox(a, b, through, through_duration, map, params_.box_margin_m);
+  if (r.status != LocalPlanStatus::kNoPath) return r;
+  // no path within the box: the way round may lie beyond it (a chain of obstacles across the
+  // box), so once more with twice the margin
+  LocalPlanResult wide = planInBox(a, b, through, through_duration, map, 2 * params_.box_margin_m);
+  wide.frontend_ms += r.frontend_ms;
+  wide.optimizer_ms += r.optimizer_ms;
+  wide.total_ms += r.total_ms;
+  return wide;
+}
+
+LocalPlanResult TrajectoryManager::planInBox(const trajectory::BoundaryState& a,
+                                             const trajectory::BoundaryState& b,
+                                             const std::vector<Eigen::Vector3d>& through,
+                                             double through_duration, const MapView& map,
+                                             double box_margin) {
   // the search grid: the part's bounding box plus a margin, within the altitude band
   Eigen::Vector3d lo = a.position.cwiseMin(b.position), hi = a.position.cwiseMax(b.position);
   for (const auto& p : through) {
@@ -532,16 +539,18 @@ UpdateReport TrajectoryManager::resume(double now, const MapView& map) {
                  : rest.state(t_r);
   LocalPlanResult plan = planBetween(timeline_.state(t_a), rejoin, through, 0.0, map);
   report.detail = toString(plan.status);
-  if (plan.status == LocalPlanStatus::kSuccess && reposition) {
+  if (plan.status != LocalPlanStatus::kSuccess) {
+    report.plan = std::move(plan);
+    return report;
+  }
+  timeline_.replace(t_a, kInf, makePiece(*plan.spline), PieceKind::kLocal);
+  ++replans_;
+  if (reposition) {
     // still held: the rest waits; the next updates try to rejoin from the new stop
-    timeline_.replace(t_a, kInf, makePiece(*plan.spline), PieceKind::kLocal);
     timeline_.append(makeHold(rejoin.position, 1e6), PieceKind::kHold);
-    ++replans_;
     report.outcome = UpdateOutcome::kRepositioned;
-  } else if (plan.status == LocalPlanStatus::kSuccess) {
-    timeline_.replace(t_a, kInf, makePiece(*plan.spline), PieceKind::kLocal);
+  } else {
     timeline_.appendPieces(rest.tail(t_r), timeline_.endTime());
-    ++replans_;
     stopped_ = false;
     suspended_.clear();
     resume_tries_ = 0;

@@ -48,6 +48,8 @@ class Timeline {
   void appendPieces(const std::vector<TimelinePiece>& pieces, double at);
 
   Eigen::Vector3d evaluate(double t, int order) const;
+  /// The piece flown at t (before the start: the first; beyond the end: the last). Not empty.
+  const TimelinePiece& pieceAt(double t) const;
   /// The kind of the piece flown at t (beyond the end: the last piece's).
   PieceKind kindAt(double t) const;
   double startTime() const { return pieces_.empty() ? 0 : pieces_.front().start; }
@@ -181,7 +183,12 @@ class TrajectoryManager {
   LocalPlanResult planBetween(const trajectory::BoundaryState& a,
                               const trajectory::BoundaryState& b,
                               const std::vector<Eigen::Vector3d>& through, double through_duration,
-                              const MapView& map, double box_margin = 0);  // 0: see the .cpp
+                              const MapView& map);
+  // the same on one grid: the part's box plus `box_margin` (planBetween tries box_margin_m,
+  // then twice it when no path lies within)
+  LocalPlanResult planInBox(const trajectory::BoundaryState& a, const trajectory::BoundaryState& b,
+                            const std::vector<Eigen::Vector3d>& through, double through_duration,
+                            const MapView& map, double box_margin);
 
   ManagerParams params_;
   LocalPlanner local_;

@@ -54,6 +54,8 @@ void forLaterals(const Index& d, Fn&& fn) {
 
 std::uint32_t Jps::forcedLaterals(const Grid3& grid, const Index& p, const Index& x,
                                   const Index& d) const {
+  // every cell looked at behind lies in p's 3x3x3 neighbourhood: none is blocked when p is open
+  if (open_[grid.linear(p)]) return 0;
   // bit k: the k-th lateral side of forLaterals() is forced
   std::uint32_t mask = 0;
   int bit = 0;
@@ -74,8 +76,6 @@ std::uint32_t Jps::forcedLaterals(const Grid3& grid, const Index& p, const Index
 }
 
 bool Jps::forced(const Grid3& grid, const Index& p, const Index& x, const Index& d) const {
-  // every cell forcedLaterals() looks behind lies in p's neighbourhood
-  if (open_[grid.linear(p)]) return false;
   return forcedLaterals(grid, p, x, d) != 0;
 }
 
@@ -334,7 +334,7 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
     } else {
       const Index d = signOf(x - grid.fromLinear(node.parent));
       forSubOffsets(d, false, true, [&](const Index& sub) { successors.push_back(sub); });
-      const std::uint32_t mask = open_[grid.linear(x - d)] ? 0u : forcedLaterals(grid, x - d, x, d);
+      const std::uint32_t mask = forcedLaterals(grid, x - d, x, d);
       int bit = 0;
       forLaterals(d, [&](const Index& l) {
         if ((mask >> bit++) & 1)
