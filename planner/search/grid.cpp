@@ -1,13 +1,49 @@
 #include "planner/search/grid.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <stdexcept>
 
 namespace quadsim::planner::search {
 
-Grid3::Grid3(const Index& size) : size_(size) {
+std::uint64_t Grid3::newId() {
+  static std::atomic<std::uint64_t> next{1};
+  return next.fetch_add(1, std::memory_order_relaxed);
+}
+
+Grid3::Grid3(const Index& size) : size_(size), id_(newId()) {
   if ((size.array() <= 0).any()) throw std::invalid_argument("Grid3: size must be positive");
   cells_.assign(static_cast<size_t>(cellCount()), 0);
+}
+
+Grid3::Grid3(Grid3&& o) noexcept
+    : size_(o.size_), cells_(std::move(o.cells_)), version_(o.version_), id_(o.id_) {
+  o.size_ = Index::Zero();
+  o.cells_.clear();
+  o.id_ = newId();
+}
+
+Grid3& Grid3::operator=(const Grid3& o) {
+  if (this != &o) {
+    size_ = o.size_;
+    cells_ = o.cells_;
+    version_ = o.version_;
+    id_ = newId();
+  }
+  return *this;
+}
+
+Grid3& Grid3::operator=(Grid3&& o) noexcept {
+  if (this != &o) {
+    size_ = o.size_;
+    cells_ = std::move(o.cells_);
+    version_ = o.version_;
+    id_ = o.id_;
+    o.size_ = Index::Zero();
+    o.cells_.clear();
+    o.id_ = newId();
+  }
+  return *this;
 }
 
 bool moveAllowed(const Grid3& grid, const Index& from, const Index& d) {

@@ -16,9 +16,15 @@ using Index = Eigen::Vector3i;
 /// A box of voxels, each free or blocked; everything outside the box is blocked.
 class Grid3 {
  public:
-  Grid3() = default;
+  Grid3() : id_(newId()) {}
   /// All voxels free. `size` components must be positive.
   explicit Grid3(const Index& size);
+  // a copy is a grid of its own (it may change apart from the original): it gets a new id;
+  // a moved-to grid keeps the contents and the id, the emptied source gets a new one
+  Grid3(const Grid3& o) : size_(o.size_), cells_(o.cells_), version_(o.version_), id_(newId()) {}
+  Grid3(Grid3&& o) noexcept;
+  Grid3& operator=(const Grid3& o);
+  Grid3& operator=(Grid3&& o) noexcept;
 
   const Index& size() const { return size_; }
   long cellCount() const { return static_cast<long>(size_.x()) * size_.y() * size_.z(); }
@@ -45,11 +51,17 @@ class Grid3 {
   const std::uint8_t* data() const { return cells_.data(); }
   /// Increases with every change of a voxel (caches built on the grid compare it).
   std::uint64_t version() const { return version_; }
+  /// Unique among all grids of the process, also those created after this one is gone (at
+  /// the same address): caches key on (id, version), never on the grid's address.
+  std::uint64_t id() const { return id_; }
 
  private:
   Index size_ = Index::Zero();
   std::vector<std::uint8_t> cells_;
   std::uint64_t version_ = 0;
+  std::uint64_t id_;
+
+  static std::uint64_t newId();
 };
 
 /// Cost of a move by `d` (components in {-1, 0, 1}, not all zero): 1, √2 or √3.

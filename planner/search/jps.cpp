@@ -193,7 +193,7 @@ int Jps::planarRun(const Grid3& grid, const Index& start, const Index& d) {
 }
 
 void Jps::invalidate(const Grid3& grid, const Index& lo, const Index& hi) {
-  if (table_grid_ != &grid) return;  // the table belongs to another grid: it is rebuilt anyway
+  if (table_grid_ != grid.id()) return;  // the table belongs to another grid: it is rebuilt anyway
   // a run reaches at most a lattice period, and a planar run's straight sub-runs another, each
   // checking cells one voxel to the side
   const Index margin = Index::Constant(2 * kLattice + 2);
@@ -211,7 +211,7 @@ void Jps::invalidate(const Grid3& grid, const Index& lo, const Index& hi) {
 }
 
 void Jps::adoptVersion(const Grid3& grid) {
-  if (table_grid_ == &grid) table_version_ = grid.version();
+  if (table_grid_ == grid.id()) table_version_ = grid.version();
 }
 
 bool Jps::jump(const Grid3& grid, Index x, const Index& d, const Index& goal, Index& out) {
@@ -294,14 +294,14 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
   };
   if (grid.blocked(start)) return finish(SearchStatus::kStartOccupied);
   if (grid.blocked(goal)) return finish(SearchStatus::kGoalOccupied);
-  if (arena_.prepare(grid.cellCount())) table_grid_ = nullptr;
+  if (arena_.prepare(grid.cellCount())) table_grid_ = 0;
   // the run table (0: not known) stays valid across searches on the same, unchanged grid
-  if (table_grid_ != &grid || table_version_ != grid.version()) {
+  if (table_grid_ != grid.id() || table_version_ != grid.version()) {
     for (auto& t : straight_) t.assign(static_cast<size_t>(grid.cellCount()), 0);
     for (auto& t : planar_) t.assign(static_cast<size_t>(grid.cellCount()), 0);
     open_.assign(static_cast<size_t>(grid.cellCount()), 0);
     computeOpen(grid, Index::Zero(), grid.size() - Index::Ones());
-    table_grid_ = &grid;
+    table_grid_ = grid.id();
     table_version_ = grid.version();
   }
 

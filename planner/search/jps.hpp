@@ -75,7 +75,7 @@ class Jps {
   std::vector<std::int8_t> straight_[6], planar_[12];
   std::vector<long> run_cells_, planar_cells_;
   long runs_computed_ = 0;
-  const Grid3* table_grid_ = nullptr;  // the grid, and its version, the table was built on
+  std::uint64_t table_grid_ = 0;  // id and version of the grid the table was built on
   std::uint64_t table_version_ = 0;
 };
 

@@ -60,9 +60,9 @@ MJps::MJps(const MJpsParams& p) : params_(p), table_(p.density_half_size), lambd
 SearchResult MJps::search(const Grid3& grid, const Index& start, const Index& goal,
                           const SearchParams& params) {
   // the obstacle table follows the grid: built on a new grid, rebuilt on unreported changes
-  if (table_grid_ != &grid || table_version_ != grid.version()) {
+  if (table_grid_ != grid.id() || table_version_ != grid.version()) {
     table_.build(grid);
-    table_grid_ = &grid;
+    table_grid_ = grid.id();
     table_version_ = grid.version();
   }
   DensityHeuristic h(table_, lambda_, params_.lambda_heur);
@@ -73,7 +73,7 @@ SearchResult MJps::search(const Grid3& grid, const Index& start, const Index& go
 }
 
 void MJps::mapChanged(const Grid3& grid, const Index& lo, const Index& hi) {
-  if (table_grid_ == &grid) {
+  if (table_grid_ == grid.id()) {
     table_.update(grid, lo, hi);
     table_version_ = grid.version();
   }

@@ -53,7 +53,7 @@ class MJps {
   MJpsParams params_;
   Jps jps_;
   ObstacleTable table_;
-  const Grid3* table_grid_ = nullptr;
+  std::uint64_t table_grid_ = 0;  // id and version of the grid the table was built on
   std::uint64_t table_version_ = 0;
   double lambda_;
   double last_lambda_ = 0;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <random>
 
 #include "planner/search/astar.hpp"
@@ -155,6 +156,35 @@ TEST(MJps, JumpPointTableSavesWorkAndFollowsMapChanges) {
     ASSERT_NEAR(incremental.cost, fresh.cost, 1e-9) << k;
     ASSERT_EQ(incremental.path, fresh.path) << k;
   }
+}
+
+// caches key on the grid's identity, not its address: a new grid in the same storage, with as
+// many changes as the old one (the same version number), is searched afresh
+TEST(MJps, NewGridAtTheSameAddressIsNotMistakenForTheOld) {
+  std::optional<Grid3> slot;
+  const Index s(0, 5, 1), e(19, 5, 1);
+  auto wall = [&](int x_wall) {  // a wall across the grid with a one-voxel hole at y = 9
+    slot.emplace(Index(20, 10, 3));
+    for (int y = 0; y < 9; ++y)
+      for (int z = 0; z < 3; ++z) slot->setBlocked(Index(x_wall, y, z), true);
+    slot->setBlocked(Index(x_wall, 9, 0), true);
+    slot->setBlocked(Index(x_wall, 9, 2), true);
+  };
+  MJps reused;
+  wall(10);
+  const std::uint64_t first_version = slot->version(), first_id = slot->id();
+  ASSERT_EQ(reused.search(*slot, s, e).status, SearchStatus::kFound);
+  wall(4);
+  ASSERT_EQ(slot->version(), first_version);  // same storage, same number of changes
+  EXPECT_NE(slot->id(), first_id);
+  const SearchResult again = reused.search(*slot, s, e);
+  const SearchResult fresh = MJps().search(*slot, s, e);
+  ASSERT_EQ(fresh.status, SearchStatus::kFound);
+  EXPECT_EQ(again.path, fresh.path);
+  EXPECT_NEAR(again.cost, fresh.cost, 1e-12);
+  // a copy changes apart from its original: it is a grid of its own
+  const Grid3 copy = *slot;
+  EXPECT_NE(copy.id(), slot->id());
 }
 
 TEST(MJps, FeedbackRaisesLambdaWithinItsBoundAndResets) {
