@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <string>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "bench/bench.hpp"
@@ -62,6 +62,14 @@ nlohmann::json runDensity(int cylinders, int trials, planner::optimize::Solver s
   std::vector<double> frontend_ms, optimizer_ms, plan_ms, iterations;
   std::map<std::string, int> failures;
   int successes = 0;
+  // one planner for all trials, as in flight (the trajectory manager keeps one): its memory
+  // is reused, but every trial's map is a new grid, so its tables start empty (cold start)
+  planner::manager::LocalPlannerParams params;
+  params.optimizer.max_velocity = vmax;
+  params.optimizer.max_acceleration = amax;
+  params.optimizer.solver = solver;
+  params.knot_span = ts;
+  planner::manager::LocalPlanner planner(params);
   for (int trial = 0; trial < trials; ++trial) {
     const Grid3 grid = patch(cylinders, rng);
     // a straight-line initial spline at 1.5 m/s from rest to rest; the local planner runs
@@ -74,12 +82,6 @@ nlohmann::json runDensity(int cylinders, int trials, planner::optimize::Solver s
                                                    Eigen::Vector3d::Zero()};
     const planner::trajectory::BoundaryState rest1{goal, Eigen::Vector3d::Zero(),
                                                    Eigen::Vector3d::Zero()};
-    planner::manager::LocalPlannerParams params;
-    params.optimizer.max_velocity = vmax;
-    params.optimizer.max_acceleration = amax;
-    params.optimizer.solver = solver;
-    params.knot_span = ts;
-    planner::manager::LocalPlanner planner(params);  // cold start: new tables every trial
     const auto r = planner.plan(grid, kFrame, rest0, rest1,
                                 planner::trajectory::fitBspline(line, ts, rest0, rest1));
     frontend_ms.push_back(r.frontend_ms);
@@ -137,10 +139,12 @@ int runOptimizerBenchmark(const std::string& json_path, int trials) {
   j["setup"] =
       "0.1 m grid, cylinders r 0.25-0.55 m as seen (0.15-0.45 + 0.1 inflation) in x 1..7, y -3..3, "
       "ceiling 2.5 m; start (0,0,1), goal (7.5,0,1), from rest to rest; vmax 2 m/s, amax 3 m/s2; "
-      "cold start (new M-JPS tables per trial); straight-line initial spline at 1.5 m/s, 0.2 s "
+      "cold start: one planner for all trials as in flight (memory reused), each trial's map a "
+      "new grid, so the M-JPS tables start empty; straight-line initial spline at 1.5 m/s, 0.2 s "
       "knots; planner::manager::LocalPlanner: M-JPS + shortcuts, optimizer (`densities`: L-BFGS, "
       "`gradient_descent`: Barzilai-Borwein gradient descent on the same worlds), time "
-      "reallocation, up to 4 attempts with λ fed back (slower guesses after the second); success = sampled every 0.01 s "
+      "reallocation, up to 4 attempts with λ fed back (slower guesses after the second); success = "
+      "sampled every 0.01 s "
       "collision-free on the inflated grid and within 1.05x the limits";
   return writeReport(json_path, j);
 }

@@ -52,10 +52,32 @@ void forLaterals(const Index& d, Fn&& fn) {
 
 }  // namespace
 
+bool Jps::open(const Grid3& grid, const Index& p) {
+  RunCell& c = cell(grid.linear(p));
+  if (c.open == 0) {
+    bool all_free = (p.array() > 0).all() && (p.array() + 1 < grid.size().array()).all();
+    if (all_free) {
+      // nine rows of three around p
+      const Index& n = grid.size();
+      const long sy = n.x(), sz = static_cast<long>(n.x()) * n.y();
+      const std::uint8_t* centre = grid.data() + grid.linear(p);
+      std::uint8_t any = 0;
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy) {
+          const std::uint8_t* row = centre + dz * sz + dy * sy;
+          any |= row[-1] | row[0] | row[1];
+        }
+      all_free = any == 0;
+    }
+    c.open = all_free ? 1 : 2;
+  }
+  return c.open == 1;
+}
+
 std::uint32_t Jps::forcedLaterals(const Grid3& grid, const Index& p, const Index& x,
-                                  const Index& d) const {
+                                  const Index& d) {
   // every cell looked at behind lies in p's 3x3x3 neighbourhood: none is blocked when p is open
-  if (open_[grid.linear(p)]) return 0;
+  if (open(grid, p)) return 0;
   // bit k: the k-th lateral side of forLaterals() is forced
   std::uint32_t mask = 0;
   int bit = 0;
@@ -75,46 +97,21 @@ std::uint32_t Jps::forcedLaterals(const Grid3& grid, const Index& p, const Index
   return mask;
 }
 
-bool Jps::forced(const Grid3& grid, const Index& p, const Index& x, const Index& d) const {
+bool Jps::forced(const Grid3& grid, const Index& p, const Index& x, const Index& d) {
   return forcedLaterals(grid, p, x, d) != 0;
 }
 
-void Jps::computeOpen(const Grid3& grid, const Index& lo_in, const Index& hi_in) {
-  const Index n = grid.size();
-  const Index lo = lo_in.cwiseMax(Index::Zero()), hi = hi_in.cwiseMin(n - Index::Ones());
-  if ((hi.array() < lo.array()).any()) return;
-  // per row of the box: OR the nine rows around it (y +-1, z +-1; outside the grid: blocked),
-  // then "any blocked" over x +-1
-  const std::uint8_t* c = grid.data();
-  const long sy = n.x(), sz = static_cast<long>(n.x()) * n.y();
-  open_row_.assign(static_cast<size_t>(n.x()) + 2, 1);  // x = -1 and x = n.x(): blocked
-  std::uint8_t* r = open_row_.data() + 1;
-  for (int z = lo.z(); z <= hi.z(); ++z)
-    for (int y = lo.y(); y <= hi.y(); ++y) {
-      const int x0 = std::max(lo.x() - 1, 0), x1 = std::min(hi.x() + 1, n.x() - 1);
-      const bool edge = z == 0 || z + 1 == n.z() || y == 0 || y + 1 == n.y();
-      for (int x = x0; x <= x1; ++x) r[x] = edge;
-      if (!edge)
-        for (int dz = -1; dz <= 1; ++dz)
-          for (int dy = -1; dy <= 1; ++dy) {
-            const std::uint8_t* row = c + (z + dz) * sz + (y + dy) * sy;
-            for (int x = x0; x <= x1; ++x) r[x] |= row[x];
-          }
-      const long base = z * sz + y * sy;
-      for (int x = lo.x(); x <= hi.x(); ++x) open_[base + x] = !(r[x - 1] | r[x] | r[x + 1]);
-    }
-}
-
-namespace {
 // stores a run's result for each of its voxels: `result` belongs to the last one, and each
 // voxel before it is one step farther from the run's end
-void storeRun(std::vector<std::int8_t>& table, const std::vector<long>& cells, int result) {
+void Jps::storeRun(const std::vector<long>& cells, int slot, int result) {
   for (size_t k = cells.size(); k-- > 0;) {
     const int steps_from_end = static_cast<int>(cells.size() - 1 - k);
-    table[cells[k]] =
+    cell(cells[k]).run[slot] =
         static_cast<std::int8_t>(result > 0 ? result + steps_from_end : result - steps_from_end);
   }
 }
+
+namespace {
 
 int axisSlot(const Index& d) {  // 0..5 for +x, -x, +y, -y, +z, -z
   if (d.x()) return d.x() > 0 ? 0 : 1;
@@ -124,8 +121,8 @@ int axisSlot(const Index& d) {  // 0..5 for +x, -x, +y, -y, +z, -z
 }  // namespace
 
 int Jps::straightRun(const Grid3& grid, const Index& start, const Index& d) {
-  std::vector<std::int8_t>& table = straight_[axisSlot(d)];
-  if (const int known = table[grid.linear(start)]) return known;
+  const int slot = axisSlot(d);
+  if (const int known = cell(grid.linear(start)).run[slot]) return known;
   ++runs_computed_;
   // walk until blocked, forced or on the lattice, then store every voxel of the run at once
   run_cells_.clear();
@@ -143,26 +140,26 @@ int Jps::straightRun(const Grid3& grid, const Index& start, const Index& d) {
       result = 1;
       break;
     }
-    if (const int known = table[grid.linear(x)]) {  // continue from a known voxel, one step on
+    if (const int known = cell(grid.linear(x)).run[slot]) {  // continue from a known voxel
       result = known > 0 ? known + 1 : known - 1;
       break;
     }
   }
-  storeRun(table, run_cells_, result);
-  return table[grid.linear(start)];
+  storeRun(run_cells_, slot, result);
+  return cell(grid.linear(start)).run[slot];
 }
 
 namespace {
-int planeSlot(const Index& d) {  // 0..11: plane (xy, xz, yz) times the four sign combinations
-  if (d.z() == 0) return 0 + (d.x() > 0) * 2 + (d.y() > 0);
-  if (d.y() == 0) return 4 + (d.x() > 0) * 2 + (d.z() > 0);
-  return 8 + (d.y() > 0) * 2 + (d.z() > 0);
+int planeSlot(const Index& d) {  // 6..17: plane (xy, xz, yz) times the four sign combinations
+  if (d.z() == 0) return 6 + (d.x() > 0) * 2 + (d.y() > 0);
+  if (d.y() == 0) return 10 + (d.x() > 0) * 2 + (d.z() > 0);
+  return 14 + (d.y() > 0) * 2 + (d.z() > 0);
 }
 }  // namespace
 
 int Jps::planarRun(const Grid3& grid, const Index& start, const Index& d) {
-  std::vector<std::int8_t>& table = planar_[planeSlot(d)];
-  if (const int known = table[grid.linear(start)]) return known;
+  const int slot = planeSlot(d);
+  if (const int known = cell(grid.linear(start)).run[slot]) return known;
   ++runs_computed_;
   const Index e1 = d.x() ? Index(d.x(), 0, 0) : Index(0, d.y(), 0);
   const Index e2 = d.z() ? Index(0, 0, d.z()) : Index(0, d.y(), 0);
@@ -183,13 +180,13 @@ int Jps::planarRun(const Grid3& grid, const Index& start, const Index& d) {
       result = 1;
       break;
     }
-    if (const int known = table[grid.linear(x)]) {
+    if (const int known = cell(grid.linear(x)).run[slot]) {
       result = known > 0 ? known + 1 : known - 1;
       break;
     }
   }
-  storeRun(table, cells, result);
-  return table[grid.linear(start)];
+  storeRun(cells, slot, result);
+  return cell(grid.linear(start)).run[slot];
 }
 
 void Jps::invalidate(const Grid3& grid, const Index& lo, const Index& hi) {
@@ -202,12 +199,9 @@ void Jps::invalidate(const Grid3& grid, const Index& lo, const Index& hi) {
   for (int z = a.z(); z <= b.z(); ++z)
     for (int y = a.y(); y <= b.y(); ++y)
       for (int x = a.x(); x <= b.x(); ++x) {
-        const long i = grid.linear(Index(x, y, z));
-        for (auto& t : straight_) t[i] = 0;
-        for (auto& t : planar_) t[i] = 0;
+        // stamp 0 is no generation's: the voxel's runs and openness are computed again
+        cells_[static_cast<size_t>(grid.linear(Index(x, y, z)))].stamp = 0;
       }
-  // a changed voxel changes the openness of its neighbours
-  computeOpen(grid, lo - Index::Ones(), hi + Index::Ones());
 }
 
 void Jps::adoptVersion(const Grid3& grid) {
@@ -297,10 +291,15 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
   if (arena_.prepare(grid.cellCount())) table_grid_ = 0;
   // the run table (0: not known) stays valid across searches on the same, unchanged grid
   if (table_grid_ != grid.id() || table_version_ != grid.version()) {
-    for (auto& t : straight_) t.assign(static_cast<size_t>(grid.cellCount()), 0);
-    for (auto& t : planar_) t.assign(static_cast<size_t>(grid.cellCount()), 0);
-    open_.assign(static_cast<size_t>(grid.cellCount()), 0);
-    computeOpen(grid, Index::Zero(), grid.size() - Index::Ones());
+    // a new generation: every voxel's entries are unknown until first used
+    if (cells_.size() != static_cast<size_t>(grid.cellCount())) {
+      cells_.assign(static_cast<size_t>(grid.cellCount()), RunCell{0, {}, 0, 0});
+      generation_ = 0;
+    }
+    if (++generation_ == 0) {
+      for (RunCell& c : cells_) c.stamp = 0;
+      generation_ = 1;
+    }
     table_grid_ = grid.id();
     table_version_ = grid.version();
   }
@@ -346,9 +345,17 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
       if (!jump(grid, x, dir, goal, y)) continue;
       const long yi = grid.linear(y);
       SearchArena::Node& n = arena_.touch(yi);
-      if (n.closed) continue;
       const int steps = (y - x).cwiseAbs().maxCoeff();
       const double g = top.g + steps * moveCost(dir);
+      if (n.closed) {
+        // a heuristic that is not consistent (M-JPS's) can close a jump point reached the long
+        // way, from another direction: its successors follow that direction and may prune the
+        // only runs on to the goal (a goal in plain sight was reported unreachable). Such a
+        // node is opened again when a shorter way to it turns up. The octile heuristic is
+        // consistent: closed nodes have their shortest way, and nothing is reopened.
+        if (!heuristic || !(g < n.g - 1e-9)) continue;
+        n.closed = false;
+      }
       if (g < n.g) {
         n.g = g;
         n.parent = top.node;

@@ -25,7 +25,9 @@ namespace quadsim::planner::search {
 /// Diagonal runs stop where a run along one of their sub-directions finds a jump point.
 /// Runs are bounded by a lattice (every 8th voxel along a run's axes is a jump point) and
 /// straight and planar runs are memoized in a run table that stays valid across searches while
-/// the grid (same object, same version) is unchanged; see jps.cpp.
+/// the grid (same id, same version) is unchanged, or changed where invalidate() was told. The
+/// table is filled in lazily: a search on a new grid costs the voxels it touches, not the grid's
+/// size (a generation stamp per voxel, as the search arena); see jps.cpp.
 class Jps {
  public:
   /// A heuristic other than the octile distance (M-JPS). `onEdge` sees every generated edge,
@@ -50,10 +52,9 @@ class Jps {
   void adoptVersion(const Grid3& grid);
 
  private:
-  bool forced(const Grid3& grid, const Index& p, const Index& x, const Index& d) const;
+  bool forced(const Grid3& grid, const Index& p, const Index& x, const Index& d);
   /// Bit mask of the forced lateral sides of x reached from p by d (see the class comment).
-  std::uint32_t forcedLaterals(const Grid3& grid, const Index& p, const Index& x,
-                               const Index& d) const;
+  std::uint32_t forcedLaterals(const Grid3& grid, const Index& p, const Index& x, const Index& d);
   /// Runs from `x` along `d`; on finding a jump point writes it to `out` and returns true.
   bool jump(const Grid3& grid, Index x, const Index& d, const Index& goal, Index& out);
   /// Straight runs, memoized: steps from `x` along axis direction `d` to the
@@ -62,17 +63,30 @@ class Jps {
   /// The same for planar diagonal directions (a step is a jump point when it is forced or a
   /// straight run along one of the two axes from it finds one).
   int planarRun(const Grid3& grid, const Index& x, const Index& d);
+  /// Stores a run's result for each voxel of `cells` (see jps.cpp).
+  void storeRun(const std::vector<long>& cells, int slot, int result);
 
-  /// open_ over [lo, hi] (clamped): 1 where a voxel and its 26 neighbours are all free
-  void computeOpen(const Grid3& grid, const Index& lo, const Index& hi);
+  /// Per voxel, filled in on first use in a table generation: the run table (per direction a
+  /// signed byte, 0: not known; runs are at most a lattice period long, so they fit; 6 axis
+  /// directions, then 12 planar diagonals) and whether the voxel and all 26 neighbours are free
+  /// (then nothing is forced for a move leaving it, the common case in open space).
+  struct RunCell {
+    std::uint32_t stamp;  // table generation the entries belong to
+    std::int8_t run[18];
+    std::uint8_t open;  // 0: not known, 1: open, 2: not open
+    std::uint8_t pad;
+  };
+  /// The voxel's entries, reset first if they belong to an earlier generation.
+  RunCell& cell(long i) {
+    RunCell& c = cells_[static_cast<size_t>(i)];
+    if (c.stamp != generation_) c = RunCell{generation_, {}, 0, 0};
+    return c;
+  }
+  bool open(const Grid3& grid, const Index& p);
 
   SearchArena arena_;
-  // per voxel: it and all 26 neighbours free (then nothing is forced for a move leaving it,
-  // the common case in open space), kept with the run table
-  std::vector<std::uint8_t> open_, open_row_;
-  // run table: per direction one signed byte per voxel (0: not known), see straightRun; runs
-  // are at most a lattice period long, so they fit
-  std::vector<std::int8_t> straight_[6], planar_[12];
+  std::vector<RunCell> cells_;
+  std::uint32_t generation_ = 0;
   std::vector<long> run_cells_, planar_cells_;
   long runs_computed_ = 0;
   std::uint64_t table_grid_ = 0;  // id and version of the grid the table was built on

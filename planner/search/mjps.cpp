@@ -10,16 +10,23 @@ namespace {
 // eq. (10)-(11): h(p, q) = (D(p, q) + D_cheb(p, q)) (1 + λ f_dens(p)) / λ_Heur, with the
 // monotonicity check of Alg. 1 on every generated edge.
 //
-// The check: a weighted heuristic may not drop along an edge by more than w = 1 + λ times the
-// edge's cost (w-consistency, h(x) <= w c(x, y) + h(y)). The λ = 0 part is consistent; the
-// density term breaks the inequality where f_dens falls sharply far from the goal. When an edge
-// fails, λ is lowered to the largest value that satisfies it, and the search goes on with
-// that λ. Bound: the heuristic never exceeds (1 + λ0) times an admissible one, so the path
-// costs at most (1 + λ0) times the optimum (λ0: λ at the start of the search); λ = 0 is JPS.
+// The check: the heuristic may not drop along an edge by more than W times the edge's cost
+// (W-consistency, h(x) <= W c(x, y) + h(y)), W = max(1, 2 / λ_Heur)(1 + λ0), λ0 the λ at the start
+// of the search. The base (D + D_cheb) / λ_Heur is (2 / λ_Heur)-consistent (both distances change
+// by at most an edge's length, and an edge costs its length); the density term breaks the
+// inequality where f_dens falls sharply far from the goal. When an edge fails, λ is lowered to
+// the largest value that satisfies it, and the search goes on with that λ. Bound: h / W is
+// consistent, so without reopening closed nodes the path costs at most max(1, W) times the
+// optimum. λ_Heur = 2, λ = 0 is JPS (W = 1, the optimum); the default λ_Heur = 1 with λ = 1
+// gives W = 4 in the worst case, and paths a few percent longer than the optimum in forests
+// (README.md), found with far fewer expansions.
 class DensityHeuristic final : public Jps::Heuristic {
  public:
   DensityHeuristic(const ObstacleTable& table, double lambda, double lambda_heur)
-      : table_(table), lambda_(lambda), lambda0_(lambda), lambda_heur_(lambda_heur) {}
+      : table_(table),
+        lambda_(lambda),
+        w_(std::max(1.0, 2.0 / lambda_heur) * (1.0 + lambda)),
+        lambda_heur_(lambda_heur) {}
 
   double base(const Index& p, const Index& q) const {
     const Eigen::Vector3d d = (q - p).cast<double>().cwiseAbs();
@@ -30,7 +37,7 @@ class DensityHeuristic final : public Jps::Heuristic {
   }
   void onEdge(const Index& from, const Index& to, double cost, const Index& goal) override {
     if (lambda_ <= 0) return;
-    const double w = 1.0 + lambda0_;
+    const double w = w_;
     const double hx = base(from, goal), hy = base(to, goal);
     const double fx = table_.density(from), fy = table_.density(to);
     // h(x) - h(y) = (hx - hy) + λ (hx fx - hy fy) <= w c
@@ -44,7 +51,7 @@ class DensityHeuristic final : public Jps::Heuristic {
 
  private:
   const ObstacleTable& table_;
-  double lambda_, lambda0_, lambda_heur_;
+  double lambda_, w_, lambda_heur_;
   int adjustments_ = 0;
 };
 

@@ -25,16 +25,26 @@ void ObstacleTable::update(const Grid3& grid, const Index& lo, const Index& hi) 
 }
 
 void ObstacleTable::fill(const Grid3& grid, const Index& from) {
-  // inclusion-exclusion recurrence over the entries from `from` (grid index) onwards
+  // S(x, y, z) = r(x) + S(x, y-1, z) + S(x, y, z-1) - S(x, y-1, z-1), r(x) the occupied voxels
+  // of grid row (y-1, z-1) before x: one row prefix and three lookups per entry, from `from`
+  // (grid index) onwards
+  const std::uint8_t* cells = grid.data();
+  const long plane = static_cast<long>(sx_) * sy_;
   for (int z = from.z() + 1; z < sz_; ++z)
-    for (int y = from.y() + 1; y < sy_; ++y)
+    for (int y = from.y() + 1; y < sy_; ++y) {
+      const std::uint8_t* row =
+          cells + (static_cast<long>(z - 1) * size_.y() + (y - 1)) * size_.x();
+      std::int32_t* out = sum_.data() + at(0, y, z);
+      const std::int32_t* below_y = out - sx_;
+      const std::int32_t* below_z = out - plane;
+      const std::int32_t* below_yz = below_z - sx_;
+      std::int32_t r = 0;
+      for (int x = 1; x <= from.x(); ++x) r += row[x - 1];
       for (int x = from.x() + 1; x < sx_; ++x) {
-        const int v = grid.blocked(Index(x - 1, y - 1, z - 1)) ? 1 : 0;
-        sum_[at(x, y, z)] = v + sum_[at(x - 1, y, z)] + sum_[at(x, y - 1, z)] +
-                            sum_[at(x, y, z - 1)] - sum_[at(x - 1, y - 1, z)] -
-                            sum_[at(x - 1, y, z - 1)] - sum_[at(x, y - 1, z - 1)] +
-                            sum_[at(x - 1, y - 1, z - 1)];
+        r += row[x - 1];
+        out[x] = r + below_y[x] + below_z[x] - below_yz[x];
       }
+    }
 }
 
 double ObstacleTable::density(const Index& p) const {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <optional>
 #include <random>
 
@@ -77,22 +78,56 @@ TEST(MJps, LambdaZeroEqualsJpsOn1000RandomMaps) {
   }
 }
 
-TEST(MJps, CostWithinTheBoundOfOnePlusLambda) {
-  std::mt19937_64 rng(6);
-  MJps mjps;  // λ = 1
-  AStar astar;
-  for (int trial = 0; trial < 300; ++trial) {
-    Grid3 g = clutter(rng, 0.25);
-    const Index& n = g.size();
-    const Index s(0, 0, 0), e(n.x() - 1, n.y() - 1, n.z() - 1);
-    g.setBlocked(s, false);
-    g.setBlocked(e, false);
-    const SearchResult a = astar.search(g, s, e), b = mjps.search(g, s, e);
-    ASSERT_EQ(a.status, b.status) << trial;
-    if (a.status == SearchStatus::kFound) {
-      ASSERT_LE(b.cost, (1.0 + 1.0) * a.cost + 1e-9) << trial;
-    }
+// vertical cylinders of radius 2.5-5.5 voxels (0.25-0.55 m at 0.1 m, as the local planner's
+// benchmark) in a 95 x 80 x 25 box, none within 6 voxels of start (10, 40, 10) or goal (85, 40,
+// 10): the forests the planner flies through
+Grid3 forest(std::mt19937_64& rng, int cylinders) {
+  Grid3 g(Index(95, 80, 25));
+  std::uniform_real_distribution<double> ux(20, 80), uy(10, 70), ur(2.5, 5.5);
+  for (int placed = 0; placed < cylinders;) {
+    const double cx = ux(rng), cy = uy(rng), r = ur(rng);
+    if (std::hypot(cx - 10.5, cy - 40.5) < r + 6 || std::hypot(cx - 85.5, cy - 40.5) < r + 6)
+      continue;
+    ++placed;
+    for (int y = 0; y < 80; ++y)
+      for (int x = 0; x < 95; ++x)
+        if (std::hypot(x + 0.5 - cx, y + 0.5 - cy) <= r)
+          for (int z = 0; z < 25; ++z) g.setBlocked(Index(x, y, z), true);
   }
+  return g;
+}
+
+// M-JPS finds a path whenever A* does, within the bound max(1, 2 / λ_Heur)(1 + λ) of the
+// optimum (mjps.cpp), for the default λ_Heur and for the admissible 2; on cluttered maps and
+// on forests (where, before closed jump points were reopened, goals in plain sight were
+// reported unreachable)
+TEST(MJps, FindsAPathWhenAStarDoesWithinItsBound) {
+  std::mt19937_64 rng(6);
+  AStar astar;
+  for (const double lambda_heur : {1.0, 2.0})  // the default, and the admissible 2
+    for (const double lambda : {0.5, 1.0}) {
+      MJpsParams p;
+      p.lambda_heur = lambda_heur;
+      p.lambda = lambda;
+      p.lambda_max = 4.0;
+      MJps mjps(p);
+      const double bound = std::max(1.0, 2.0 / lambda_heur) * (1.0 + lambda);
+      for (int trial = 0; trial < 300; ++trial) {
+        const bool woods = trial % 3 != 0;
+        Grid3 g = woods ? forest(rng, trial % 3 == 1 ? 10 : 20) : clutter(rng, 0.25);
+        const Index& n = g.size();
+        const Index s = woods ? Index(10, 40, 10) : Index(0, n.y() / 2, n.z() / 2);
+        const Index e = woods ? Index(85, 40, 10) : Index(n.x() - 1, rng() % n.y(), rng() % n.z());
+        g.setBlocked(s, false);
+        g.setBlocked(e, false);
+        const SearchResult a = astar.search(g, s, e), b = mjps.search(g, s, e);
+        ASSERT_EQ(a.status, b.status)
+            << "λ_Heur " << lambda_heur << " λ " << lambda << " trial " << trial;
+        if (a.status == SearchStatus::kFound) {
+          ASSERT_LE(b.cost, bound * a.cost + 1e-9) << trial;
+        }
+      }
+    }
 }
 
 // Fig. 4: a short way through a narrow gap and a longer one through open space
