@@ -55,7 +55,8 @@ double p90(std::vector<double> v) {
 namespace {
 
 // one solver over the trials of one density: the JSON entry of the density
-nlohmann::json runDensity(int cylinders, int trials, planner::optimize::Solver solver) {
+nlohmann::json runDensity(int cylinders, int trials, planner::optimize::Solver solver,
+                          double lambda_heur) {
   const Eigen::Vector3d start(0, 0, 1), goal(7.5, 0, 1);
   const double vmax = 2.0, amax = 3.0, ts = 0.2;
   std::mt19937_64 rng(1000 + cylinders);  // the same worlds for both solvers
@@ -69,6 +70,7 @@ nlohmann::json runDensity(int cylinders, int trials, planner::optimize::Solver s
   params.optimizer.max_acceleration = amax;
   params.optimizer.solver = solver;
   params.knot_span = ts;
+  params.frontend.lambda_heur = lambda_heur;
   planner::manager::LocalPlanner planner(params);
   for (int trial = 0; trial < trials; ++trial) {
     const Grid3 grid = patch(cylinders, rng);
@@ -122,27 +124,35 @@ nlohmann::json runDensity(int cylinders, int trials, planner::optimize::Solver s
 
 int runOptimizerBenchmark(const std::string& json_path, int trials) {
   using planner::optimize::Solver;
-  nlohmann::json densities = nlohmann::json::array(), gd = nlohmann::json::array();
+  nlohmann::json densities = nlohmann::json::array(), gd = nlohmann::json::array(),
+                 greedy = nlohmann::json::array();
+  const double lambda_heur = planner::search::MJpsParams{}.lambda_heur;
   for (int cylinders : {10, 20, 30}) {
-    // the default solver (L-BFGS) gives `densities`; gradient descent runs the same worlds
-    densities.push_back(runDensity(cylinders, trials, Solver::kLbfgs));
-    gd.push_back(runDensity(cylinders, trials, Solver::kGradientDescent));
+    // the defaults (L-BFGS, λ_Heur 2) give `densities`; gradient descent, and the greedier
+    // front end (λ_Heur 1), run the same worlds
+    densities.push_back(runDensity(cylinders, trials, Solver::kLbfgs, lambda_heur));
+    gd.push_back(runDensity(cylinders, trials, Solver::kGradientDescent, lambda_heur));
+    greedy.push_back(runDensity(cylinders, trials, Solver::kLbfgs, 1.0));
     std::fprintf(stderr,
-                 "[bench optimizer] %d cylinders: success L-BFGS %.2f, gradient descent %.2f\n",
+                 "[bench optimizer] %d cylinders: success L-BFGS %.2f, gradient descent %.2f, "
+                 "L-BFGS with lambda_heur 1 %.2f\n",
                  cylinders, densities.back()["success_rate"].get<double>(),
-                 gd.back()["success_rate"].get<double>());
+                 gd.back()["success_rate"].get<double>(),
+                 greedy.back()["success_rate"].get<double>());
   }
   nlohmann::json j = preamble("optimizer");
   j["solver"] = planner::optimize::toString(Solver::kLbfgs);
   j["densities"] = densities;
   j["gradient_descent"] = gd;
+  j["lambda_heur_1"] = greedy;
   j["setup"] =
       "0.1 m grid, cylinders r 0.25-0.55 m as seen (0.15-0.45 + 0.1 inflation) in x 1..7, y -3..3, "
       "ceiling 2.5 m; start (0,0,1), goal (7.5,0,1), from rest to rest; vmax 2 m/s, amax 3 m/s2; "
       "cold start: one planner for all trials as in flight (memory reused), each trial's map a "
       "new grid, so the M-JPS tables start empty; straight-line initial spline at 1.5 m/s, 0.2 s "
       "knots; planner::manager::LocalPlanner: M-JPS + shortcuts, optimizer (`densities`: L-BFGS, "
-      "`gradient_descent`: Barzilai-Borwein gradient descent on the same worlds), time "
+      "`gradient_descent`: Barzilai-Borwein gradient descent on the same worlds; `lambda_heur_1`: "
+      "L-BFGS behind the greedier front end, M-JPS with lambda_heur 1), time "
       "reallocation, up to 4 attempts with λ fed back (slower guesses after the second); success = "
       "sampled every 0.01 s "
       "collision-free on the inflated grid and within 1.05x the limits";

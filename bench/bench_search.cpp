@@ -86,7 +86,10 @@ int runSearchBenchmark(const std::string& scen_path, const std::string& json_pat
   std::mt19937_64 rng(7), change_rng(8);  // maps and map changes drawn apart
   planner::search::AStar astar;
   planner::search::Jps jps;
-  std::vector<double> astar_ms, jps_ms, mjps_first_ms, mjps_replan_ms;
+  // one M-JPS for all maps, as the trajectory manager keeps one planner in flight: its memory
+  // is reused, but each map is a new grid, so the first search on it starts from empty tables
+  planner::search::MJps mjps;
+  std::vector<double> astar_ms, jps_ms, mjps_first_ms, mjps_replan_ms, mjps_update_ms;
   long mismatches = 0;
   for (int k = 0; k < 50; ++k) {
     Grid3 g = forestGrid(rng);
@@ -98,7 +101,7 @@ int runSearchBenchmark(const std::string& scen_path, const std::string& json_pat
     if (a.status != b.status || std::abs(a.cost - b.cost) > 1e-9) ++mismatches;
     // M-JPS: a first search, then replans after small changes (a 3x3x3 box toggled away from
     // start and goal), each reported to the planner so its tables are kept elsewhere
-    planner::search::MJps mjps;
+    mjps.resetLambda();
     mjps_first_ms.push_back(mjps.search(g, s, e).time_ms);
     for (int r = 0; r < 5; ++r) {
       const Index lo(20 + change_rng() % 60, change_rng() % 97, change_rng() % 27),
@@ -107,8 +110,13 @@ int runSearchBenchmark(const std::string& scen_path, const std::string& json_pat
         for (int y = lo.y(); y <= hi.y(); ++y)
           for (int x = lo.x(); x <= hi.x(); ++x)
             g.setBlocked(Index(x, y, z), !g.blocked(Index(x, y, z)));
+      // a replan's cost: bringing the tables up to date, then the search
+      const auto t0 = std::chrono::steady_clock::now();
       mjps.mapChanged(g, lo, hi);
-      mjps_replan_ms.push_back(mjps.search(g, s, e).time_ms);
+      const double update_ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      mjps_update_ms.push_back(update_ms);
+      mjps_replan_ms.push_back(update_ms + mjps.search(g, s, e).time_ms);
     }
   }
   j["forest"] = {{"maps", 50},
@@ -119,12 +127,16 @@ int runSearchBenchmark(const std::string& scen_path, const std::string& json_pat
                  {"jps_over_astar", sim::median(jps_ms) / std::max(sim::median(astar_ms), 1e-9)},
                  {"mjps_first_ms_median", sim::median(mjps_first_ms)},
                  {"mjps_replan_ms_median", sim::median(mjps_replan_ms)},
+                 {"mjps_update_ms_median", sim::median(mjps_update_ms)},
                  {"mjps_replan_speedup",
                   sim::median(mjps_first_ms) / std::max(sim::median(mjps_replan_ms), 1e-9)}};
   j["notes"] =
       "each problem searched once by A* and once by JPS in the same process; JPS keeps its run "
-      "table "
-      "across problems on the same map (the map does not change)";
+      "table across problems on the same map (the map does not change). Forest maps: A*, JPS "
+      "and M-JPS objects live across maps (memory reused, as in flight), and each map is a new "
+      "grid, so every first search starts from empty tables; M-JPS replans follow small "
+      "changes reported with mapChanged(), and a replan's time includes that update "
+      "(mjps_update_ms_median) and the search";
 
   return writeReport(json_path, j);
 }

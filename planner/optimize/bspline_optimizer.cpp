@@ -2,10 +2,10 @@
 
 #include <LBFGS.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <deque>
-#include <algorithm>
 
 namespace quadsim::planner::optimize {
 
@@ -33,6 +33,7 @@ struct Objective {
   const std::vector<std::vector<GuidePair>>& pairs;
   FeasibilityPenalty vel, acc;
   double js = 0, jc = 0, jf = 0;
+  ControlPoints gs = {}, gc = {}, gf = {};
 
   int freeBegin() const { return 3; }
   int freeEnd() const { return static_cast<int>(q.size()) - 3; }
@@ -40,7 +41,10 @@ struct Objective {
 
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& grad) {
     for (int i = freeBegin(); i < freeEnd(); ++i) q[i] = x.segment<3>(3 * (i - freeBegin()));
-    ControlPoints gs(q.size(), Eigen::Vector3d::Zero()), gc = gs, gf = gs;
+    // the gradient buffers live with the objective: no allocation per evaluation
+    gs.assign(q.size(), Eigen::Vector3d::Zero());
+    gc.assign(q.size(), Eigen::Vector3d::Zero());
+    gf.assign(q.size(), Eigen::Vector3d::Zero());
     js = smoothnessCost(q, ts, &gs);
     jc = collisionCost(q, pairs, params.d_safe, &gc);
     jf = feasibilityCost(q, ts, vel, acc, params.velocity_weight, params.acceleration_weight, &gf);
@@ -140,8 +144,8 @@ OptimizerResult optimizeBspline(const trajectory::UniformBspline& initial,
   // collisions that are new
   bool failed = false;
   for (int round = 0; round < p.max_rounds; ++round) {
-    const int added =
-        updateGuidePairs(f.q, guide_path, occupied, p.guide_step, pairs, f.freeBegin(), f.freeEnd());
+    const int added = updateGuidePairs(f.q, guide_path, occupied, p.guide_step, pairs,
+                                       f.freeBegin(), f.freeEnd());
     if (round > 0 && added == 0) break;  // collision-free, or no pair left to add
     result.iterations +=
         p.solver == Solver::kLbfgs ? lbfgs(f, x, p, failed) : gradientDescent(f, x, p);

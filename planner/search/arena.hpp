@@ -15,22 +15,23 @@ namespace quadsim::planner::search {
 /// clearing, so a search costs the nodes it touches, not the grid's size.
 class SearchArena {
  public:
-  struct Node {
+  struct Node {  // 16 bytes: the arena is touched at random, so its size is its speed
     double g;
-    std::int32_t parent;  // linear index of the parent, -1 for the start
-    std::uint32_t stamp;  // generation of the search that touched it
-    bool closed;
+    std::int32_t parent;       // linear index of the parent, -1 for the start
+    std::uint32_t stamp : 31;  // generation of the search that touched it
+    std::uint32_t closed : 1;
   };
+  static constexpr std::uint32_t kGenerations = 1u << 31;
 
   /// Starts a search on a grid of `cells` voxels. Returns true when the arena was (re)sized.
   bool prepare(long cells) {
     bool resized = false;
     if (static_cast<long>(nodes_.size()) != cells) {
-      nodes_.assign(static_cast<size_t>(cells), Node{0.0, -1, 0, false});
+      nodes_.assign(static_cast<size_t>(cells), Node{0.0, -1, 0, 0});
       generation_ = 0;
       resized = true;
     }
-    if (++generation_ == 0) {
+    if (++generation_ == kGenerations) {
       for (Node& n : nodes_) n.stamp = 0;
       generation_ = 1;
     }
@@ -40,7 +41,7 @@ class SearchArena {
   Node& touch(long i) {
     Node& n = nodes_[i];
     if (n.stamp != generation_)
-      n = Node{std::numeric_limits<double>::infinity(), -1, generation_, false};
+      n = Node{std::numeric_limits<double>::infinity(), -1, generation_, 0};
     return n;
   }
   Node& operator[](long i) { return nodes_[i]; }

@@ -48,7 +48,7 @@ SearchResult AStar::search(const Grid3& grid, const Index& start, const Index& g
     open.pop();
     SearchArena::Node& node = arena_[top.node];
     if (node.closed || top.g > node.g) continue;  // stale entry
-    node.closed = true;
+    node.closed = 1;
     ++result.expansions;
     if (top.node == goal_linear) {
       result.path = arena_.path(grid, top.node);

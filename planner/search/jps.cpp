@@ -314,7 +314,7 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
     open.pop();
     SearchArena::Node& node = arena_[top.node];
     if (node.closed || top.g > node.g) continue;
-    node.closed = true;
+    node.closed = 1;
     ++result.expansions;
     if (top.node == goal_linear) {
       result.path = arena_.path(grid, top.node);
@@ -354,7 +354,7 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
         // node is opened again when a shorter way to it turns up. The octile heuristic is
         // consistent: closed nodes have their shortest way, and nothing is reopened.
         if (!heuristic || !(g < n.g - 1e-9)) continue;
-        n.closed = false;
+        n.closed = 0;
       }
       if (g < n.g) {
         n.g = g;

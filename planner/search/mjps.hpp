@@ -12,7 +12,10 @@ namespace quadsim::planner::search {
 struct MJpsParams {
   double lambda = 1.0;        ///< initial density weight λ of eq. (10), [0, lambda_max]
   double lambda_heur = 2.0;   ///< λ_Heur of eq. (10), > 0. At 2 the λ = 0 heuristic
-                              ///< (Euclidean + Chebyshev) / 2 is admissible and consistent
+                              ///< (Euclidean + Chebyshev) / 2 is admissible and consistent and
+                              ///< M-JPS is JPS. Below 2 the search is greedier: paths within
+                              ///< max(1, 2 / λ_Heur)(1 + λ) of the optimum, found with fewer
+                              ///< expansions (at 1: 3-10x faster on forests, README.md)
   int density_half_size = 2;  ///< voxels: the region R of eq. (9) is a (2h+1)³ cube (0.5 m
                               ///< at 0.1 m voxels: about the vehicle's size)
   double lambda_max = 4.0;    ///< feedback never raises λ above this

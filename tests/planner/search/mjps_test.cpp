@@ -57,10 +57,12 @@ TEST(ObstacleTable, DensityEqualsBruteForceAndFollowsUpdates) {
   EXPECT_EQ(t.density(Index(-1, 0, 0)), 1.0);
 }
 
+// with λ = 0 and the admissible λ_Heur = 2 (eq. 10 is then (D + D_cheb) / 2 <= octile)
 TEST(MJps, LambdaZeroEqualsJpsOn1000RandomMaps) {
   std::mt19937_64 rng(5);
   MJpsParams p;
   p.lambda = 0.0;
+  p.lambda_heur = 2.0;
   MJps mjps(p);
   Jps jps;
   for (int trial = 0; trial < 1000; ++trial) {
@@ -98,13 +100,13 @@ Grid3 forest(std::mt19937_64& rng, int cylinders) {
 }
 
 // M-JPS finds a path whenever A* does, within the bound max(1, 2 / λ_Heur)(1 + λ) of the
-// optimum (mjps.cpp), for the default λ_Heur and for the admissible 2; on cluttered maps and
+// optimum (mjps.cpp), for the default λ_Heur = 2 and the greedier 1; on cluttered maps and
 // on forests (where, before closed jump points were reopened, goals in plain sight were
 // reported unreachable)
 TEST(MJps, FindsAPathWhenAStarDoesWithinItsBound) {
   std::mt19937_64 rng(6);
   AStar astar;
-  for (const double lambda_heur : {1.0, 2.0})  // the default, and the admissible 2
+  for (const double lambda_heur : {1.0, 2.0})  // greedier, and the default (admissible at λ 0)
     for (const double lambda : {0.5, 1.0}) {
       MJpsParams p;
       p.lambda_heur = lambda_heur;
