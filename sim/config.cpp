@@ -197,6 +197,8 @@ std::vector<Field> fields(Config& c) {
       integer("perception.map.pixel_stride", &m.pixel_stride, 1, 16, "integrate every n-th pixel"));
   f.push_back(boolean("perception.map.early_termination", &m.early_termination,
                       "stop rays at voxels already cleared this frame"));
+  f.push_back(boolean("perception.map.core_clearing", &m.core_clearing,
+                      "clear occupied voxels only by rays through their core"));
   f.push_back(number("perception.map.inflation_radius_m", &m.inflation_radius, 0, 2,
                      "m, vehicle radius + margin"));
   f.push_back(number("perception.map.recenter_distance_m", &m.recenter_distance, 0, 20,

@@ -19,6 +19,10 @@ constexpr double kLogOddsScale = 1000.0;
 constexpr int kCheckpoints = 3;
 constexpr int kCheckpointSteps[kCheckpoints] = {32, 16, 8};
 
+// an occupied voxel is cleared only by rays within this distance of its centre (voxel units,
+// squared: half a voxel, the inscribed sphere)
+constexpr float kCoreRadius2 = 0.25f;
+
 std::int16_t logOdds(double p) {
   return static_cast<std::int16_t>(std::lround(kLogOddsScale * std::log(p / (1.0 - p))));
 }
@@ -332,6 +336,7 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
   for (size_t r = 0; r < ray_ends_.size(); ++r) {
     const Eigen::Vector3f a = ray_ends_[r];
     const Eigen::Vector3f d = cam_v - a;
+    const Eigen::Vector3f unit = d / std::max(d.norm(), 1e-6f);
     int v[3] = {floorInt(a.x()), floorInt(a.y()), floorInt(a.z())};
     int step[3];
     float t_max[3], t_delta[3];
@@ -370,6 +375,16 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
       if (left == 0) continue;  // the hit is in the camera's own voxel
       advance();
     }
+    // core_clearing: an occupied voxel is cleared only by a ray through its core (within half
+    // a voxel of its centre): rays grazing an obstacle's edge cross the empty corner of its
+    // surface voxel; the voxel waits for a ray through its core (this frame or a later one)
+    const bool core_only = params_.core_clearing;
+    auto grazes = [&](size_t sl) {
+      if (!core_only) return false;
+      const Eigen::Vector3f c(v[0] + 0.5f - a.x(), v[1] + 0.5f - a.y(), v[2] + 0.5f - a.z());
+      const float along = c.dot(unit);
+      return c.squaredNorm() - along * along > kCoreRadius2 && occupiedAt(sl);
+    };
     while (true) {
       const size_t sl = part[0] | part[1] | part[2];
       // near the camera rays are denser than voxels: at a few checkpoint distances keep one ray
@@ -380,20 +395,12 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
         merged = test(checkpoint_bits_[c], sl);
         mark(checkpoint_bits_[c], sl);
       }
-      if (merged) {
-        if (!test(free_bits_, sl)) {
-          mark(free_bits_, sl);
-          if (!test(hit_bits_, sl)) frees_.emplace_back(sl, Index(v[0], v[1], v[2]));
-        }
-        break;
-      }
-      if (test(free_bits_, sl)) {
-        if (params_.early_termination) break;
-      } else {
+      const bool cleared = test(free_bits_, sl);
+      if (!cleared && !grazes(sl)) {
         mark(free_bits_, sl);
         if (!test(hit_bits_, sl)) frees_.emplace_back(sl, Index(v[0], v[1], v[2]));
       }
-      if (left == 0) break;
+      if (merged || (cleared && params_.early_termination) || left == 0) break;
       advance();
     }
   }

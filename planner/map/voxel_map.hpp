@@ -42,6 +42,15 @@ struct VoxelMapParams {
   /// 32, 16 and 8 voxel steps from the camera), approximating each skipped ray by one that
   /// runs within a voxel of it; image-border pixels always cast, so the frustum's edges clear.
   bool early_termination = false;
+  /// Clear an occupied voxel only by a ray through its core (within half a voxel of its
+  /// centre). Rays grazing an obstacle's edge cross the empty corner of its surface voxels and
+  /// erase the side of a pillar the vehicle flies along (in one replay all 36 samples of a
+  /// pillar's facing side went free within 1.5 s, and the vehicle then flew into it; with this
+  /// on, 5 stayed occupied and the flight succeeded; `quadsim eval-map --world
+  /// worlds/default.yaml`: recall 0.951 against 0.931, precision 1.000 both). Off by default:
+  /// over 100 random forests it gave 96/100 (1 collision, 3 timeouts) against 100/100 off, in
+  /// one sweep each (a difference within what changing seeds gives, but not a gain measured).
+  bool core_clearing = false;
   double inflation_radius = 0.4;  ///< m: vehicle radius (0.19) + margin (0.21: surfaces seen
                                   ///< at grazing angles leave free voxels up to a voxel deep)
   /// m: the window recentres when the vehicle is farther than this from the window centre
@@ -81,7 +90,8 @@ class VoxelMap {
   // --- updates --------------------------------------------------------------------------
   /// Integrates one depth image taken from camera pose `world_from_optical` (optical frame of
   /// depth_image.hpp). Each voxel gets at most one update per frame: hit where a ray ends,
-  /// miss where rays pass (hits win).
+  /// miss where rays pass (hits win); with core_clearing, an occupied voxel gets a miss only
+  /// from a ray through its core.
   const MapUpdate& integrate(const DepthImage& image, const CameraIntrinsics& intrinsics,
                              const Eigen::Isometry3d& world_from_optical);
 

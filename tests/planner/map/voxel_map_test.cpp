@@ -74,6 +74,36 @@ TEST(VoxelMap, ObstacleSeenThenGoneIsCleared) {
   EXPECT_EQ(map.state(Eigen::Vector3d(4.5, 0.0, 1.0)), Occupancy::kFree);  // cleared to max range
 }
 
+// core_clearing: a ray that crosses only the corner of an occupied voxel (an obstacle's
+// surface voxel seen edge-on) does not clear it; one through its core does
+TEST(VoxelMap, WithCoreClearingGrazingRaysDoNotEraseAnOccupiedVoxel) {
+  VoxelMapParams p = smallMap();
+  p.core_clearing = true;
+  VoxelMap map(p, Eigen::Vector3d(0, 0, 1));
+  CameraIntrinsics one;  // a single pixel on the optical axis
+  one.width = one.height = 1;
+  one.fx = one.fy = 100;
+  one.cx = one.cy = 0;
+  const Index v = map.toIndex(Eigen::Vector3d(2.05, 0.05, 1.05));
+  map.setState(v, Occupancy::kOccupied);
+  // the axis crosses the voxel 0.064 m (0.64 voxel) from its centre, no return: free space
+  for (int i = 0; i < 20; ++i)
+    map.integrate(wall(one, 0.0f), one, lookingAlongX(Eigen::Vector3d(0, 0.005, 1.005)));
+  EXPECT_EQ(map.state(v), Occupancy::kOccupied);
+  EXPECT_EQ(map.state(Eigen::Vector3d(1.05, 0.005, 1.005)), Occupancy::kFree);  // before it
+  EXPECT_EQ(map.state(Eigen::Vector3d(3.05, 0.005, 1.005)), Occupancy::kFree);  // beyond it
+  // through the centre: cleared
+  for (int i = 0; i < 20; ++i)
+    map.integrate(wall(one, 0.0f), one, lookingAlongX(Eigen::Vector3d(0, 0.05, 1.05)));
+  EXPECT_EQ(map.state(v), Occupancy::kFree);
+  // off (the default): the grazing ray clears it
+  VoxelMap plain(smallMap(), Eigen::Vector3d(0, 0, 1));
+  plain.setState(v, Occupancy::kOccupied);
+  for (int i = 0; i < 20; ++i)
+    plain.integrate(wall(one, 0.0f), one, lookingAlongX(Eigen::Vector3d(0, 0.005, 1.005)));
+  EXPECT_EQ(plain.state(v), Occupancy::kFree);
+}
+
 TEST(VoxelMap, ChangeTrackingBoundsWhatChanged) {
   VoxelMap map(smallMap(), Eigen::Vector3d(0, 0, 1));
   const auto T = lookingAlongX(Eigen::Vector3d(0, 0, 1));
