@@ -45,10 +45,14 @@ double feasibilityCost(const ControlPoints& q, double ts, const FeasibilityPenal
                        const FeasibilityPenalty& acc, double wv, double wa,
                        ControlPoints* gradient) {
   double cost = 0;
+  // components within the elastic band cost nothing and add nothing to the gradient (the
+  // common case): skip them at once
+  const double v_free = vel.elastic * vel.limit, a_free = acc.elastic * acc.limit;
   // velocity control points V_i = (Q_{i+1} - Q_i) / t_s
   for (size_t i = 0; i + 1 < q.size(); ++i) {
     const Eigen::Vector3d v = (q[i + 1] - q[i]) / ts;
     for (int k = 0; k < 3; ++k) {
+      if (std::abs(v[k]) <= v_free) continue;
       double d = 0;
       cost += wv * vel.value(v[k], &d);
       if (gradient) {
@@ -62,6 +66,7 @@ double feasibilityCost(const ControlPoints& q, double ts, const FeasibilityPenal
   for (size_t i = 0; i + 2 < q.size(); ++i) {
     const Eigen::Vector3d a = s * (q[i + 2] - 2 * q[i + 1] + q[i]);
     for (int k = 0; k < 3; ++k) {
+      if (std::abs(a[k]) <= a_free) continue;
       double d = 0;
       cost += wa * acc.value(a[k], &d);
       if (gradient) {
