@@ -45,6 +45,8 @@ class SearchArena {
     return n;
   }
   Node& operator[](long i) { return nodes_[i]; }
+  /// Starts loading node i into the cache (it is touched soon).
+  void prefetch(long i) const { __builtin_prefetch(&nodes_[static_cast<size_t>(i)]); }
   /// The path from the start to `end`, following parents.
   std::vector<Index> path(const Grid3& grid, long end) const;
 

@@ -340,9 +340,16 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
           forSubOffsets(d, true, true, [&](const Index& sub) { successors.push_back(sub + l); });
       });
     }
+    // the jumps first, their arena nodes fetched meanwhile (touched at random: cache misses),
+    // then the nodes in the same order as the jumps
+    jumps_.clear();
     for (const Index& dir : successors) {
       Index y;
       if (!jump(grid, x, dir, goal, y)) continue;
+      arena_.prefetch(grid.linear(y));
+      jumps_.push_back({y, dir});
+    }
+    for (const auto& [y, dir] : jumps_) {
       const long yi = grid.linear(y);
       SearchArena::Node& n = arena_.touch(yi);
       const int steps = (y - x).cwiseAbs().maxCoeff();

@@ -2,6 +2,7 @@
 // 3D jump point search on the 26-connected grid without corner cutting.
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "planner/search/arena.hpp"
@@ -88,6 +89,7 @@ class Jps {
   std::vector<RunCell> cells_;
   std::uint32_t generation_ = 0;
   std::vector<long> run_cells_, planar_cells_;
+  std::vector<std::pair<Index, Index>> jumps_;  // one expansion's jump points and directions
   long runs_computed_ = 0;
   std::uint64_t table_grid_ = 0;  // id and version of the grid the table was built on
   std::uint64_t table_version_ = 0;
