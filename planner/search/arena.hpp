@@ -2,8 +2,10 @@
 // The parts A* and JPS share: the node arena reset by generation stamps, the open list's
 // entries, path reconstruction and the budget checks.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -60,6 +62,27 @@ struct OpenEntry {
   double f, g;
   std::int32_t node;
   bool operator<(const OpenEntry& o) const { return f > o.f || (f == o.f && g < o.g); }
+};
+
+/// The open list: a binary heap kept across searches, so its storage is allocated once (a
+/// fresh std::priority_queue per search paid for growing it on new pages each time). Same
+/// algorithms and order as std::priority_queue<OpenEntry>.
+class OpenList {
+ public:
+  void clear() { heap_.clear(); }
+  bool empty() const { return heap_.empty(); }
+  const OpenEntry& top() const { return heap_.front(); }
+  void push(const OpenEntry& e) {
+    heap_.push_back(e);
+    std::push_heap(heap_.begin(), heap_.end(), std::less<OpenEntry>());
+  }
+  void pop() {
+    std::pop_heap(heap_.begin(), heap_.end(), std::less<OpenEntry>());
+    heap_.pop_back();
+  }
+
+ private:
+  std::vector<OpenEntry> heap_;
 };
 
 /// Wall clock of one search and its budget checks.

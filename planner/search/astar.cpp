@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
-#include <queue>
 
 namespace quadsim::planner::search {
 
@@ -38,7 +37,8 @@ SearchResult AStar::search(const Grid3& grid, const Index& start, const Index& g
   if (grid.blocked(goal)) return finish(SearchStatus::kGoalOccupied);
   arena_.prepare(grid.cellCount());
 
-  std::priority_queue<OpenEntry> open;
+  OpenList& open = open_;
+  open.clear();
   const long s = grid.linear(start), goal_linear = grid.linear(goal);
   arena_.touch(s).g = 0.0;
   open.push({octileDistance(start, goal), 0.0, static_cast<std::int32_t>(s)});

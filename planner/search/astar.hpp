@@ -19,6 +19,7 @@ class AStar {
 
  private:
   SearchArena arena_;
+  OpenList open_;
 };
 
 }  // namespace quadsim::planner::search

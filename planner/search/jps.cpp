@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
-#include <queue>
 
 namespace quadsim::planner::search {
 namespace {
@@ -304,7 +303,8 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
     table_version_ = grid.version();
   }
 
-  std::priority_queue<OpenEntry> open;
+  OpenList& open = open_;
+  open.clear();
   const long s = grid.linear(start), goal_linear = grid.linear(goal);
   arena_.touch(s).g = 0.0;
   open.push({h(start), 0.0, static_cast<std::int32_t>(s)});

@@ -86,6 +86,7 @@ class Jps {
   bool open(const Grid3& grid, const Index& p);
 
   SearchArena arena_;
+  OpenList open_;
   std::vector<RunCell> cells_;
   std::uint32_t generation_ = 0;
   std::vector<long> run_cells_, planar_cells_;
