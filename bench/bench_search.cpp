@@ -101,7 +101,6 @@ int runSearchBenchmark(const std::string& scen_path, const std::string& json_pat
     if (a.status != b.status || std::abs(a.cost - b.cost) > 1e-9) ++mismatches;
     // M-JPS: a first search, then replans after small changes (a 3x3x3 box toggled away from
     // start and goal), each reported to the planner so its tables are kept elsewhere
-    mjps.resetLambda();
     mjps_first_ms.push_back(mjps.search(g, s, e).time_ms);
     for (int r = 0; r < 5; ++r) {
       const Index lo(20 + change_rng() % 60, change_rng() % 97, change_rng() % 27),

@@ -120,6 +120,13 @@ std::shared_ptr<const TrajectoryPiece> makeHold(const Eigen::Vector3d& p, double
 
 namespace {
 
+// adds the times of `earlier`, a plan tried before `r` for the same part, to r's
+void addTimes(LocalPlanResult& r, const LocalPlanResult& earlier) {
+  r.frontend_ms += earlier.frontend_ms;
+  r.optimizer_ms += earlier.optimizer_ms;
+  r.total_ms += earlier.total_ms;
+}
+
 std::shared_ptr<const TrajectoryPiece> brakeWithin(const trajectory::BoundaryState& s,
                                                    double max_accel, double z_min, double z_max) {
   double T = std::max(0.3, 1.5 * s.velocity.norm() / max_accel + 0.1);
@@ -346,9 +353,7 @@ LocalPlanResult TrajectoryManager::planBetween(const trajectory::BoundaryState& 
   // no path within the box: the way round may lie beyond it (a chain of obstacles across the
   // box), so once more with twice the margin
   LocalPlanResult wide = planInBox(a, b, through, through_duration, map, 2 * params_.box_margin_m);
-  wide.frontend_ms += r.frontend_ms;
-  wide.optimizer_ms += r.optimizer_ms;
-  wide.total_ms += r.total_ms;
+  addTimes(wide, r);
   return wide;
 }
 
@@ -436,9 +441,8 @@ UpdateReport TrajectoryManager::replaceCollision(double now, double t_hit, const
     }
     return std::make_pair(t_a, t_b);
   };
-  std::optional<LocalPlanResult> plan;
+  std::optional<LocalPlanResult> plan;  // the last try, with the times of all tries
   double t_a = -1, t_b = -1;
-  double frontend_ms = 0, optimizer_ms = 0, total_ms = 0;  // over all tries
   for (int k = 0; k < 3; ++k) {
     const auto [a, b] = joints(k);
     if (k > 0 && a == t_a && b == t_b) break;  // nothing farther out
@@ -452,13 +456,10 @@ UpdateReport TrajectoryManager::replaceCollision(double now, double t_hit, const
     const int n = std::max(4, static_cast<int>(std::ceil((t_b - t_a) / 0.1)));
     for (int i = 0; i <= n; ++i)
       through.push_back(timeline_.evaluate(t_a + (t_b - t_a) * i / n, 0));
-    plan = planBetween(timeline_.state(t_a), timeline_.state(t_b), through, t_b - t_a, map);
-    frontend_ms += plan->frontend_ms;
-    optimizer_ms += plan->optimizer_ms;
-    total_ms += plan->total_ms;
-    plan->frontend_ms = frontend_ms;
-    plan->optimizer_ms = optimizer_ms;
-    plan->total_ms = total_ms;
+    LocalPlanResult next =
+        planBetween(timeline_.state(t_a), timeline_.state(t_b), through, t_b - t_a, map);
+    if (plan) addTimes(next, *plan);
+    plan = std::move(next);
     report.detail = toString(plan->status);
     if (plan->status == LocalPlanStatus::kSuccess) break;
   }

@@ -333,10 +333,13 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
   // as VoxelRay, specialised: voxel units in float, the storage slot updated per axis.
   const Index cam_idx(floorInt(cam_v.x()), floorInt(cam_v.y()), floorInt(cam_v.z()));
   const int shift_y = shift_.x(), shift_z = shift_.x() + shift_.y();
+  const bool core_only = params_.core_clearing;
   for (size_t r = 0; r < ray_ends_.size(); ++r) {
     const Eigen::Vector3f a = ray_ends_[r];
     const Eigen::Vector3f d = cam_v - a;
-    const Eigen::Vector3f unit = d / std::max(d.norm(), 1e-6f);
+    // the ray's direction, for core_clearing only (the hot path pays nothing otherwise)
+    const Eigen::Vector3f unit =
+        core_only ? Eigen::Vector3f(d / std::max(d.norm(), 1e-6f)) : Eigen::Vector3f::Zero();
     int v[3] = {floorInt(a.x()), floorInt(a.y()), floorInt(a.z())};
     int step[3];
     float t_max[3], t_delta[3];
@@ -378,7 +381,6 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
     // core_clearing: an occupied voxel is cleared only by a ray through its core (within half
     // a voxel of its centre): rays grazing an obstacle's edge cross the empty corner of its
     // surface voxel; the voxel waits for a ray through its core (this frame or a later one)
-    const bool core_only = params_.core_clearing;
     auto grazes = [&](size_t sl) {
       if (!core_only) return false;
       const Eigen::Vector3f c(v[0] + 0.5f - a.x(), v[1] + 0.5f - a.y(), v[2] + 0.5f - a.z());
