@@ -90,6 +90,7 @@ int runSearchBenchmark(const std::string& scen_path, const std::string& json_pat
   // is reused, but each map is a new grid, so the first search on it starts from empty tables
   planner::search::MJps mjps;
   std::vector<double> astar_ms, jps_ms, mjps_first_ms, mjps_replan_ms, mjps_update_ms;
+  std::vector<double> jps_expansions, mjps_first_expansions, mjps_replan_expansions;
   long mismatches = 0;
   for (int k = 0; k < 50; ++k) {
     Grid3 g = forestGrid(rng);
@@ -98,10 +99,13 @@ int runSearchBenchmark(const std::string& scen_path, const std::string& json_pat
     const auto b = jps.search(g, s, e);
     astar_ms.push_back(a.time_ms);
     jps_ms.push_back(b.time_ms);
+    jps_expansions.push_back(static_cast<double>(b.expansions));
     if (a.status != b.status || std::abs(a.cost - b.cost) > 1e-9) ++mismatches;
     // M-JPS: a first search, then replans after small changes (a 3x3x3 box toggled away from
     // start and goal), each reported to the planner so its tables are kept elsewhere
-    mjps_first_ms.push_back(mjps.search(g, s, e).time_ms);
+    const auto first = mjps.search(g, s, e);
+    mjps_first_ms.push_back(first.time_ms);
+    mjps_first_expansions.push_back(static_cast<double>(first.expansions));
     for (int r = 0; r < 5; ++r) {
       const Index lo(20 + change_rng() % 60, change_rng() % 97, change_rng() % 27),
           hi = lo + Index(2, 2, 2);
@@ -115,7 +119,9 @@ int runSearchBenchmark(const std::string& scen_path, const std::string& json_pat
       const double update_ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       mjps_update_ms.push_back(update_ms);
-      mjps_replan_ms.push_back(update_ms + mjps.search(g, s, e).time_ms);
+      const auto replan = mjps.search(g, s, e);
+      mjps_replan_ms.push_back(update_ms + replan.time_ms);
+      mjps_replan_expansions.push_back(static_cast<double>(replan.expansions));
     }
   }
   j["forest"] = {{"maps", 50},
@@ -123,10 +129,13 @@ int runSearchBenchmark(const std::string& scen_path, const std::string& json_pat
                  {"cost_mismatches", mismatches},
                  {"astar_ms_median", sim::median(astar_ms)},
                  {"jps_ms_median", sim::median(jps_ms)},
+                 {"jps_expansions_median", sim::median(jps_expansions)},
                  {"jps_over_astar", sim::median(jps_ms) / std::max(sim::median(astar_ms), 1e-9)},
                  {"mjps_first_ms_median", sim::median(mjps_first_ms)},
                  {"mjps_replan_ms_median", sim::median(mjps_replan_ms)},
                  {"mjps_update_ms_median", sim::median(mjps_update_ms)},
+                 {"mjps_first_expansions_median", sim::median(mjps_first_expansions)},
+                 {"mjps_replan_expansions_median", sim::median(mjps_replan_expansions)},
                  {"mjps_replan_speedup",
                   sim::median(mjps_first_ms) / std::max(sim::median(mjps_replan_ms), 1e-9)}};
   j["notes"] =

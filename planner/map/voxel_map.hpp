@@ -44,12 +44,12 @@ struct VoxelMapParams {
   bool early_termination = false;
   /// Clear an occupied voxel only by a ray through its core (within half a voxel of its
   /// centre). Rays grazing an obstacle's edge cross the empty corner of its surface voxels and
-  /// erase the side of a pillar the vehicle flies along (in one replay all 36 samples of a
-  /// pillar's facing side went free within 1.5 s, and the vehicle then flew into it; with this
-  /// on, 5 stayed occupied and the flight succeeded; `quadsim eval-map --world
-  /// worlds/default.yaml`: recall 0.951 against 0.931, precision 1.000 both). Off by default:
-  /// over 100 random forests it gave 96/100 (1 collision, 3 timeouts) against 100/100 off, in
-  /// one sweep each (a difference within what changing seeds gives, but not a gain measured).
+  /// can erase the side of a pillar the vehicle flies along (seen in a replay of forest seed 66
+  /// with `planner.frontend.lambda_heur: 1`, which collides with this off and succeeds with it
+  /// on). `quadsim eval-map --world worlds/default.yaml --set perception.map.core_clearing=true`:
+  /// recall 0.951 against 0.931 off, precision 1.000 both. Off by default: over 100 random
+  /// forests (`quadsim sweep`, seeds 1-50 and 51-100) it gave 96/100 (1 collision, 3 timeouts)
+  /// against 100/100 off, in one sweep each (within what changing seeds gives, but no gain).
   bool core_clearing = false;
   double inflation_radius = 0.4;  ///< m: vehicle radius (0.19) + margin (0.21: surfaces seen
                                   ///< at grazing angles leave free voxels up to a voxel deep)
