@@ -1,6 +1,7 @@
 #include "planner/map/voxel_map.hpp"
 
 #include <algorithm>
+#include <array>
 #include <climits>
 #include <cmath>
 #include <limits>
@@ -15,9 +16,17 @@ namespace {
 constexpr std::int16_t kUnknown = INT16_MIN;
 constexpr double kLogOddsScale = 1000.0;
 
-// checkpoints of the free-space walk, in voxel steps (Manhattan distance) from the camera voxel
-constexpr int kCheckpoints = 3;
-constexpr int kCheckpointSteps[kCheckpoints] = {32, 16, 8};
+// checkpoints of the free-space walk, in voxel steps (Manhattan distance) from the camera voxel:
+// 32, 16 and 8, as a table from steps to checkpoint (-1: none)
+constexpr int kLastCheckpointStep = 32;
+constexpr auto kCheckpointAt = [] {
+  std::array<std::int8_t, kLastCheckpointStep + 1> at{};
+  at.fill(-1);
+  at[32] = 0;
+  at[16] = 1;
+  at[8] = 2;
+  return at;
+}();
 
 // an occupied voxel is cleared only by rays within this distance of its centre (voxel units,
 // squared: half a voxel, the inscribed sphere)
@@ -31,6 +40,48 @@ int ceilPow2Shift(long n) {
   int s = 0;
   while ((1L << s) < n) ++s;
   return s;
+}
+
+// One image row's rays: end points in voxel units, their voxel indices and a class per ray
+// (1 valid return, 2 nearer than min_range, 4 leaves the window); `same` flags a ray that ends
+// in the voxel of the ray `stride` pixels before it, with the same class and inside the window
+// (the caller skips those at once). Branch-free, and the restrict pointers rule out aliasing
+// between the arrays, so that the compiler vectorizes the loops.
+struct RowGeometry {
+  Eigen::Vector3f cam, row, lo, hi;  // camera, row direction part, window bounds (voxel units)
+  float min_range, max_range;
+};
+
+void castRow(int n, const RowGeometry& g, const float* __restrict depth,
+             const float* __restrict cdx, const float* __restrict cdy, const float* __restrict cdz,
+             float* __restrict ex, float* __restrict ey, float* __restrict ez, int* __restrict ix,
+             int* __restrict iy, int* __restrict iz, int* __restrict cls, int stride,
+             int* __restrict same) {
+  const float rx = g.row.x(), ry = g.row.y(), rz = g.row.z();
+  const float cx = g.cam.x(), cy = g.cam.y(), cz = g.cam.z();
+  const float lx = g.lo.x(), ly = g.lo.y(), lz = g.lo.z();
+  const float hx = g.hi.x(), hy = g.hi.y(), hz = g.hi.z();
+  const float min_range = g.min_range, max_range = g.max_range;
+  for (int u = 0; u < n; ++u) {
+    const float z = depth[u];
+    const bool valid = (z > 0) & (z <= max_range);  // false for NaN too
+    const float t = valid ? z : max_range;
+    const float x = cx + t * (cdx[u] + rx), y = cy + t * (cdy[u] + ry), w = cz + t * (cdz[u] + rz);
+    ex[u] = x;
+    ey[u] = y;
+    ez[u] = w;
+    const int xi = static_cast<int>(x), yi = static_cast<int>(y), zi = static_cast<int>(w);
+    ix[u] = xi - (x < static_cast<float>(xi));
+    iy[u] = yi - (y < static_cast<float>(yi));
+    iz[u] = zi - (w < static_cast<float>(zi));
+    const bool outside = (x > hx) | (x < lx) | (y > hy) | (y < ly) | (w > hz) | (w < lz);
+    cls[u] = int{valid} | (int{valid & (z < min_range)} << 1) | (int{outside} << 2);
+  }
+  for (int u = 0; u < std::min(stride, n); ++u) same[u] = 0;
+  for (int u = stride; u < n; ++u)
+    same[u] = int{(cls[u] & 6) == 0} & int{cls[u] == cls[u - stride]} &
+              int{ix[u] == ix[u - stride]} & int{iy[u] == iy[u - stride]} &
+              int{iz[u] == iz[u - stride]};
 }
 
 }  // namespace
@@ -77,10 +128,8 @@ VoxelMap::VoxelMap(const VoxelMapParams& p, const Eigen::Vector3d& center) : par
   const size_t n = static_cast<size_t>(size_.x()) * size_.y() * size_.z();
   log_odds_.assign(n, kUnknown);
   inflation_.assign(n, 0);
-  hit_bits_.assign((n + 63) / 64, 0);
-  free_bits_.assign((n + 63) / 64, 0);
-  end_bits_.assign((n + 63) / 64, 0);
-  for (auto& bits : checkpoint_bits_) bits.assign((n + 63) / 64, 0);
+  for (FrameMarks* m : {&hit_marks_, &free_marks_, &end_marks_}) m->resize(n);
+  for (FrameMarks& m : checkpoint_marks_) m.resize(n);
   origin_ = toIndex(center) - size_ / 2;
 
   // inflation kernel: voxel offsets whose centres lie within the radius
@@ -199,17 +248,9 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
     update_.camera_outside_window = true;
     return update_;
   }
-  // per-frame marks as bit sets: 512 KB each for the default window, so they stay in cache
-  std::fill(hit_bits_.begin(), hit_bits_.end(), 0);
-  std::fill(free_bits_.begin(), free_bits_.end(), 0);
-  std::fill(end_bits_.begin(), end_bits_.end(), 0);
-  for (auto& bits : checkpoint_bits_) std::fill(bits.begin(), bits.end(), 0);
-  auto test = [](const std::vector<std::uint64_t>& bits, size_t i) {
-    return (bits[i >> 6] >> (i & 63)) & 1;
-  };
-  auto mark = [](std::vector<std::uint64_t>& bits, size_t i) {
-    bits[i >> 6] |= std::uint64_t{1} << (i & 63);
-  };
+  // per-frame marks: bit sets of 512 KB each for the default window, so they stay in cache
+  for (FrameMarks* m : {&hit_marks_, &free_marks_, &end_marks_}) m->clear();
+  for (FrameMarks& m : checkpoint_marks_) m.clear();
   const Eigen::Matrix3d R = world_from_optical.linear();
   const double res = params_.resolution;
   const Eigen::Vector3d lo = origin_.cast<double>() * res;
@@ -251,44 +292,28 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
   row_z_.resize(width);
   row_ix_.resize(3 * static_cast<size_t>(width));
   row_class_.resize(width);
+  row_same_.resize(width);
   for (int v = 0; v < height; v += stride) {
     const Eigen::Vector3f row =
         ((((v - k.cy) / k.fy) * R.col(1) + R.col(2)) * inv_res).cast<float>();
     const float* depth_row = image.depth.data() + static_cast<size_t>(v) * image.width;
-    float* ex = row_x_.data();
-    float* ey = row_y_.data();
-    float* ez = row_z_.data();
-    int* ix = row_ix_.data();
-    int* iy = ix + width;
-    int* iz = iy + width;
-    std::uint8_t* cls = row_class_.data();
-    const float* cdx = column_x_.data();
-    const float* cdy = column_y_.data();
-    const float* cdz = column_z_.data();
-    const float rx = row.x(), ry = row.y(), rz = row.z();
-    const float cx = cam_v.x(), cy = cam_v.y(), cz = cam_v.z();
-    const float lx = lo_v.x(), ly = lo_v.y(), lz = lo_v.z(), hx = hi_v.x(), hy = hi_v.y(),
-                hz = hi_v.z();
-    for (int u = 0; u < width; ++u) {
-      const float z = depth_row[u];
-      const bool valid = z > 0 && z <= max_range;  // false for NaN too
-      const float t = valid ? z : max_range;
-      const float x = cx + t * (cdx[u] + rx), y = cy + t * (cdy[u] + ry),
-                  w = cz + t * (cdz[u] + rz);
-      ex[u] = x;
-      ey[u] = y;
-      ez[u] = w;
-      const int xi = static_cast<int>(x), yi = static_cast<int>(y), zi = static_cast<int>(w);
-      ix[u] = xi - (x < static_cast<float>(xi));
-      iy[u] = yi - (y < static_cast<float>(yi));
-      iz[u] = zi - (w < static_cast<float>(zi));
-      const bool outside = (x > hx) | (x < lx) | (y > hy) | (y < ly) | (w > hz) | (w < lz);
-      cls[u] = static_cast<std::uint8_t>(valid) |
-               static_cast<std::uint8_t>((valid & (z < min_range)) << 1) |
-               static_cast<std::uint8_t>(outside << 2);
-    }
+    const RowGeometry g{cam_v, row, lo_v, hi_v, min_range, max_range};
+    castRow(width, g, depth_row, column_x_.data(), column_y_.data(), column_z_.data(),
+            row_x_.data(), row_y_.data(), row_z_.data(), row_ix_.data(), row_ix_.data() + width,
+            row_ix_.data() + 2 * width, row_class_.data(), stride, row_same_.data());
+    const float* ex = row_x_.data();
+    const float* ey = row_y_.data();
+    const float* ez = row_z_.data();
+    const int* ix = row_ix_.data();
+    const int* iy = ix + width;
+    const int* iz = iy + width;
+    const int* cls = row_class_.data();
+    const int* same = row_same_.data();
+    const bool border_row = v == 0 || v + stride >= height;
+    const int inner_end = border_row ? 0 : width - stride;  // pixels before it are not border
     for (int u = 0; u < width; u += stride) {
-      const std::uint8_t c = cls[u];
+      if (same[u] && u < inner_end) continue;  // the ray before ends in its voxel
+      const int c = cls[u];
       if (c & 2) continue;  // a return nearer than min_range: no information
       bool hit = c & 1;
       Index idx(ix[u], iy[u], iz[u]);
@@ -314,15 +339,15 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
       last_hit = hit;
       const size_t sl = slot(idx);
       if (hit) {
-        if (!test(hit_bits_, sl)) {
-          mark(hit_bits_, sl);
+        if (!hit_marks_.test(sl)) {
+          hit_marks_.mark(sl);
           hits_.emplace_back(sl, idx);
         } else if (!border) {
           continue;
         }
       } else {
-        if (test(end_bits_, sl) && !border) continue;
-        mark(end_bits_, sl);
+        if (end_marks_.test(sl) && !border) continue;
+        end_marks_.mark(sl);
       }
       ray_ends_.push_back(end);
       ray_hit_.push_back(hit);
@@ -343,6 +368,7 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
     int v[3] = {floorInt(a.x()), floorInt(a.y()), floorInt(a.z())};
     int step[3];
     float t_max[3], t_delta[3];
+    constexpr float kNever = std::numeric_limits<float>::infinity();
     for (int i = 0; i < 3; ++i) {
       if (d[i] > 0) {
         step[i] = 1;
@@ -354,24 +380,36 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
         t_max[i] = (a[i] - v[i]) * t_delta[i];
       } else {
         step[i] = 0;
-        t_delta[i] = t_max[i] = std::numeric_limits<float>::infinity();
+        t_delta[i] = t_max[i] = kNever;
       }
+      // an axis that has reached the camera's voxel is not stepped again (rounding at edges and
+      // corners must not step past it): its next crossing is never
+      if (v[i] == cam_idx[i]) t_max[i] = kNever;
     }
     int left =
         std::abs(cam_idx.x() - v[0]) + std::abs(cam_idx.y() - v[1]) + std::abs(cam_idx.z() - v[2]);
-    size_t part[3] = {static_cast<size_t>(v[0] & mask_.x()),
-                      static_cast<size_t>(v[1] & mask_.y()) << shift_y,
-                      static_cast<size_t>(v[2] & mask_.z()) << shift_z};
+    // the walk's state in scalars, so that it stays in registers: voxel, next crossing and
+    // storage-slot part per axis
+    int vx = v[0], vy = v[1], vz = v[2];
+    float tx = t_max[0], ty = t_max[1], tz = t_max[2];
+    size_t px = static_cast<size_t>(vx & mask_.x()),
+           py = static_cast<size_t>(vy & mask_.y()) << shift_y,
+           pz = static_cast<size_t>(vz & mask_.z()) << shift_z;
+    // cross the nearest face, the lowest axis on ties (call only with left > 0)
     auto advance = [&] {
-      int axis = -1;
-      for (int i = 0; i < 3; ++i) {
-        if (v[i] == cam_idx[i]) continue;
-        if (axis < 0 || t_max[i] < t_max[axis]) axis = i;
+      if (tx <= ty && tx <= tz) {
+        vx += step[0];
+        tx = vx == cam_idx.x() ? kNever : tx + t_delta[0];
+        px = static_cast<size_t>(vx & mask_.x());
+      } else if (ty <= tz) {
+        vy += step[1];
+        ty = vy == cam_idx.y() ? kNever : ty + t_delta[1];
+        py = static_cast<size_t>(vy & mask_.y()) << shift_y;
+      } else {
+        vz += step[2];
+        tz = vz == cam_idx.z() ? kNever : tz + t_delta[2];
+        pz = static_cast<size_t>(vz & mask_.z()) << shift_z;
       }
-      v[axis] += step[axis];
-      t_max[axis] += t_delta[axis];
-      const int sh = axis == 0 ? 0 : axis == 1 ? shift_y : shift_z;
-      part[axis] = static_cast<size_t>(v[axis] & mask_[axis]) << sh;
       --left;
     };
     if (ray_hit_[r]) {
@@ -383,24 +421,23 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
     // surface voxel; the voxel waits for a ray through its core (this frame or a later one)
     auto grazes = [&](size_t sl) {
       if (!core_only) return false;
-      const Eigen::Vector3f c(v[0] + 0.5f - a.x(), v[1] + 0.5f - a.y(), v[2] + 0.5f - a.z());
+      const Eigen::Vector3f c(vx + 0.5f - a.x(), vy + 0.5f - a.y(), vz + 0.5f - a.z());
       const float along = c.dot(unit);
       return c.squaredNorm() - along * along > kCoreRadius2 && occupiedAt(sl);
     };
     while (true) {
-      const size_t sl = part[0] | part[1] | part[2];
+      const size_t sl = px | py | pz;
       // near the camera rays are denser than voxels: at a few checkpoint distances keep one ray
       // per voxel, as the end points do (the paths of the others run within a voxel of its path)
       bool merged = false;
-      for (int c = 0; c < kCheckpoints; ++c) {
-        if (left != kCheckpointSteps[c]) continue;
-        merged = test(checkpoint_bits_[c], sl);
-        mark(checkpoint_bits_[c], sl);
+      if (const int c = left <= kLastCheckpointStep ? kCheckpointAt[left] : -1; c >= 0) {
+        merged = checkpoint_marks_[c].test(sl);
+        checkpoint_marks_[c].mark(sl);
       }
-      const bool cleared = test(free_bits_, sl);
+      const bool cleared = free_marks_.test(sl);
       if (!cleared && !grazes(sl)) {
-        mark(free_bits_, sl);
-        if (!test(hit_bits_, sl)) frees_.emplace_back(sl, Index(v[0], v[1], v[2]));
+        free_marks_.mark(sl);
+        if (!hit_marks_.test(sl)) frees_.emplace_back(sl, Index(vx, vy, vz));
       }
       if (merged || (cleared && params_.early_termination) || left == 0) break;
       advance();
@@ -418,8 +455,16 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
     if (was_unknown || was_occupied != now_occupied) noteChange(e.second);
     if (was_occupied != now_occupied) occupancyChanged(e.second, now_occupied);
   };
-  for (const auto& e : hits_) apply(e, l_hit_);
-  for (const auto& e : frees_) apply(e, l_miss_);
+  // the voxels lie all over the window's storage: fetch a few ahead
+  constexpr size_t kAhead = 8;
+  for (size_t i = 0; i < hits_.size(); ++i) {
+    if (i + kAhead < hits_.size()) __builtin_prefetch(&log_odds_[hits_[i + kAhead].first], 1);
+    apply(hits_[i], l_hit_);
+  }
+  for (size_t i = 0; i < frees_.size(); ++i) {
+    if (i + kAhead < frees_.size()) __builtin_prefetch(&log_odds_[frees_[i + kAhead].first], 1);
+    apply(frees_[i], l_miss_);
+  }
   update_.hit_voxels = static_cast<int>(hits_.size());
   update_.free_voxels = static_cast<int>(frees_.size());
   finishUpdate();

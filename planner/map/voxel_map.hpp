@@ -69,6 +69,30 @@ struct MapUpdate {
   bool camera_outside_window = false;   ///< the frame was ignored: the camera was outside
 };
 
+/// Voxel slots marked during one frame: a bit set that remembers the words it set, so that
+/// clearing it costs what was marked, not the window's size.
+class FrameMarks {
+ public:
+  void resize(size_t slots) {
+    words_.assign((slots + 63) / 64, 0);
+    touched_.clear();
+  }
+  bool test(size_t i) const { return (words_[i >> 6] >> (i & 63)) & 1; }
+  void mark(size_t i) {
+    std::uint64_t& w = words_[i >> 6];
+    if (w == 0) touched_.push_back(static_cast<std::uint32_t>(i >> 6));
+    w |= std::uint64_t{1} << (i & 63);
+  }
+  void clear() {
+    for (std::uint32_t t : touched_) words_[t] = 0;
+    touched_.clear();
+  }
+
+ private:
+  std::vector<std::uint64_t> words_;
+  std::vector<std::uint32_t> touched_;  // words set since the last clear
+};
+
 /// The voxel map.
 class VoxelMap {
  public:
@@ -139,16 +163,16 @@ class VoxelMap {
   VoxelMapParams params_;
   Index origin_, size_, mask_, shift_;
   std::int16_t l_hit_, l_miss_, l_min_, l_max_, l_occupied_;  // log-odds in thousandths
-  std::vector<std::int16_t> log_odds_;    // kUnknown sentinel for never observed
-  std::vector<std::uint16_t> inflation_;  // occupied voxels within the inflation radius
-  std::vector<std::uint64_t> hit_bits_, free_bits_,
-      end_bits_;                                   // this frame's hit / free / ray-end marks
-  std::vector<std::uint64_t> checkpoint_bits_[3];  // rays through each checkpoint voxel this frame
+  std::vector<std::int16_t> log_odds_;             // kUnknown sentinel for never observed
+  std::vector<std::uint16_t> inflation_;           // occupied voxels within the inflation radius
+  FrameMarks hit_marks_, free_marks_, end_marks_;  // this frame's hit / free / ray-end marks
+  FrameMarks checkpoint_marks_[3];                 // rays through each checkpoint voxel this frame
   std::vector<float> column_x_, column_y_,
       column_z_;                              // per image column: ray direction part, voxel units
   std::vector<float> row_x_, row_y_, row_z_;  // ray end points of one image row
   std::vector<int> row_ix_;                   // their voxel indices (x block, y block, z block)
-  std::vector<std::uint8_t> row_class_;       // 1 valid return, 2 too near, 4 leaves the window
+  std::vector<int> row_class_;                // 1 valid return, 2 too near, 4 leaves the window
+  std::vector<int> row_same_;                 // ends where the ray a stride before ends
   std::vector<Index> kernel_;                 // offsets within the inflation radius
   std::vector<Index> nearest_first_;          // the same, by distance
   std::vector<std::pair<size_t, Index>> hits_, frees_;  // this frame's updates
