@@ -16,16 +16,14 @@ namespace {
 constexpr std::int16_t kUnknown = INT16_MIN;
 constexpr double kLogOddsScale = 1000.0;
 
-// checkpoints of the free-space walk, in voxel steps (Manhattan distance) from the camera voxel:
-// 32, 16 and 8, as a table from steps to checkpoint (-1: none)
+// checkpoints of the free-space walk: voxels at these Manhattan distances (in voxel steps) from
+// the camera's voxel. A voxel's distance is its own, whichever ray reaches it, so one set of
+// marks serves all checkpoints.
 constexpr int kLastCheckpointStep = 32;
-constexpr auto kCheckpointAt = [] {
-  std::array<std::int8_t, kLastCheckpointStep + 1> at{};
-  at.fill(-1);
-  at[32] = 0;
-  at[16] = 1;
-  at[8] = 2;
-  return at;
+constexpr auto kIsCheckpoint = [] {
+  std::array<bool, kLastCheckpointStep + 1> is{};
+  for (int step : {32, 16, 8}) is[step] = true;
+  return is;
 }();
 
 // an occupied voxel is cleared only by rays within this distance of its centre (voxel units,
@@ -129,7 +127,7 @@ VoxelMap::VoxelMap(const VoxelMapParams& p, const Eigen::Vector3d& center) : par
   log_odds_.assign(n, kUnknown);
   inflation_.assign(n, 0);
   for (FrameMarks* m : {&hit_marks_, &free_marks_, &end_marks_}) m->resize(n);
-  for (FrameMarks& m : checkpoint_marks_) m.resize(n);
+  checkpoint_marks_.resize(n);
   origin_ = toIndex(center) - size_ / 2;
 
   // inflation kernel: voxel offsets whose centres lie within the radius
@@ -163,6 +161,16 @@ size_t VoxelMap::slot(const Index& i) const {
   return static_cast<size_t>(i.x() & mask_.x()) |
          (static_cast<size_t>(i.y() & mask_.y()) << shift_.x()) |
          (static_cast<size_t>(i.z() & mask_.z()) << (shift_.x() + shift_.y()));
+}
+
+Index VoxelMap::indexOf(size_t slot) const {
+  // the global index in the window whose low bits are the slot's
+  const Index low(static_cast<int>(slot) & mask_.x(),
+                  static_cast<int>(slot >> shift_.x()) & mask_.y(),
+                  static_cast<int>(slot >> (shift_.x() + shift_.y())) & mask_.z());
+  return Index(origin_.x() + ((low.x() - origin_.x()) & mask_.x()),
+               origin_.y() + ((low.y() - origin_.y()) & mask_.y()),
+               origin_.z() + ((low.z() - origin_.z()) & mask_.z()));
 }
 
 Occupancy VoxelMap::state(const Index& i) const {
@@ -250,7 +258,7 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
   }
   // per-frame marks: bit sets of 512 KB each for the default window, so they stay in cache
   for (FrameMarks* m : {&hit_marks_, &free_marks_, &end_marks_}) m->clear();
-  for (FrameMarks& m : checkpoint_marks_) m.clear();
+  checkpoint_marks_.clear();
   const Eigen::Matrix3d R = world_from_optical.linear();
   const double res = params_.resolution;
   const Eigen::Vector3d lo = origin_.cast<double>() * res;
@@ -341,7 +349,7 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
       if (hit) {
         if (!hit_marks_.test(sl)) {
           hit_marks_.mark(sl);
-          hits_.emplace_back(sl, idx);
+          hits_.push_back(static_cast<std::uint32_t>(sl));
         } else if (!border) {
           continue;
         }
@@ -430,14 +438,14 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
       // near the camera rays are denser than voxels: at a few checkpoint distances keep one ray
       // per voxel, as the end points do (the paths of the others run within a voxel of its path)
       bool merged = false;
-      if (const int c = left <= kLastCheckpointStep ? kCheckpointAt[left] : -1; c >= 0) {
-        merged = checkpoint_marks_[c].test(sl);
-        checkpoint_marks_[c].mark(sl);
+      if (left <= kLastCheckpointStep && kIsCheckpoint[left]) {
+        merged = checkpoint_marks_.test(sl);
+        checkpoint_marks_.mark(sl);
       }
       const bool cleared = free_marks_.test(sl);
       if (!cleared && !grazes(sl)) {
         free_marks_.mark(sl);
-        if (!hit_marks_.test(sl)) frees_.emplace_back(sl, Index(vx, vy, vz));
+        if (!hit_marks_.test(sl)) frees_.push_back(static_cast<std::uint32_t>(sl));
       }
       if (merged || (cleared && params_.early_termination) || left == 0) break;
       advance();
@@ -445,24 +453,24 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
   }
 
   // pass 3: log-odds updates, state changes, inflation
-  auto apply = [&](const std::pair<size_t, Index>& e, int delta) {
-    std::int16_t& l = log_odds_[e.first];
+  auto apply = [&](size_t sl, int delta) {
+    std::int16_t& l = log_odds_[sl];
     const bool was_unknown = l == kUnknown;
     const bool was_occupied = !was_unknown && l > l_occupied_;
     l = static_cast<std::int16_t>(
         std::clamp((was_unknown ? 0 : int{l}) + delta, int{l_min_}, int{l_max_}));
     const bool now_occupied = l > l_occupied_;
-    if (was_unknown || was_occupied != now_occupied) noteChange(e.second);
-    if (was_occupied != now_occupied) occupancyChanged(e.second, now_occupied);
+    if (was_unknown || was_occupied != now_occupied) noteChange(indexOf(sl));
+    if (was_occupied != now_occupied) occupancyChanged(indexOf(sl), now_occupied);
   };
   // the voxels lie all over the window's storage: fetch a few ahead
   constexpr size_t kAhead = 8;
   for (size_t i = 0; i < hits_.size(); ++i) {
-    if (i + kAhead < hits_.size()) __builtin_prefetch(&log_odds_[hits_[i + kAhead].first], 1);
+    if (i + kAhead < hits_.size()) __builtin_prefetch(&log_odds_[hits_[i + kAhead]], 1);
     apply(hits_[i], l_hit_);
   }
   for (size_t i = 0; i < frees_.size(); ++i) {
-    if (i + kAhead < frees_.size()) __builtin_prefetch(&log_odds_[frees_[i + kAhead].first], 1);
+    if (i + kAhead < frees_.size()) __builtin_prefetch(&log_odds_[frees_[i + kAhead]], 1);
     apply(frees_[i], l_miss_);
   }
   update_.hit_voxels = static_cast<int>(hits_.size());

@@ -153,6 +153,7 @@ class VoxelMap {
 
  private:
   size_t slot(const Index& i) const;  // rolling storage: global index -> array slot
+  Index indexOf(size_t slot) const;   // and back, within the window
   bool occupiedAt(size_t slot) const { return log_odds_[slot] > l_occupied_; }
   void occupancyChanged(const Index& i, bool now_occupied);  // inflation counts and box
   void beginUpdate();
@@ -166,7 +167,7 @@ class VoxelMap {
   std::vector<std::int16_t> log_odds_;             // kUnknown sentinel for never observed
   std::vector<std::uint16_t> inflation_;           // occupied voxels within the inflation radius
   FrameMarks hit_marks_, free_marks_, end_marks_;  // this frame's hit / free / ray-end marks
-  FrameMarks checkpoint_marks_[3];                 // rays through each checkpoint voxel this frame
+  FrameMarks checkpoint_marks_;                    // checkpoint voxels a ray passed this frame
   std::vector<float> column_x_, column_y_,
       column_z_;                              // per image column: ray direction part, voxel units
   std::vector<float> row_x_, row_y_, row_z_;  // ray end points of one image row
@@ -175,8 +176,8 @@ class VoxelMap {
   std::vector<int> row_same_;                 // ends where the ray a stride before ends
   std::vector<Index> kernel_;                 // offsets within the inflation radius
   std::vector<Index> nearest_first_;          // the same, by distance
-  std::vector<std::pair<size_t, Index>> hits_, frees_;  // this frame's updates
-  std::vector<Eigen::Vector3f> ray_ends_;               // voxel units
+  std::vector<std::uint32_t> hits_, frees_;   // this frame's updates (slots)
+  std::vector<Eigen::Vector3f> ray_ends_;     // voxel units
   std::vector<std::uint8_t> ray_hit_;
   MapUpdate update_;
 };
