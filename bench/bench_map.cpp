@@ -58,7 +58,7 @@ int runMapBenchmark(const std::string& json_path) {
   // map that has seen the previous frames (steady flight)
   std::fprintf(stderr, "[bench map] map integration\n");
   const planner::map::VoxelMapParams params = sim::mapParams(config.perception);
-  std::vector<double> cold_ms, warm_ms;
+  std::vector<double> cold_ms, warm_ms, recenter_ms;
   long hits = 0, frees = 0;
   for (int pass = 0; pass < 4; ++pass) {
     planner::map::VoxelMap warm(params, poses.front().first);
@@ -69,7 +69,9 @@ int runMapBenchmark(const std::string& json_path) {
       if (pass > 0) cold_ms.push_back(ms(t));
       hits += u.hit_voxels;
       frees += u.free_voxels;
-      warm.recenter(f.world_from_optical.translation());
+      t = std::chrono::steady_clock::now();
+      if (warm.recenter(f.world_from_optical.translation()) && pass > 0)
+        recenter_ms.push_back(ms(t));
       t = std::chrono::steady_clock::now();
       warm.integrate(f.image, f.intrinsics, f.world_from_optical);
       if (pass > 0) warm_ms.push_back(ms(t));
@@ -85,13 +87,15 @@ int runMapBenchmark(const std::string& json_path) {
   j["depth_render_ms_median"] = sim::median(render_ms);
   j["integrate_ms_median"] = sim::median(warm_ms);
   j["integrate_cold_ms_median"] = sim::median(cold_ms);
+  j["recenter_ms_median"] = sim::median(recenter_ms);
+  j["recenters"] = recenter_ms.size();
   j["hit_voxels_per_frame"] = double(hits) / (4.0 * frames.size());
   j["free_voxels_per_frame"] = double(frees) / (4.0 * frames.size());
   j["notes"] =
-      "integrate: ray casting + log-odds + inflation of one frame into a map that saw the previous "
-      "frames (steady flight); cold: into an empty map. depth render: culling, offscreen render "
-      "and "
-      "readback, conversion to metres";
+      "integrate: ray casting + log-odds + inflation of one frame into a map that saw the "
+      "previous frames (steady flight); cold: into an empty map. recenter: a move of the window "
+      "that follows the vehicle (0.6 m between frames, recentring beyond 1 m). depth render: "
+      "culling, offscreen render and readback, conversion to metres";
   return writeReport(json_path, j);
 }
 

@@ -479,49 +479,77 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
   return update_;
 }
 
+namespace {
+
+// an axis-aligned box of voxel indices, [lo, hi) per axis
+struct Box {
+  Index lo, hi;
+  bool contains(const Index& i) const {
+    return (i.array() >= lo.array()).all() && (i.array() < hi.array()).all();
+  }
+};
+
+// calls fn(i) for every voxel of `a` not in `b`, each once: whole planes and rows where they
+// lie outside b, and within the rows that cross b only the runs before and after it
+template <class Fn>
+void forEachInAButNotB(const Box& a, const Box& b, Fn&& fn) {
+  for (int z = a.lo.z(); z < a.hi.z(); ++z) {
+    const bool z_in = z >= b.lo.z() && z < b.hi.z();
+    for (int y = a.lo.y(); y < a.hi.y(); ++y) {
+      if (z_in && y >= b.lo.y() && y < b.hi.y()) {
+        for (int x = a.lo.x(); x < std::min(a.hi.x(), b.lo.x()); ++x) fn(Index(x, y, z));
+        for (int x = std::max(a.lo.x(), b.hi.x()); x < a.hi.x(); ++x) fn(Index(x, y, z));
+      } else {
+        for (int x = a.lo.x(); x < a.hi.x(); ++x) fn(Index(x, y, z));
+      }
+    }
+  }
+}
+
+}  // namespace
+
 bool VoxelMap::recenter(const Eigen::Vector3d& position) {
   const Eigen::Vector3d center = (origin_ + size_ / 2).cast<double>() * params_.resolution;
   if ((position - center).cwiseAbs().maxCoeff() <= params_.recenter_distance) return false;
   beginUpdate();
-  const Index old_origin = origin_;
-  const Index new_origin = toIndex(position) - size_ / 2;
-  auto inOld = [&](const Index& i) {
-    return ((i - old_origin).array() >= 0).all() && ((i - old_origin - size_).array() < 0).all();
-  };
-  auto inNew = [&](const Index& i) {
-    return ((i - new_origin).array() >= 0).all() && ((i - new_origin - size_).array() < 0).all();
-  };
+  const Box old_box{origin_, origin_ + size_};
+  const Box new_box{toIndex(position) - size_ / 2, toIndex(position) - size_ / 2 + size_};
+  auto stays = [&](const Index& i) { return old_box.contains(i) && new_box.contains(i); };
 
   // voxels leaving the window: take their inflation off the voxels that stay, then forget them
-  for (int z = old_origin.z(); z < old_origin.z() + size_.z(); ++z)
-    for (int y = old_origin.y(); y < old_origin.y() + size_.y(); ++y)
-      for (int x = old_origin.x(); x < old_origin.x() + size_.x(); ++x) {
-        const Index i(x, y, z);
-        if (inNew(i)) continue;
-        const size_t sl = slot(i);
-        if (occupiedAt(sl)) {
-          for (const Index& k : kernel_) {
-            const Index n = i + k;
-            if (inOld(n) && inNew(n)) --inflation_[slot(n)];
-          }
-        }
-        if (log_odds_[sl] != kUnknown) noteChange(i);
-        log_odds_[sl] = kUnknown;
-        inflation_[sl] = 0;
+  forEachInAButNotB(old_box, new_box, [&](const Index& i) {
+    const size_t sl = slot(i);
+    if (occupiedAt(sl)) {
+      for (const Index& k : kernel_) {
+        const Index n = i + k;
+        if (stays(n)) --inflation_[slot(n)];
       }
+    }
+    if (log_odds_[sl] != kUnknown) noteChange(i);
+    log_odds_[sl] = kUnknown;
+    inflation_[sl] = 0;
+  });
 
-  // voxels that stay: their inflation reaches into the entering voxels
-  origin_ = new_origin;
-  for (int z = new_origin.z(); z < new_origin.z() + size_.z(); ++z)
-    for (int y = new_origin.y(); y < new_origin.y() + size_.y(); ++y)
-      for (int x = new_origin.x(); x < new_origin.x() + size_.x(); ++x) {
-        const Index i(x, y, z);
-        if (!inOld(i) || !occupiedAt(slot(i))) continue;
-        for (const Index& k : kernel_) {
-          const Index n = i + k;
-          if (inNew(n) && !inOld(n)) ++inflation_[slot(n)];
-        }
-      }
+  // voxels that stay: their inflation reaches into the entering voxels. Only those within the
+  // kernel's reach of a side where the new window extends beyond the old one can reach one:
+  // the staying voxels outside `inner`, the old box shrunk by that reach on those sides.
+  origin_ = new_box.lo;
+  const int reach = static_cast<int>(std::floor(params_.inflation_radius / params_.resolution));
+  Box inner = old_box;
+  for (int a = 0; a < 3; ++a) {
+    if (new_box.lo[a] < old_box.lo[a]) inner.lo[a] += reach;
+    if (new_box.hi[a] > old_box.hi[a]) inner.hi[a] -= reach;
+  }
+  const Box staying{old_box.lo.cwiseMax(new_box.lo), old_box.hi.cwiseMin(new_box.hi)};
+  inner.lo = inner.lo.cwiseMax(staying.lo);
+  inner.hi = inner.hi.cwiseMin(staying.hi).cwiseMax(inner.lo);
+  forEachInAButNotB(staying, inner, [&](const Index& i) {
+    if (!occupiedAt(slot(i))) return;
+    for (const Index& k : kernel_) {
+      const Index n = i + k;
+      if (new_box.contains(n) && !old_box.contains(n)) ++inflation_[slot(n)];
+    }
+  });
   finishUpdate();
   return true;
 }

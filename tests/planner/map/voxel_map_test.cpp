@@ -159,6 +159,55 @@ TEST(VoxelMap, RollingWindowKeepsItsContentsWhenItMoves) {
   EXPECT_FALSE(map.recenter(Eigen::Vector3d(5.6, -1.5, 1.2)));
 }
 
+TEST(VoxelMap, WindowMovesKeepInflationExact) {
+  // moves along and across axes, backwards and one jump farther than the window: after each,
+  // occupancy and inflation equal a map built from scratch at the new place, and clearing every
+  // occupied voxel leaves no inflation behind (the counts neither over- nor underflow)
+  VoxelMapParams p = smallMap();
+  p.window_size = Eigen::Vector3d(3.2, 3.2, 1.6);  // 32 x 32 x 16 voxels
+  VoxelMap map(p, Eigen::Vector3d(0, 0, 1));
+  std::vector<Index> occupied;
+  unsigned state = 12345;
+  auto next = [&state](int n) {
+    state = state * 1103515245u + 12345u;
+    return static_cast<int>((state >> 16) % static_cast<unsigned>(n));
+  };
+  const std::vector<Eigen::Vector3d> path = {{1.3, 0, 1},      {1.3, 1.7, 1}, {-0.4, 0.2, 0.1},
+                                             {-0.4, 0.2, 2.9}, {9.0, -7, 1},  {7.6, -5.5, 1.6}};
+  for (const Eigen::Vector3d& at : path) {
+    // new occupied voxels all over the current window
+    for (int n = 0; n < 60; ++n) {
+      const Index i =
+          map.windowOrigin() +
+          Index(next(map.windowSize().x()), next(map.windowSize().y()), next(map.windowSize().z()));
+      map.setState(i, Occupancy::kOccupied);
+      occupied.push_back(i);
+    }
+    ASSERT_TRUE(map.recenter(at)) << at.transpose();
+    // voxels that left the window are forgotten, also when they come back
+    std::erase_if(occupied, [&](const Index& i) { return !map.inWindow(i); });
+    VoxelMap fresh(p, at);
+    ASSERT_EQ(fresh.windowOrigin(), map.windowOrigin());
+    for (const Index& i : occupied) fresh.setState(i, Occupancy::kOccupied);
+    const Index o = map.windowOrigin(), s = map.windowSize();
+    for (int z = o.z(); z < o.z() + s.z(); ++z)
+      for (int y = o.y(); y < o.y() + s.y(); ++y)
+        for (int x = o.x(); x < o.x() + s.x(); ++x) {
+          const Index i(x, y, z);
+          ASSERT_EQ(map.state(i) == Occupancy::kOccupied, fresh.state(i) == Occupancy::kOccupied)
+              << i.transpose() << " after the move to " << at.transpose();
+          ASSERT_EQ(map.inflatedOccupied(i), fresh.inflatedOccupied(i))
+              << i.transpose() << " after the move to " << at.transpose();
+        }
+  }
+  for (const Index& i : occupied) map.setState(i, Occupancy::kFree);
+  const Index o = map.windowOrigin(), s = map.windowSize();
+  for (int z = o.z(); z < o.z() + s.z(); ++z)
+    for (int y = o.y(); y < o.y() + s.y(); ++y)
+      for (int x = o.x(); x < o.x() + s.x(); ++x)
+        ASSERT_FALSE(map.inflatedOccupied(Index(x, y, z))) << Index(x, y, z).transpose();
+}
+
 TEST(VoxelMap, FramesFromOutsideTheWindowAreIgnored) {
   VoxelMap map(smallMap(), Eigen::Vector3d(0, 0, 1));
   const MapUpdate& u =
