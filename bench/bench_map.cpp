@@ -55,13 +55,16 @@ int runMapBenchmark(const std::string& json_path) {
     }
 
   // map integration of the same frames: into a fresh map (first frame of a region) and into a
-  // map that has seen the previous frames (steady flight)
+  // map that has seen the previous frames (steady flight), the latter also on two threads
   std::fprintf(stderr, "[bench map] map integration\n");
   const planner::map::VoxelMapParams params = sim::mapParams(config.perception);
-  std::vector<double> cold_ms, warm_ms, recenter_ms;
-  long hits = 0, frees = 0;
+  planner::map::VoxelMapParams two_threads = params;
+  two_threads.threads = 2;
+  std::vector<double> cold_ms, warm_ms, recenter_ms, two_threads_ms;
+  long hits = 0, frees = 0, hits_2 = 0, frees_2 = 0;
   for (int pass = 0; pass < 4; ++pass) {
     planner::map::VoxelMap warm(params, poses.front().first);
+    planner::map::VoxelMap warm_2(two_threads, poses.front().first);
     for (const sim::DepthFrame& f : frames) {
       planner::map::VoxelMap cold(params, f.world_from_optical.translation());
       auto t = std::chrono::steady_clock::now();
@@ -75,6 +78,12 @@ int runMapBenchmark(const std::string& json_path) {
       t = std::chrono::steady_clock::now();
       warm.integrate(f.image, f.intrinsics, f.world_from_optical);
       if (pass > 0) warm_ms.push_back(ms(t));
+      warm_2.recenter(f.world_from_optical.translation());
+      t = std::chrono::steady_clock::now();
+      const auto& u2 = warm_2.integrate(f.image, f.intrinsics, f.world_from_optical);
+      if (pass > 0) two_threads_ms.push_back(ms(t));
+      hits_2 += u2.hit_voxels;
+      frees_2 += u2.free_voxels;
     }
   }
 
@@ -87,13 +96,18 @@ int runMapBenchmark(const std::string& json_path) {
   j["depth_render_ms_median"] = sim::median(render_ms);
   j["integrate_ms_median"] = sim::median(warm_ms);
   j["integrate_cold_ms_median"] = sim::median(cold_ms);
+  j["threads"] = params.threads;
+  j["integrate_2threads_ms_median"] = sim::median(two_threads_ms);
   j["recenter_ms_median"] = sim::median(recenter_ms);
   j["recenters"] = recenter_ms.size();
   j["hit_voxels_per_frame"] = double(hits) / (4.0 * frames.size());
   j["free_voxels_per_frame"] = double(frees) / (4.0 * frames.size());
+  j["hit_voxels_per_frame_2threads"] = double(hits_2) / (4.0 * frames.size());
+  j["free_voxels_per_frame_2threads"] = double(frees_2) / (4.0 * frames.size());
   j["notes"] =
       "integrate: ray casting + log-odds + inflation of one frame into a map that saw the "
-      "previous frames (steady flight); cold: into an empty map. recenter: a move of the window "
+      "previous frames (steady flight), on `threads` threads (2threads: the same on two); cold: "
+      "into an empty map. recenter: a move of the window "
       "that follows the vehicle (0.6 m between frames, recentring beyond 1 m). depth render: "
       "culling, offscreen render and readback, conversion to metres";
   return writeReport(json_path, j);

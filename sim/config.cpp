@@ -195,6 +195,8 @@ std::vector<Field> fields(Config& c) {
                      "occupied above this probability"));
   f.push_back(
       integer("perception.map.pixel_stride", &m.pixel_stride, 1, 16, "integrate every n-th pixel"));
+  f.push_back(integer("perception.map.threads", &m.threads, 1, 16,
+                      "threads (bands of image rows) one frame is integrated on"));
   f.push_back(boolean("perception.map.early_termination", &m.early_termination,
                       "stop rays at voxels already cleared this frame"));
   f.push_back(boolean("perception.map.core_clearing", &m.core_clearing,

@@ -4,6 +4,7 @@
 #include <array>
 #include <climits>
 #include <cmath>
+#include <future>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -107,6 +108,7 @@ VoxelMap::VoxelMap(const VoxelMapParams& p, const Eigen::Vector3d& center) : par
           "need 0 < p_min < p_occupied < p_max < 1");
   require(p.min_range >= 0 && p.max_range > p.min_range, "need 0 <= min_range < max_range");
   require(p.pixel_stride >= 1, "pixel_stride must be >= 1");
+  require(p.threads >= 1 && p.threads <= 16, "threads must be in [1, 16]");
   require(p.inflation_radius >= 0 && p.inflation_radius < 5,
           "inflation_radius must be in [0, 5) m");
   require(p.recenter_distance >= 0, "recenter_distance must be >= 0");
@@ -126,8 +128,10 @@ VoxelMap::VoxelMap(const VoxelMapParams& p, const Eigen::Vector3d& center) : par
   const size_t n = static_cast<size_t>(size_.x()) * size_.y() * size_.z();
   log_odds_.assign(n, kUnknown);
   inflation_.assign(n, 0);
-  for (FrameMarks* m : {&hit_marks_, &free_marks_, &end_marks_}) m->resize(n);
-  checkpoint_marks_.resize(n);
+  work_.resize(static_cast<size_t>(p.threads));
+  for (RayWork& w : work_)
+    for (FrameMarks* m : {&w.hit_marks, &w.free_marks, &w.end_marks, &w.checkpoint_marks})
+      m->resize(n);
   origin_ = toIndex(center) - size_ / 2;
 
   // inflation kernel: voxel offsets whose centres lie within the radius
@@ -248,45 +252,31 @@ void VoxelMap::setState(const Index& i, Occupancy s) {
   inflateChangedBox();
 }
 
-const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrinsics& k,
-                                     const Eigen::Isometry3d& world_from_optical) {
-  beginUpdate();
-  const Eigen::Vector3d cam = world_from_optical.translation();
-  if (!inWindow(toIndex(cam))) {
-    update_.camera_outside_window = true;
-    return update_;
-  }
-  // per-frame marks: bit sets of 512 KB each for the default window, so they stay in cache
-  for (FrameMarks* m : {&hit_marks_, &free_marks_, &end_marks_}) m->clear();
-  checkpoint_marks_.clear();
-  const Eigen::Matrix3d R = world_from_optical.linear();
-  const double res = params_.resolution;
-  const Eigen::Vector3d lo = origin_.cast<double>() * res;
-  const Eigen::Vector3d hi =
-      (origin_ + size_).cast<double>() * res - Eigen::Vector3d::Constant(1e-6);
-  hits_.clear();
-  frees_.clear();
-  ray_ends_.clear();
-  ray_hit_.clear();
+struct VoxelMap::FrameSetup {
+  const DepthImage& image;
+  const CameraIntrinsics& k;
+  Eigen::Matrix3d R;                  // camera orientation in the world
+  Eigen::Vector3f cam_v, lo_v, hi_v;  // camera and window bounds, voxel units
+  float inv_res, min_range, max_range;
+  int width, height, stride;
+  const float *column_x, *column_y, *column_z;  // per image column: ray direction part
+};
 
+// Passes 1 and 2 for the image rows [v_begin, v_end) into one worker's marks and lists. Reads
+// the map (core_clearing) without changing it, so that bands can run in parallel.
+void VoxelMap::castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w) const {
+  for (FrameMarks* m : {&w.hit_marks, &w.free_marks, &w.end_marks, &w.checkpoint_marks}) m->clear();
+  w.hits.clear();
+  w.frees.clear();
+  w.ray_ends.clear();
+  w.ray_hit.clear();
+  const DepthImage& image = f.image;
+  const CameraIntrinsics& k = f.k;
+  const Eigen::Matrix3d& R = f.R;
+  const Eigen::Vector3f &cam_v = f.cam_v, &lo_v = f.lo_v, &hi_v = f.hi_v;
+  const float inv_res = f.inv_res, min_range = f.min_range, max_range = f.max_range;
+  const int width = f.width, height = f.height, stride = f.stride;
   // pass 1: end point of every pixel's ray; hits are marked (once per voxel)
-  const int stride = params_.pixel_stride;
-  const int width = std::min(image.width, k.width), height = std::min(image.height, k.height);
-  // per-pixel work happens in voxel units (p / resolution), in float
-  const float inv_res = static_cast<float>(1.0 / res);
-  const Eigen::Vector3f cam_v = (cam * inv_res).cast<float>();
-  const Eigen::Vector3f lo_v = (lo * inv_res).cast<float>(), hi_v = (hi * inv_res).cast<float>();
-  const float max_range = static_cast<float>(params_.max_range),
-              min_range = static_cast<float>(params_.min_range);
-  column_x_.resize(width);
-  column_y_.resize(width);
-  column_z_.resize(width);
-  for (int u = 0; u < width; ++u) {
-    const Eigen::Vector3f c = (((u - k.cx) / k.fx) * R.col(0) * inv_res).cast<float>();
-    column_x_[u] = c.x();
-    column_y_[u] = c.y();
-    column_z_[u] = c.z();
-  }
   auto floorInt = [](float x) {
     const int i = static_cast<int>(x);
     return i - (x < static_cast<float>(i));
@@ -295,28 +285,28 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
   bool last_hit = false;
   // per row: end points, voxel indices and a class of every ray first (branch-free loops the
   // compiler vectorizes), then the few decisions per distinct voxel
-  row_x_.resize(width);
-  row_y_.resize(width);
-  row_z_.resize(width);
-  row_ix_.resize(3 * static_cast<size_t>(width));
-  row_class_.resize(width);
-  row_same_.resize(width);
-  for (int v = 0; v < height; v += stride) {
+  w.row_x.resize(width);
+  w.row_y.resize(width);
+  w.row_z.resize(width);
+  w.row_ix.resize(3 * static_cast<size_t>(width));
+  w.row_class.resize(width);
+  w.row_same.resize(width);
+  for (int v = v_begin; v < v_end; v += stride) {
     const Eigen::Vector3f row =
         ((((v - k.cy) / k.fy) * R.col(1) + R.col(2)) * inv_res).cast<float>();
     const float* depth_row = image.depth.data() + static_cast<size_t>(v) * image.width;
     const RowGeometry g{cam_v, row, lo_v, hi_v, min_range, max_range};
-    castRow(width, g, depth_row, column_x_.data(), column_y_.data(), column_z_.data(),
-            row_x_.data(), row_y_.data(), row_z_.data(), row_ix_.data(), row_ix_.data() + width,
-            row_ix_.data() + 2 * width, row_class_.data(), stride, row_same_.data());
-    const float* ex = row_x_.data();
-    const float* ey = row_y_.data();
-    const float* ez = row_z_.data();
-    const int* ix = row_ix_.data();
+    castRow(width, g, depth_row, f.column_x, f.column_y, f.column_z, w.row_x.data(), w.row_y.data(),
+            w.row_z.data(), w.row_ix.data(), w.row_ix.data() + width, w.row_ix.data() + 2 * width,
+            w.row_class.data(), stride, w.row_same.data());
+    const float* ex = w.row_x.data();
+    const float* ey = w.row_y.data();
+    const float* ez = w.row_z.data();
+    const int* ix = w.row_ix.data();
     const int* iy = ix + width;
     const int* iz = iy + width;
-    const int* cls = row_class_.data();
-    const int* same = row_same_.data();
+    const int* cls = w.row_class.data();
+    const int* same = w.row_same.data();
     const bool border_row = v == 0 || v + stride >= height;
     const int inner_end = border_row ? 0 : width - stride;  // pixels before it are not border
     for (int u = 0; u < width; u += stride) {
@@ -347,18 +337,18 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
       last_hit = hit;
       const size_t sl = slot(idx);
       if (hit) {
-        if (!hit_marks_.test(sl)) {
-          hit_marks_.mark(sl);
-          hits_.push_back(static_cast<std::uint32_t>(sl));
+        if (!w.hit_marks.test(sl)) {
+          w.hit_marks.mark(sl);
+          w.hits.push_back(static_cast<std::uint32_t>(sl));
         } else if (!border) {
           continue;
         }
       } else {
-        if (end_marks_.test(sl) && !border) continue;
-        end_marks_.mark(sl);
+        if (w.end_marks.test(sl) && !border) continue;
+        w.end_marks.mark(sl);
       }
-      ray_ends_.push_back(end);
-      ray_hit_.push_back(hit);
+      w.ray_ends.push_back(end);
+      w.ray_hit.push_back(hit);
     }
   }
 
@@ -367,8 +357,8 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
   const Index cam_idx(floorInt(cam_v.x()), floorInt(cam_v.y()), floorInt(cam_v.z()));
   const int shift_y = shift_.x(), shift_z = shift_.x() + shift_.y();
   const bool core_only = params_.core_clearing;
-  for (size_t r = 0; r < ray_ends_.size(); ++r) {
-    const Eigen::Vector3f a = ray_ends_[r];
+  for (size_t r = 0; r < w.ray_ends.size(); ++r) {
+    const Eigen::Vector3f a = w.ray_ends[r];
     const Eigen::Vector3f d = cam_v - a;
     // the ray's direction, for core_clearing only (the hot path pays nothing otherwise)
     const Eigen::Vector3f unit =
@@ -420,7 +410,7 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
       }
       --left;
     };
-    if (ray_hit_[r]) {
+    if (w.ray_hit[r]) {
       if (left == 0) continue;  // the hit is in the camera's own voxel
       advance();
     }
@@ -439,18 +429,97 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
       // per voxel, as the end points do (the paths of the others run within a voxel of its path)
       bool merged = false;
       if (left <= kLastCheckpointStep && kIsCheckpoint[left]) {
-        merged = checkpoint_marks_.test(sl);
-        checkpoint_marks_.mark(sl);
+        merged = w.checkpoint_marks.test(sl);
+        w.checkpoint_marks.mark(sl);
       }
-      const bool cleared = free_marks_.test(sl);
+      const bool cleared = w.free_marks.test(sl);
       if (!cleared && !grazes(sl)) {
-        free_marks_.mark(sl);
-        if (!hit_marks_.test(sl)) frees_.push_back(static_cast<std::uint32_t>(sl));
+        w.free_marks.mark(sl);
+        if (!w.hit_marks.test(sl)) w.frees.push_back(static_cast<std::uint32_t>(sl));
       }
       if (merged || (cleared && params_.early_termination) || left == 0) break;
       advance();
     }
   }
+}
+
+const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrinsics& k,
+                                     const Eigen::Isometry3d& world_from_optical) {
+  beginUpdate();
+  const Eigen::Vector3d cam = world_from_optical.translation();
+  if (!inWindow(toIndex(cam))) {
+    update_.camera_outside_window = true;
+    return update_;
+  }
+  const Eigen::Matrix3d R = world_from_optical.linear();
+  const double res = params_.resolution;
+  const Eigen::Vector3d lo = origin_.cast<double>() * res;
+  const Eigen::Vector3d hi =
+      (origin_ + size_).cast<double>() * res - Eigen::Vector3d::Constant(1e-6);
+  const int stride = params_.pixel_stride;
+  const int width = std::min(image.width, k.width), height = std::min(image.height, k.height);
+  // per-pixel work happens in voxel units (p / resolution), in float
+  const float inv_res = static_cast<float>(1.0 / res);
+  column_x_.resize(width);
+  column_y_.resize(width);
+  column_z_.resize(width);
+  for (int u = 0; u < width; ++u) {
+    const Eigen::Vector3f c = (((u - k.cx) / k.fx) * R.col(0) * inv_res).cast<float>();
+    column_x_[u] = c.x();
+    column_y_[u] = c.y();
+    column_z_[u] = c.z();
+  }
+  const FrameSetup f{image,
+                     k,
+                     R,
+                     (cam * inv_res).cast<float>(),
+                     (lo * inv_res).cast<float>(),
+                     (hi * inv_res).cast<float>(),
+                     inv_res,
+                     static_cast<float>(params_.min_range),
+                     static_cast<float>(params_.max_range),
+                     width,
+                     height,
+                     stride,
+                     column_x_.data(),
+                     column_y_.data(),
+                     column_z_.data()};
+
+  // passes 1 and 2 in bands of image rows, one per thread (the calling thread takes the first).
+  // Each band keeps its own marks: rays of different bands do not merge, so the result depends
+  // on the number of bands, never on timing.
+  const int rows = (height + stride - 1) / stride;
+  const int bands = std::max(1, std::min<int>(static_cast<int>(work_.size()), rows));
+  auto bandRow = [&](int b) {
+    return static_cast<int>(static_cast<long>(rows) * b / bands) * stride;
+  };
+  std::vector<std::future<void>> others;
+  for (int b = 1; b < bands; ++b)
+    others.push_back(std::async(std::launch::async, [&, b] {
+      castBand(f, bandRow(b), std::min(height, bandRow(b + 1)), work_[b]);
+    }));
+  castBand(f, 0, std::min(height, bandRow(1)), work_[0]);
+  for (auto& o : others) o.get();
+
+  // the bands' updates into the first's lists: each voxel once, hits win
+  RayWork& w = work_[0];
+  for (int b = 1; b < bands; ++b)
+    for (std::uint32_t sl : work_[b].hits)
+      if (!w.hit_marks.test(sl)) {
+        w.hit_marks.mark(sl);
+        w.hits.push_back(sl);
+      }
+  if (bands > 1) {
+    std::erase_if(w.frees, [&](std::uint32_t sl) { return w.hit_marks.test(sl); });
+    for (int b = 1; b < bands; ++b)
+      for (std::uint32_t sl : work_[b].frees)
+        if (!w.hit_marks.test(sl) && !w.free_marks.test(sl)) {
+          w.free_marks.mark(sl);
+          w.frees.push_back(sl);
+        }
+  }
+  const std::vector<std::uint32_t>& hits = w.hits;
+  const std::vector<std::uint32_t>& frees = w.frees;
 
   // pass 3: log-odds updates, state changes, inflation
   auto apply = [&](size_t sl, int delta) {
@@ -465,16 +534,16 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
   };
   // the voxels lie all over the window's storage: fetch a few ahead
   constexpr size_t kAhead = 8;
-  for (size_t i = 0; i < hits_.size(); ++i) {
-    if (i + kAhead < hits_.size()) __builtin_prefetch(&log_odds_[hits_[i + kAhead]], 1);
-    apply(hits_[i], l_hit_);
+  for (size_t i = 0; i < hits.size(); ++i) {
+    if (i + kAhead < hits.size()) __builtin_prefetch(&log_odds_[hits[i + kAhead]], 1);
+    apply(hits[i], l_hit_);
   }
-  for (size_t i = 0; i < frees_.size(); ++i) {
-    if (i + kAhead < frees_.size()) __builtin_prefetch(&log_odds_[frees_[i + kAhead]], 1);
-    apply(frees_[i], l_miss_);
+  for (size_t i = 0; i < frees.size(); ++i) {
+    if (i + kAhead < frees.size()) __builtin_prefetch(&log_odds_[frees[i + kAhead]], 1);
+    apply(frees[i], l_miss_);
   }
-  update_.hit_voxels = static_cast<int>(hits_.size());
-  update_.free_voxels = static_cast<int>(frees_.size());
+  update_.hit_voxels = static_cast<int>(hits.size());
+  update_.free_voxels = static_cast<int>(frees.size());
   finishUpdate();
   return update_;
 }

@@ -34,6 +34,14 @@ struct VoxelMapParams {
   double min_range = 0.2;    ///< m: depths below are ignored (no information)
   double max_range = 5.0;    ///< m: depths beyond, or no return, clear free space up to here
   int pixel_stride = 1;      ///< integrate every n-th pixel in each direction (>= 1)
+  /// Threads an image is integrated on, in as many bands of image rows, [1, 16]. Rays of
+  /// different bands do not merge, so the map can depend on this number (never on timing): a
+  /// band boundary casts a few rays one thread would skip (test
+  /// BandsOnThreadsGiveTheMapOfOneThread; `quadsim bench map` counts the same voxel updates
+  /// on 1 and 2 threads). Default 1: in the testbed's flights the software renderer's threads
+  /// take the other core (2 gave no gain there, and sweeps run flights side by side); 2 pays
+  /// where depth comes from a camera (bench map: integrate_2threads_ms_median).
+  int threads = 1;
   /// Stop a ray toward the camera once it reaches a voxel another ray of the same frame already
   /// cleared (EGO-Planner's approximation: the rest of the way is nearly the same voxels). Off
   /// by default: rays merge within a few voxels of their ends, so most of the view is then
@@ -115,7 +123,8 @@ class VoxelMap {
   /// Integrates one depth image taken from camera pose `world_from_optical` (optical frame of
   /// depth_image.hpp). Each voxel gets at most one update per frame: hit where a ray ends,
   /// miss where rays pass (hits win); with core_clearing, an occupied voxel gets a miss only
-  /// from a ray through its core.
+  /// from a ray through its core. Runs on params().threads threads (the calling one among
+  /// them); not to be called concurrently on the same map.
   const MapUpdate& integrate(const DepthImage& image, const CameraIntrinsics& intrinsics,
                              const Eigen::Isometry3d& world_from_optical);
 
@@ -164,21 +173,28 @@ class VoxelMap {
   VoxelMapParams params_;
   Index origin_, size_, mask_, shift_;
   std::int16_t l_hit_, l_miss_, l_min_, l_max_, l_occupied_;  // log-odds in thousandths
-  std::vector<std::int16_t> log_odds_;             // kUnknown sentinel for never observed
-  std::vector<std::uint16_t> inflation_;           // occupied voxels within the inflation radius
-  FrameMarks hit_marks_, free_marks_, end_marks_;  // this frame's hit / free / ray-end marks
-  FrameMarks checkpoint_marks_;                    // checkpoint voxels a ray passed this frame
+  std::vector<std::int16_t> log_odds_;    // kUnknown sentinel for never observed
+  std::vector<std::uint16_t> inflation_;  // occupied voxels within the inflation radius
+  struct FrameSetup;  // one frame's camera, window and image geometry (voxel_map.cpp)
+  // one band's per-frame marks, row buffers and updates
+  struct RayWork {
+    FrameMarks hit_marks, free_marks, end_marks;  // this frame's hit / free / ray-end marks
+    FrameMarks checkpoint_marks;                  // checkpoint voxels a ray passed this frame
+    std::vector<float> row_x, row_y, row_z;       // ray end points of one image row
+    std::vector<int> row_ix;                      // their voxel indices (x, y, z blocks)
+    std::vector<int> row_class;                   // 1 valid return, 2 too near, 4 leaves the window
+    std::vector<int> row_same;                    // ends where the ray a stride before ends
+    std::vector<std::uint32_t> hits, frees;       // this frame's updates (slots)
+    std::vector<Eigen::Vector3f> ray_ends;        // voxel units
+    std::vector<std::uint8_t> ray_hit;
+  };
+  void castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w) const;
+
+  std::vector<RayWork> work_;  // one per thread
   std::vector<float> column_x_, column_y_,
-      column_z_;                              // per image column: ray direction part, voxel units
-  std::vector<float> row_x_, row_y_, row_z_;  // ray end points of one image row
-  std::vector<int> row_ix_;                   // their voxel indices (x block, y block, z block)
-  std::vector<int> row_class_;                // 1 valid return, 2 too near, 4 leaves the window
-  std::vector<int> row_same_;                 // ends where the ray a stride before ends
-  std::vector<Index> kernel_;                 // offsets within the inflation radius
-  std::vector<Index> nearest_first_;          // the same, by distance
-  std::vector<std::uint32_t> hits_, frees_;   // this frame's updates (slots)
-  std::vector<Eigen::Vector3f> ray_ends_;     // voxel units
-  std::vector<std::uint8_t> ray_hit_;
+      column_z_;                      // per image column: ray direction part, voxel units
+  std::vector<Index> kernel_;         // offsets within the inflation radius
+  std::vector<Index> nearest_first_;  // the same, by distance
   MapUpdate update_;
 };
 

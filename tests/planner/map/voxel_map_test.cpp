@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace quadsim::planner::map {
 namespace {
 
@@ -206,6 +208,54 @@ TEST(VoxelMap, WindowMovesKeepInflationExact) {
     for (int y = o.y(); y < o.y() + s.y(); ++y)
       for (int x = o.x(); x < o.x() + s.x(); ++x)
         ASSERT_FALSE(map.inflatedOccupied(Index(x, y, z))) << Index(x, y, z).transpose();
+}
+
+TEST(VoxelMap, BandsOnThreadsGiveTheMapOfOneThread) {
+  // a scene of varying depth with no-return and too-near pixels, seen from a few poses: the
+  // map integrated in 2 and 3 bands of rows (threads) has the one-thread map's occupied voxels
+  // and inflation exactly, and its free voxels plus a few more (rays of different bands do not
+  // merge, so a band boundary casts a few rays the one thread skips)
+  const CameraIntrinsics k = CameraIntrinsics::fromFovy(320, 240, 58);
+  DepthImage img{k.width, k.height, std::vector<float>(static_cast<size_t>(k.width) * k.height)};
+  for (int v = 0; v < k.height; ++v)
+    for (int u = 0; u < k.width; ++u) {
+      float d = 2.0f + 1.2f * std::sin(u / 17.0f) * std::cos(v / 11.0f);
+      if ((u / 40 + v / 30) % 5 == 0) d = 0.0f;  // no return
+      if ((u * 7 + v * 3) % 97 == 0) d = 0.1f;   // nearer than min_range
+      img.depth[static_cast<size_t>(v) * k.width + u] = d;
+    }
+  auto build = [&](int threads) {
+    VoxelMapParams p = smallMap();
+    p.threads = threads;
+    VoxelMap map(p, Eigen::Vector3d(0, 0, 1));
+    for (int i = 0; i < 4; ++i)
+      map.integrate(img, k, lookingAlongX(Eigen::Vector3d(0.3 * i, 0.1 * i, 1.0 + 0.05 * i)));
+    return map;
+  };
+  const VoxelMap one = build(1);
+  for (int threads : {2, 3}) {
+    const VoxelMap many = build(threads);
+    const Index o = one.windowOrigin(), s = one.windowSize();
+    int occupied = 0, free = 0, extra_free = 0;
+    for (int z = o.z(); z < o.z() + s.z(); ++z)
+      for (int y = o.y(); y < o.y() + s.y(); ++y)
+        for (int x = o.x(); x < o.x() + s.x(); ++x) {
+          const Index i(x, y, z);
+          const Occupancy a = one.state(i), b = many.state(i);
+          if (a != b) {
+            ASSERT_TRUE(a == Occupancy::kUnknown && b == Occupancy::kFree)
+                << i.transpose() << " with " << threads << ": " << toString(a) << " vs "
+                << toString(b);
+            ++extra_free;
+          }
+          ASSERT_EQ(one.inflatedOccupied(i), many.inflatedOccupied(i)) << i.transpose();
+          occupied += a == Occupancy::kOccupied;
+          free += a == Occupancy::kFree;
+        }
+    EXPECT_LE(extra_free, free / 1000) << threads;  // 9 of 45,456 with 2 and 3 threads together
+    EXPECT_GT(occupied, 1000);  // the scene is seen: the comparison is not between empty maps
+    EXPECT_GT(free, 10000);
+  }
 }
 
 TEST(VoxelMap, FramesFromOutsideTheWindowAreIgnored) {
