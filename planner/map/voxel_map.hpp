@@ -38,9 +38,9 @@ struct VoxelMapParams {
   /// different bands do not merge, so the map can depend on this number (never on timing): a
   /// band boundary casts a few rays one thread would skip (test
   /// BandsOnThreadsGiveTheMapOfOneThread; `quadsim bench map` counts the same voxel updates
-  /// on 1 and 2 threads). Default 1: in the testbed's flights the software renderer's threads
-  /// take the other core (2 gave no gain there, and sweeps run flights side by side); 2 pays
-  /// where depth comes from a camera (bench map: integrate_2threads_ms_median).
+  /// on 1 and 2 threads). Default 1: in the testbed's flights 2 gained little (README.md), and
+  /// sweeps run flights side by side on both cores; bench map measures both
+  /// (integrate_ms_median, integrate_2threads_ms_median).
   int threads = 1;
   /// Stop a ray toward the camera once it reaches a voxel another ray of the same frame already
   /// cleared (EGO-Planner's approximation: the rest of the way is nearly the same voxels). Off
