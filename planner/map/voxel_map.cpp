@@ -41,7 +41,7 @@ int ceilPow2Shift(long n) {
   return s;
 }
 
-// One image row's rays: end points in voxel units, their voxel indices and a class per ray
+// One image row's rays: the voxel indices of their end points (voxel units) and a class per ray
 // (1 valid return, 2 nearer than min_range, 4 leaves the window); `same` flags a ray that ends
 // in the voxel of the ray `stride` pixels before it, with the same class and inside the window
 // (the caller skips those at once). Branch-free, and the restrict pointers rule out aliasing
@@ -53,9 +53,8 @@ struct RowGeometry {
 
 void castRow(int n, const RowGeometry& g, const float* __restrict depth,
              const float* __restrict cdx, const float* __restrict cdy, const float* __restrict cdz,
-             float* __restrict ex, float* __restrict ey, float* __restrict ez, int* __restrict ix,
-             int* __restrict iy, int* __restrict iz, int* __restrict cls, int stride,
-             int* __restrict same) {
+             int* __restrict ix, int* __restrict iy, int* __restrict iz, int* __restrict cls,
+             int stride, int* __restrict same) {
   const float rx = g.row.x(), ry = g.row.y(), rz = g.row.z();
   const float cx = g.cam.x(), cy = g.cam.y(), cz = g.cam.z();
   const float lx = g.lo.x(), ly = g.lo.y(), lz = g.lo.z();
@@ -66,9 +65,6 @@ void castRow(int n, const RowGeometry& g, const float* __restrict depth,
     const bool valid = (z > 0) & (z <= max_range);  // false for NaN too
     const float t = valid ? z : max_range;
     const float x = cx + t * (cdx[u] + rx), y = cy + t * (cdy[u] + ry), w = cz + t * (cdz[u] + rz);
-    ex[u] = x;
-    ey[u] = y;
-    ez[u] = w;
     const int xi = static_cast<int>(x), yi = static_cast<int>(y), zi = static_cast<int>(w);
     ix[u] = xi - (x < static_cast<float>(xi));
     iy[u] = yi - (y < static_cast<float>(yi));
@@ -285,9 +281,6 @@ void VoxelMap::castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w)
   bool last_hit = false;
   // per row: end points, voxel indices and a class of every ray first (branch-free loops the
   // compiler vectorizes), then the few decisions per distinct voxel
-  w.row_x.resize(width);
-  w.row_y.resize(width);
-  w.row_z.resize(width);
   w.row_ix.resize(3 * static_cast<size_t>(width));
   w.row_class.resize(width);
   w.row_same.resize(width);
@@ -296,12 +289,9 @@ void VoxelMap::castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w)
         ((((v - k.cy) / k.fy) * R.col(1) + R.col(2)) * inv_res).cast<float>();
     const float* depth_row = image.depth.data() + static_cast<size_t>(v) * image.width;
     const RowGeometry g{cam_v, row, lo_v, hi_v, min_range, max_range};
-    castRow(width, g, depth_row, f.column_x, f.column_y, f.column_z, w.row_x.data(), w.row_y.data(),
-            w.row_z.data(), w.row_ix.data(), w.row_ix.data() + width, w.row_ix.data() + 2 * width,
-            w.row_class.data(), stride, w.row_same.data());
-    const float* ex = w.row_x.data();
-    const float* ey = w.row_y.data();
-    const float* ez = w.row_z.data();
+    castRow(width, g, depth_row, f.column_x, f.column_y, f.column_z, w.row_ix.data(),
+            w.row_ix.data() + width, w.row_ix.data() + 2 * width, w.row_class.data(), stride,
+            w.row_same.data());
     const int* ix = w.row_ix.data();
     const int* iy = ix + width;
     const int* iz = iy + width;
@@ -315,7 +305,12 @@ void VoxelMap::castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w)
       if (c & 2) continue;  // a return nearer than min_range: no information
       bool hit = c & 1;
       Index idx(ix[u], iy[u], iz[u]);
-      Eigen::Vector3f end(ex[u], ey[u], ez[u]);
+      // the end point again, as castRow computed it (the same float operations): storing it
+      // for every pixel cost more than this for the few looked at
+      const float t = (c & 1) ? depth_row[u] : max_range;
+      Eigen::Vector3f end(cam_v.x() + t * (f.column_x[u] + row.x()),
+                          cam_v.y() + t * (f.column_y[u] + row.y()),
+                          cam_v.z() + t * (f.column_z[u] + row.z()));
       if (c & 4) {
         // clip rays that leave the window: their end is then free space, not a hit
         float t_exit = 1.0f;

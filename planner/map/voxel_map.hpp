@@ -180,12 +180,11 @@ class VoxelMap {
   struct RayWork {
     FrameMarks hit_marks, free_marks, end_marks;  // this frame's hit / free / ray-end marks
     FrameMarks checkpoint_marks;                  // checkpoint voxels a ray passed this frame
-    std::vector<float> row_x, row_y, row_z;       // ray end points of one image row
-    std::vector<int> row_ix;                      // their voxel indices (x, y, z blocks)
-    std::vector<int> row_class;                   // 1 valid return, 2 too near, 4 leaves the window
-    std::vector<int> row_same;                    // ends where the ray a stride before ends
-    std::vector<std::uint32_t> hits, frees;       // this frame's updates (slots)
-    std::vector<Eigen::Vector3f> ray_ends;        // voxel units
+    std::vector<int> row_ix;     // voxel indices of one image row's ray ends (x, y, z blocks)
+    std::vector<int> row_class;  // 1 valid return, 2 too near, 4 leaves the window
+    std::vector<int> row_same;   // ends where the ray a stride before ends
+    std::vector<std::uint32_t> hits, frees;  // this frame's updates (slots)
+    std::vector<Eigen::Vector3f> ray_ends;   // voxel units
     std::vector<std::uint8_t> ray_hit;
   };
   void castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w) const;
