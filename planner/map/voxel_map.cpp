@@ -279,8 +279,8 @@ void VoxelMap::castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w)
   };
   Index last_idx(INT_MIN, INT_MIN, INT_MIN);
   bool last_hit = false;
-  // per row: end points, voxel indices and a class of every ray first (branch-free loops the
-  // compiler vectorizes), then the few decisions per distinct voxel
+  // per row: the end voxel and a class of every ray first (branch-free loops the compiler
+  // vectorizes), then the few decisions per distinct voxel
   w.row_ix.resize(3 * static_cast<size_t>(width));
   w.row_class.resize(width);
   w.row_same.resize(width);
