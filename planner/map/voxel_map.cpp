@@ -41,6 +41,20 @@ int ceilPow2Shift(long n) {
   return s;
 }
 
+// floor to int for the range of voxel indices, without the library call (so that loops using it
+// vectorize)
+inline int floorInt(float x) {
+  const int i = static_cast<int>(x);
+  return i - (x < static_cast<float>(i));
+}
+
+// where a pixel's ray ends, per axis, in voxel units: the camera plus the ray's length along the
+// optical axis times its direction (column part plus row part). One expression for the row loop
+// and for the end points recomputed later, so that both give the same floats.
+inline float rayEnd(float cam, float t, float column, float row) {
+  return cam + t * (column + row);
+}
+
 // One image row's rays: the voxel indices of their end points (voxel units) and a class per ray
 // (1 valid return, 2 nearer than min_range, 4 leaves the window); `same` flags a ray that ends
 // in the voxel of the ray `stride` pixels before it, with the same class and inside the window
@@ -64,11 +78,11 @@ void castRow(int n, const RowGeometry& g, const float* __restrict depth,
     const float z = depth[u];
     const bool valid = (z > 0) & (z <= max_range);  // false for NaN too
     const float t = valid ? z : max_range;
-    const float x = cx + t * (cdx[u] + rx), y = cy + t * (cdy[u] + ry), w = cz + t * (cdz[u] + rz);
-    const int xi = static_cast<int>(x), yi = static_cast<int>(y), zi = static_cast<int>(w);
-    ix[u] = xi - (x < static_cast<float>(xi));
-    iy[u] = yi - (y < static_cast<float>(yi));
-    iz[u] = zi - (w < static_cast<float>(zi));
+    const float x = rayEnd(cx, t, cdx[u], rx), y = rayEnd(cy, t, cdy[u], ry),
+                w = rayEnd(cz, t, cdz[u], rz);
+    ix[u] = floorInt(x);
+    iy[u] = floorInt(y);
+    iz[u] = floorInt(w);
     const bool outside = (x > hx) | (x < lx) | (y > hy) | (y < ly) | (w > hz) | (w < lz);
     cls[u] = int{valid} | (int{valid & (z < min_range)} << 1) | (int{outside} << 2);
   }
@@ -125,9 +139,7 @@ VoxelMap::VoxelMap(const VoxelMapParams& p, const Eigen::Vector3d& center) : par
   log_odds_.assign(n, kUnknown);
   inflation_.assign(n, 0);
   work_.resize(static_cast<size_t>(p.threads));
-  for (RayWork& w : work_)
-    for (FrameMarks* m : {&w.hit_marks, &w.free_marks, &w.end_marks, &w.checkpoint_marks})
-      m->resize(n);
+  for (RayWork& w : work_) w.resize(n);
   origin_ = toIndex(center) - size_ / 2;
 
   // inflation kernel: voxel offsets whose centres lie within the radius
@@ -261,11 +273,7 @@ struct VoxelMap::FrameSetup {
 // Passes 1 and 2 for the image rows [v_begin, v_end) into one worker's marks and lists. Reads
 // the map (core_clearing) without changing it, so that bands can run in parallel.
 void VoxelMap::castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w) const {
-  for (FrameMarks* m : {&w.hit_marks, &w.free_marks, &w.end_marks, &w.checkpoint_marks}) m->clear();
-  w.hits.clear();
-  w.frees.clear();
-  w.ray_ends.clear();
-  w.ray_hit.clear();
+  w.clear();
   const DepthImage& image = f.image;
   const CameraIntrinsics& k = f.k;
   const Eigen::Matrix3d& R = f.R;
@@ -273,10 +281,6 @@ void VoxelMap::castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w)
   const float inv_res = f.inv_res, min_range = f.min_range, max_range = f.max_range;
   const int width = f.width, height = f.height, stride = f.stride;
   // pass 1: end point of every pixel's ray; hits are marked (once per voxel)
-  auto floorInt = [](float x) {
-    const int i = static_cast<int>(x);
-    return i - (x < static_cast<float>(i));
-  };
   Index last_idx(INT_MIN, INT_MIN, INT_MIN);
   bool last_hit = false;
   // per row: the end voxel and a class of every ray first (branch-free loops the compiler
@@ -308,9 +312,9 @@ void VoxelMap::castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w)
       // the end point again, as castRow computed it (the same float operations): storing it
       // for every pixel cost more than this for the few looked at
       const float t = (c & 1) ? depth_row[u] : max_range;
-      Eigen::Vector3f end(cam_v.x() + t * (f.column_x[u] + row.x()),
-                          cam_v.y() + t * (f.column_y[u] + row.y()),
-                          cam_v.z() + t * (f.column_z[u] + row.z()));
+      Eigen::Vector3f end(rayEnd(cam_v.x(), t, f.column_x[u], row.x()),
+                          rayEnd(cam_v.y(), t, f.column_y[u], row.y()),
+                          rayEnd(cam_v.z(), t, f.column_z[u], row.z()));
       if (c & 4) {
         // clip rays that leave the window: their end is then free space, not a hit
         float t_exit = 1.0f;

@@ -186,6 +186,17 @@ class VoxelMap {
     std::vector<std::uint32_t> hits, frees;  // this frame's updates (slots)
     std::vector<Eigen::Vector3f> ray_ends;   // voxel units
     std::vector<std::uint8_t> ray_hit;
+    void resize(size_t slots) {
+      for (FrameMarks* m : {&hit_marks, &free_marks, &end_marks, &checkpoint_marks})
+        m->resize(slots);
+    }
+    void clear() {  // for a new frame (the buffers keep their storage)
+      for (FrameMarks* m : {&hit_marks, &free_marks, &end_marks, &checkpoint_marks}) m->clear();
+      hits.clear();
+      frees.clear();
+      ray_ends.clear();
+      ray_hit.clear();
+    }
   };
   void castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w) const;
 
