@@ -57,28 +57,54 @@ class SearchArena {
   std::uint32_t generation_ = 0;
 };
 
-/// An open-list entry; std::priority_queue puts the lowest f first, ties to the larger g.
+/// An open-list entry (16 bytes: four children fill a cache line). Lowest f first, ties to the
+/// larger g. g is kept in single precision: it only breaks ties and tells stale entries (the
+/// node's g in the arena, in double precision, is the one searches compute with).
 struct OpenEntry {
-  double f, g;
+  double f;
+  float g;
   std::int32_t node;
-  bool operator<(const OpenEntry& o) const { return f > o.f || (f == o.f && g < o.g); }
+  /// True when this entry comes out before `o`.
+  bool before(const OpenEntry& o) const { return f < o.f || (f == o.f && g > o.g); }
 };
 
-/// The open list: a binary heap kept across searches, so its storage is allocated once (a
-/// fresh std::priority_queue per search paid for growing it on new pages each time). Same
-/// algorithms and order as std::priority_queue<OpenEntry>.
+/// The open list: a 4-ary heap kept across searches, so its storage is allocated once. Four
+/// children per node halve the levels a pop walks down against a binary heap, and one node's
+/// children share a cache line (the list outgrows the caches on large searches).
 class OpenList {
  public:
   void clear() { heap_.clear(); }
   bool empty() const { return heap_.empty(); }
   const OpenEntry& top() const { return heap_.front(); }
   void push(const OpenEntry& e) {
+    size_t i = heap_.size();
     heap_.push_back(e);
-    std::push_heap(heap_.begin(), heap_.end(), std::less<OpenEntry>());
+    while (i > 0) {
+      const size_t parent = (i - 1) / 4;
+      if (!e.before(heap_[parent])) break;
+      heap_[i] = heap_[parent];
+      i = parent;
+    }
+    heap_[i] = e;
   }
   void pop() {
-    std::pop_heap(heap_.begin(), heap_.end(), std::less<OpenEntry>());
+    const OpenEntry last = heap_.back();
     heap_.pop_back();
+    const size_t n = heap_.size();
+    if (n == 0) return;
+    size_t i = 0;
+    while (true) {
+      const size_t first = 4 * i + 1;
+      if (first >= n) break;
+      size_t best = first;
+      const size_t end = std::min(first + 4, n);
+      for (size_t c = first + 1; c < end; ++c)
+        if (heap_[c].before(heap_[best])) best = c;
+      if (!heap_[best].before(last)) break;
+      heap_[i] = heap_[best];
+      i = best;
+    }
+    heap_[i] = last;
   }
 
  private:

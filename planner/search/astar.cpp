@@ -41,13 +41,13 @@ SearchResult AStar::search(const Grid3& grid, const Index& start, const Index& g
   open.clear();
   const long s = grid.linear(start), goal_linear = grid.linear(goal);
   arena_.touch(s).g = 0.0;
-  open.push({octileDistance(start, goal), 0.0, static_cast<std::int32_t>(s)});
+  open.push({octileDistance(start, goal), 0.0f, static_cast<std::int32_t>(s)});
   const auto& dirs = directions26();
   while (!open.empty()) {
     const OpenEntry top = open.top();
     open.pop();
     SearchArena::Node& node = arena_[top.node];
-    if (node.closed || top.g > node.g) continue;  // stale entry
+    if (node.closed || top.g > static_cast<float>(node.g)) continue;  // stale entry
     node.closed = 1;
     ++result.expansions;
     if (top.node == goal_linear) {
@@ -65,11 +65,11 @@ SearchResult AStar::search(const Grid3& grid, const Index& start, const Index& g
       const long qi = grid.linear(q);
       SearchArena::Node& n = arena_.touch(qi);
       if (n.closed) continue;
-      const double g = top.g + moveCost(d);
+      const double g = node.g + moveCost(d);
       if (g < n.g) {
         n.g = g;
         n.parent = top.node;
-        open.push({g + octileDistance(q, goal), g, static_cast<std::int32_t>(qi)});
+        open.push({g + octileDistance(q, goal), static_cast<float>(g), static_cast<std::int32_t>(qi)});
       }
     }
   }

@@ -307,13 +307,13 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
   open.clear();
   const long s = grid.linear(start), goal_linear = grid.linear(goal);
   arena_.touch(s).g = 0.0;
-  open.push({h(start), 0.0, static_cast<std::int32_t>(s)});
+  open.push({h(start), 0.0f, static_cast<std::int32_t>(s)});
   std::vector<Index> successors;
   while (!open.empty()) {
     const OpenEntry top = open.top();
     open.pop();
     SearchArena::Node& node = arena_[top.node];
-    if (node.closed || top.g > node.g) continue;
+    if (node.closed || top.g > static_cast<float>(node.g)) continue;
     node.closed = 1;
     ++result.expansions;
     if (top.node == goal_linear) {
@@ -353,7 +353,7 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
       const long yi = grid.linear(y);
       SearchArena::Node& n = arena_.touch(yi);
       const int steps = (y - x).cwiseAbs().maxCoeff();
-      const double g = top.g + steps * moveCost(dir);
+      const double g = node.g + steps * moveCost(dir);
       if (n.closed) {
         // a heuristic that is not consistent (M-JPS's) can close a jump point reached the long
         // way, from another direction: its successors follow that direction and may prune the
@@ -366,8 +366,8 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
       if (g < n.g) {
         n.g = g;
         n.parent = top.node;
-        if (heuristic) heuristic->onEdge(x, y, g - top.g, goal);
-        open.push({g + h(y), g, static_cast<std::int32_t>(yi)});
+        if (heuristic) heuristic->onEdge(x, y, g - node.g, goal);
+        open.push({g + h(y), static_cast<float>(g), static_cast<std::int32_t>(yi)});
       }
     }
   }

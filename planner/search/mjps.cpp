@@ -28,18 +28,17 @@ class DensityHeuristic final : public Jps::Heuristic {
         w_(std::max(1.0, 2.0 / lambda_heur) * (1.0 + lambda)),
         lambda_heur_(lambda_heur) {}
 
-  double base(const Index& p, const Index& q) const {
-    const Eigen::Vector3d d = (q - p).cast<double>().cwiseAbs();
-    return (d.norm() + d.maxCoeff()) / lambda_heur_;
-  }
   double operator()(const Index& p, const Index& q) const override {
-    return base(p, q) * (1.0 + lambda_ * table_.density(p));
+    const Terms& t = terms(p, q, last_to_);
+    return t.base * (1.0 + lambda_ * t.density);
   }
   void onEdge(const Index& from, const Index& to, double cost, const Index& goal) override {
     if (lambda_ <= 0) return;
     const double w = w_;
-    const double hx = base(from, goal), hy = base(to, goal);
-    const double fx = table_.density(from), fy = table_.density(to);
+    // the search generates several edges from one node, and asks for h(to) right after the
+    // edge: each voxel's terms are computed once
+    const Terms &x = terms(from, goal, last_from_), &y = terms(to, goal, last_to_);
+    const double hx = x.base, hy = y.base, fx = x.density, fy = y.density;
     // h(x) - h(y) = (hx - hy) + λ (hx fx - hy fy) <= w c
     const double slope = hx * fx - hy * fy;
     if ((hx - hy) + lambda_ * slope <= w * cost + 1e-12) return;
@@ -50,8 +49,22 @@ class DensityHeuristic final : public Jps::Heuristic {
   int adjustments() const { return adjustments_; }
 
  private:
+  // a voxel's two factors of h: the distance term and f_dens
+  struct Terms {
+    Index p{-1, -1, -1}, goal{-1, -1, -1};
+    double base = 0, density = 0;
+  };
+  const Terms& terms(const Index& p, const Index& goal, Terms& cache) const {
+    if (cache.p != p || cache.goal != goal) {
+      const Eigen::Vector3d d = (goal - p).cast<double>().cwiseAbs();
+      cache = {p, goal, (d.norm() + d.maxCoeff()) / lambda_heur_, table_.density(p)};
+    }
+    return cache;
+  }
+
   const ObstacleTable& table_;
   double lambda_, w_, lambda_heur_;
+  mutable Terms last_from_, last_to_;
   int adjustments_ = 0;
 };
 
