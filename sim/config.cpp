@@ -247,6 +247,8 @@ std::vector<Field> fields(Config& c) {
                      "feedback raises λ by this"));
   f.push_back(integer("planner.frontend.density_half_size", &lp.frontend.density_half_size, 0, 10,
                       "voxels: region R of eq. 9 is a (2h+1)^3 cube"));
+  f.push_back(integer("planner.frontend.lattice", &lp.frontend.lattice, 2, 64,
+                      "jump-point lattice period bounding JPS runs (a power of two)"));
   f.push_back(number("planner.frontend.max_time_ms", &lp.search.max_time_ms, 0, 1e5,
                      "ms, search time budget (0: none)"));
   planner::optimize::OptimizerParams& op = lp.optimizer;

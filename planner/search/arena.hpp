@@ -25,19 +25,17 @@ class SearchArena {
   };
   static constexpr std::uint32_t kGenerations = 1u << 31;
 
-  /// Starts a search on a grid of `cells` voxels. Returns true when the arena was (re)sized.
-  bool prepare(long cells) {
-    bool resized = false;
-    if (static_cast<long>(nodes_.size()) != cells) {
-      nodes_.assign(static_cast<size_t>(cells), Node{0.0, -1, 0, 0});
-      generation_ = 0;
-      resized = true;
-    }
+  /// Starts a search on a grid of `cells` voxels. The storage only grows (to the largest grid
+  /// searched): the nodes of earlier searches, on this grid or another, carry older stamps and
+  /// count as unvisited, so a grid of another size (a new local map per plan, in flight) costs
+  /// no clearing either.
+  void prepare(long cells) {
+    if (static_cast<long>(nodes_.size()) < cells)
+      nodes_.resize(static_cast<size_t>(cells), Node{0.0, -1, 0, 0});
     if (++generation_ == kGenerations) {
       for (Node& n : nodes_) n.stamp = 0;
       generation_ = 1;
     }
-    return resized;
   }
   /// The node, reset to unvisited if this search has not touched it yet.
   Node& touch(long i) {

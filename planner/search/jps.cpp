@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <stdexcept>
 
 namespace quadsim::planner::search {
 namespace {
@@ -13,15 +14,15 @@ Index signOf(const Index& v) {
 
 int dims(const Index& d) { return std::abs(d.x()) + std::abs(d.y()) + std::abs(d.z()); }
 
-// Bounded runs: every voxel whose coordinate along one of the run's axes is a multiple of
-// kLattice is a jump point. In open space unbounded runs sweep whole planes and volumes (each
-// diagonal step rescans its sub-directions), which makes 3D JPS slower than A*; extra jump
-// points never prune an optimal path, and a lattice (rather than a length counted from the
-// start of a run) keeps run results independent of where a run starts, so they memoize.
-constexpr int kLattice = 8;
-bool onLattice(const Index& x, const Index& d) {
+// Bounded runs: every voxel whose coordinate along one of the run's axes is a multiple of the
+// lattice period is a jump point. In open space unbounded runs sweep whole planes and volumes
+// (each diagonal step rescans its sub-directions), which makes 3D JPS slower than A*; extra
+// jump points never prune an optimal path, and a lattice (rather than a length counted from
+// the start of a run) keeps run results independent of where a run starts, so they memoize.
+// A run takes at most one period of steps. `mask` is the period minus one (a power of two).
+bool onLattice(const Index& x, const Index& d, int mask) {
   for (int i = 0; i < 3; ++i)
-    if (d[i] && (x[i] % kLattice) == 0) return true;
+    if (d[i] && (x[i] & mask) == 0) return true;
   return false;
 }
 
@@ -50,6 +51,11 @@ void forLaterals(const Index& d, Fn&& fn) {
 }
 
 }  // namespace
+
+Jps::Jps(int lattice) : lattice_(lattice) {
+  if (lattice < 2 || lattice > kMaxLattice || (lattice & (lattice - 1)) != 0)
+    throw std::invalid_argument("JPS: the lattice period must be a power of two in [2, 64]");
+}
 
 bool Jps::open(const Grid3& grid, const Index& p) {
   RunCell& c = cell(grid.linear(p));
@@ -135,7 +141,7 @@ int Jps::straightRun(const Grid3& grid, const Index& start, const Index& d) {
     }
     const Index p = x;
     x += d;
-    if (onLattice(x, d) || forced(grid, p, x, d)) {
+    if (onLattice(x, d, lattice_ - 1) || forced(grid, p, x, d)) {
       result = 1;
       break;
     }
@@ -174,7 +180,7 @@ int Jps::planarRun(const Grid3& grid, const Index& start, const Index& d) {
     }
     const Index p = x;
     x += d;
-    if (onLattice(x, d) || forced(grid, p, x, d) || straightRun(grid, x, e1) > 0 ||
+    if (onLattice(x, d, lattice_ - 1) || forced(grid, p, x, d) || straightRun(grid, x, e1) > 0 ||
         straightRun(grid, x, e2) > 0) {
       result = 1;
       break;
@@ -190,17 +196,50 @@ int Jps::planarRun(const Grid3& grid, const Index& start, const Index& d) {
 
 void Jps::invalidate(const Grid3& grid, const Index& lo, const Index& hi) {
   if (table_grid_ != grid.id()) return;  // the table belongs to another grid: it is rebuilt anyway
-  // a run reaches at most a lattice period, and a planar run's straight sub-runs another, each
-  // checking cells one voxel to the side
-  const Index margin = Index::Constant(2 * kLattice + 2);
-  const Index a = (lo - margin).cwiseMax(Index::Zero());
-  const Index b = (hi + margin).cwiseMin(grid.size() - Index::Ones());
-  for (int z = a.z(); z <= b.z(); ++z)
-    for (int y = a.y(); y <= b.y(); ++y)
-      for (int x = a.x(); x <= b.x(); ++x) {
-        // stamp 0 is no generation's: the voxel's runs and openness are computed again
-        cells_[static_cast<size_t>(grid.linear(Index(x, y, z)))].stamp = 0;
+  // Which entries can depend on a voxel of [lo, hi]. The lattice is absolute: a run along d
+  // from v never passes, along an axis i where d moves, the first lattice coordinate beyond
+  // v_i (at most L = the period away): its steps stop there, and so do a planar run's straight
+  // sub-runs along d's axes (each from a step before the lattice). Every cell a run looks at
+  // (its moves' boxes, the forced-neighbour tests, the openness of the voxels it steps from,
+  // its sub-runs) lies between v and that bound along d's axes, and within one voxel of its
+  // way across them. So the entries to forget, per direction d:
+  // - openness: the voxels within one voxel of the box;
+  // - runs along d: starts up to L behind the box along d's axes, within one voxel of it
+  //   along the others.
+  // A run continued from a later voxel's entry (see straightRun) depends on that entry's
+  // cells, which lie on its own way within these bounds. Entries of an earlier generation are
+  // unknown anyway and stay so. (Test JumpPointTableForgetsWhatAChangeCanReachOnSparseMaps
+  // fails with one voxel less either way.)
+  const Index last = grid.size() - Index::Ones();
+  // slot -1: openness, else a run-table slot
+  const auto forget = [&](Index a, Index b, int slot) {
+    a = a.cwiseMax(Index::Zero());
+    b = b.cwiseMin(last);
+    for (int z = a.z(); z <= b.z(); ++z)
+      for (int y = a.y(); y <= b.y(); ++y) {
+        RunCell* row = cells_.data() + grid.linear(Index(a.x(), y, z));
+        for (int x = 0; x <= b.x() - a.x(); ++x) {
+          RunCell& c = row[x];
+          if (c.stamp != generation_) continue;
+          if (slot < 0)
+            c.open = 0;
+          else
+            c.run[slot] = 0;
+        }
       }
+  };
+  forget(lo - Index::Ones(), hi + Index::Ones(), -1);
+  for (const Index& d : directions26()) {
+    const int n = dims(d);
+    if (n == 3) continue;  // 3D diagonal runs are not memoized
+    Index a = lo, b = hi;
+    for (int i = 0; i < 3; ++i) {
+      if (d[i] > 0) a[i] -= lattice_;
+      if (d[i] < 0) b[i] += lattice_;
+      if (d[i] == 0) --a[i], ++b[i];
+    }
+    forget(a, b, n == 1 ? axisSlot(d) : planeSlot(d));
+  }
 }
 
 void Jps::adoptVersion(const Grid3& grid) {
@@ -257,7 +296,7 @@ bool Jps::jump(const Grid3& grid, Index x, const Index& d, const Index& goal, In
     if (!moveAllowed(grid, x, d)) return false;
     const Index p = x;
     x += d;
-    if (x == goal || onLattice(x, d) || forced(grid, p, x, d)) {
+    if (x == goal || onLattice(x, d, lattice_ - 1) || forced(grid, p, x, d)) {
       out = x;
       return true;
     }
@@ -287,14 +326,13 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
   };
   if (grid.blocked(start)) return finish(SearchStatus::kStartOccupied);
   if (grid.blocked(goal)) return finish(SearchStatus::kGoalOccupied);
-  if (arena_.prepare(grid.cellCount())) table_grid_ = 0;
+  arena_.prepare(grid.cellCount());
   // the run table (0: not known) stays valid across searches on the same, unchanged grid
   if (table_grid_ != grid.id() || table_version_ != grid.version()) {
-    // a new generation: every voxel's entries are unknown until first used
-    if (cells_.size() != static_cast<size_t>(grid.cellCount())) {
-      cells_.assign(static_cast<size_t>(grid.cellCount()), RunCell{0, {}, 0, 0});
-      generation_ = 0;
-    }
+    // a new generation: every voxel's entries are unknown until first used. The storage only
+    // grows, as the arena's: entries of earlier generations, of any grid, count as unknown
+    if (cells_.size() < static_cast<size_t>(grid.cellCount()))
+      cells_.resize(static_cast<size_t>(grid.cellCount()), RunCell{0, {}, 0, 0});
     if (++generation_ == 0) {
       for (RunCell& c : cells_) c.stamp = 0;
       generation_ = 1;

@@ -24,7 +24,7 @@ namespace quadsim::planner::search {
 /// diagonal arrival has no lateral axis and never forces. This is a superset of the forced
 /// neighbours, so no optimal path is pruned (the property tests check cost = A*'s).
 /// Diagonal runs stop where a run along one of their sub-directions finds a jump point.
-/// Runs are bounded by a lattice (every 8th voxel along a run's axes is a jump point) and
+/// Runs are bounded by a lattice (by default every 8th voxel along a run's axes is a jump point) and
 /// straight and planar runs are memoized in a run table that stays valid across searches while
 /// the grid (same id, same version) is unchanged, or changed where invalidate() was told. The
 /// table is filled in lazily: a search on a new grid costs the voxels it touches, not the grid's
@@ -40,13 +40,23 @@ class Jps {
     virtual void onEdge(const Index& from, const Index& to, double cost, const Index& goal) = 0;
   };
 
+  static constexpr int kDefaultLattice = 8;
+  static constexpr int kMaxLattice = 64;  // run lengths are kept in signed bytes
+
+  /// `lattice`: the period of the jump-point lattice that bounds runs (see jps.cpp), a power of
+  /// two in [2, 64]; throws std::invalid_argument otherwise. Short periods make more jump
+  /// points and shorter runs: fewer voxels scanned on a new grid, more nodes to expand.
+  explicit Jps(int lattice = kDefaultLattice);
+  int lattice() const { return lattice_; }
+
   SearchResult search(const Grid3& grid, const Index& start, const Index& goal,
                       const SearchParams& params = {}, Heuristic* heuristic = nullptr);
 
   /// Runs computed (not found in the run table) since construction: the work the table saves.
   long runsComputed() const { return runs_computed_; }
-  /// Forgets the run-table entries whose runs may touch the voxels in [lo, hi] (inclusive):
-  /// all entries within two lattice periods plus two voxels of the box.
+  /// Forgets the run-table entries whose runs may look at the voxels in [lo, hi] (inclusive):
+  /// per direction, the starts up to one lattice period (straight runs) or two (planar runs)
+  /// behind the box grown by one voxel, and the openness of the voxels in that grown box.
   void invalidate(const Grid3& grid, const Index& lo, const Index& hi);
   /// Declares the table valid for the grid's current version (after invalidate() covered every
   /// change). Without it, a changed grid version rebuilds the whole table.
@@ -85,6 +95,7 @@ class Jps {
   }
   bool open(const Grid3& grid, const Index& p);
 
+  int lattice_;
   SearchArena arena_;
   OpenList open_;
   std::vector<RunCell> cells_;

@@ -68,9 +68,16 @@ class DensityHeuristic final : public Jps::Heuristic {
   int adjustments_ = 0;
 };
 
+int checkedLattice(int lattice) {
+  if (lattice < 2 || lattice > Jps::kMaxLattice || (lattice & (lattice - 1)) != 0)
+    throw std::invalid_argument("M-JPS: lattice must be a power of two in [2, 64]");
+  return lattice;
+}
+
 }  // namespace
 
-MJps::MJps(const MJpsParams& p) : params_(p), table_(p.density_half_size), lambda_(p.lambda) {
+MJps::MJps(const MJpsParams& p)
+    : params_(p), jps_(checkedLattice(p.lattice)), table_(p.density_half_size), lambda_(p.lambda) {
   if (!(p.lambda >= 0 && p.lambda <= p.lambda_max))
     throw std::invalid_argument("M-JPS: need 0 <= lambda <= lambda_max");
   if (!(p.lambda_heur > 0)) throw std::invalid_argument("M-JPS: lambda_heur must be > 0");

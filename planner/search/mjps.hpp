@@ -18,6 +18,10 @@ struct MJpsParams {
                               ///< expansions (at 1: 3-10x faster on forests, README.md)
   int density_half_size = 2;  ///< voxels: the region R of eq. (9) is a (2h+1)³ cube (0.5 m
                               ///< at 0.1 m voxels: about the vehicle's size)
+  int lattice = 16;           ///< period of the jump-point lattice that bounds runs (a power
+                              ///< of two in [2, 64], jps.hpp): M-JPS expands many more nodes
+                              ///< than JPS with the octile heuristic, so fewer jump points pay
+                              ///< for longer runs (README.md); JPS alone uses 8
   double lambda_max = 4.0;    ///< feedback never raises λ above this
   double lambda_step = 0.5;   ///< feedback raises λ by this much per request
 };

@@ -6,43 +6,67 @@
 namespace quadsim::planner::search {
 
 ObstacleTable::ObstacleTable(int half_size) : half_(half_size) {
-  if (half_size < 1) throw std::invalid_argument("ObstacleTable: half_size must be >= 1");
+  if (half_size < 1 || half_size > 19)
+    throw std::invalid_argument("ObstacleTable: half_size must be in [1, 19]");
 }
 
 void ObstacleTable::build(const Grid3& grid) {
   size_ = grid.size();
-  sx_ = size_.x() + 1;
-  sy_ = size_.y() + 1;
-  sz_ = size_.z() + 1;
-  sum_.assign(static_cast<size_t>(sx_) * sy_ * sz_, 0);
-  fill(grid, Index::Zero());
+  count_.resize(static_cast<size_t>(grid.cellCount()));  // every entry is counted below
+  count(grid, Index::Zero(), size_ - Index::Ones());
 }
 
 void ObstacleTable::update(const Grid3& grid, const Index& lo, const Index& hi) {
-  (void)hi;  // every entry beyond lo sums over the box; nothing before lo depends on it
   if (grid.size() != size_) return build(grid);
-  fill(grid, lo.cwiseMax(Index::Zero()));
+  count(grid, lo - Index::Constant(half_), hi + Index::Constant(half_));
 }
 
-void ObstacleTable::fill(const Grid3& grid, const Index& from) {
-  // S(x, y, z) = r(x) + S(x, y-1, z) + S(x, y, z-1) - S(x, y-1, z-1), r(x) the occupied voxels
-  // of grid row (y-1, z-1) before x: one row prefix and three lookups per entry, from `from`
-  // (grid index) onwards
+void ObstacleTable::count(const Grid3& grid, Index lo, Index hi) {
+  const Index last = size_ - Index::Ones();
+  lo = lo.cwiseMax(Index::Zero());
+  hi = hi.cwiseMin(last);
+  if ((lo.array() > hi.array()).any()) return;
+  const int h = half_;
+  // the rows and planes the later passes add up: the box grown by h across, within the grid
+  const int y0 = std::max(lo.y() - h, 0), y1 = std::min(hi.y() + h, last.y());
+  const int z0 = std::max(lo.z() - h, 0), z1 = std::min(hi.z() + h, last.z());
+  const int w = hi.x() - lo.x() + 1, ny = y1 - y0 + 1, nz = z1 - z0 + 1;
+  const int rows = hi.y() - lo.y() + 1;
+  along_x_.assign(static_cast<size_t>(w) * ny * nz, 0);
+  along_xy_.assign(static_cast<size_t>(w) * rows * nz, 0);
   const std::uint8_t* cells = grid.data();
-  const long plane = static_cast<long>(sx_) * sy_;
-  for (int z = from.z() + 1; z < sz_; ++z)
-    for (int y = from.y() + 1; y < sy_; ++y) {
-      const std::uint8_t* row =
-          cells + (static_cast<long>(z - 1) * size_.y() + (y - 1)) * size_.x();
-      std::int32_t* out = sum_.data() + at(0, y, z);
-      const std::int32_t* below_y = out - sx_;
-      const std::int32_t* below_z = out - plane;
-      const std::int32_t* below_yz = below_z - sx_;
-      std::int32_t r = 0;
-      for (int x = 1; x <= from.x(); ++x) r += row[x - 1];
-      for (int x = from.x() + 1; x < sx_; ++x) {
-        r += row[x - 1];
-        out[x] = r + below_y[x] + below_z[x] - below_yz[x];
+  // pass x: occupied voxels within h along x, for x in [lo.x, hi.x]
+  for (int z = z0; z <= z1; ++z)
+    for (int y = y0; y <= y1; ++y) {
+      const std::uint8_t* row = cells + grid.linear(Index(0, y, z));
+      std::uint16_t* out = along_x_.data() + (static_cast<size_t>(z - z0) * ny + (y - y0)) * w;
+      for (int k = -h; k <= h; ++k) {
+        // x + k within the grid for x in [a, b]
+        const int a = std::max(lo.x(), -k), b = std::min(hi.x(), last.x() - k);
+        const std::uint8_t* in = row + k;
+        for (int x = a; x <= b; ++x) out[x - lo.x()] += in[x];
+      }
+    }
+  // pass y: rows within h along y
+  for (int z = 0; z < nz; ++z)
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      std::uint16_t* out = along_xy_.data() + (static_cast<size_t>(z) * rows + (y - lo.y())) * w;
+      const int a = std::max(y - h, y0), b = std::min(y + h, y1);
+      for (int yy = a; yy <= b; ++yy) {
+        const std::uint16_t* in = along_x_.data() + (static_cast<size_t>(z) * ny + (yy - y0)) * w;
+        for (int x = 0; x < w; ++x) out[x] += in[x];
+      }
+    }
+  // pass z: planes within h along z, into the table
+  for (int z = lo.z(); z <= hi.z(); ++z)
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      std::uint16_t* out = count_.data() + grid.linear(Index(lo.x(), y, z));
+      std::fill(out, out + w, std::uint16_t{0});
+      const int a = std::max(z - h, z0), b = std::min(z + h, z1);
+      for (int zz = a; zz <= b; ++zz) {
+        const std::uint16_t* in =
+            along_xy_.data() + (static_cast<size_t>(zz - z0) * rows + (y - lo.y())) * w;
+        for (int x = 0; x < w; ++x) out[x] += in[x];
       }
     }
 }
@@ -51,11 +75,9 @@ double ObstacleTable::density(const Index& p) const {
   if (!(p.array() >= 0).all() || !(p.array() < size_.array()).all()) return 1.0;
   const Index a = (p - Index::Constant(half_)).cwiseMax(Index::Zero());
   const Index b = (p + Index::Constant(half_ + 1)).cwiseMin(size_);  // exclusive
-  const long occupied = sum_[at(b.x(), b.y(), b.z())] - sum_[at(a.x(), b.y(), b.z())] -
-                        sum_[at(b.x(), a.y(), b.z())] - sum_[at(b.x(), b.y(), a.z())] +
-                        sum_[at(a.x(), a.y(), b.z())] + sum_[at(a.x(), b.y(), a.z())] +
-                        sum_[at(b.x(), a.y(), a.z())] - sum_[at(a.x(), a.y(), a.z())];
   const long volume = static_cast<long>(b.x() - a.x()) * (b.y() - a.y()) * (b.z() - a.z());
+  const long occupied =
+      count_[static_cast<size_t>(p.x() + size_.x() * (p.y() + static_cast<long>(size_.y()) * p.z()))];
   return static_cast<double>(occupied) / volume;
 }
 

@@ -15,17 +15,22 @@ namespace quadsim::planner::search {
 /// the heuristic (1 + λ f_dens) must grow where obstacles crowd for M-JPS to steer away from
 /// narrow passages (Fig. 4), so f_dens counts occupied volume; 0 in open space, 1 inside walls.
 ///
-/// A summed-volume table answers each query with eight lookups; after a map change only the
-/// table entries that depend on the changed voxels are recomputed.
+/// The table keeps each voxel's count of occupied voxels in its cube (two bytes per voxel), so a
+/// query is one lookup. Counting is a separable box sum: along x, then y, then z, each pass
+/// adding 2h + 1 rows of the one before (vectorized). A build counts every voxel; after a change
+/// only the voxels whose cube holds a changed voxel (the box grown by h) are counted again.
+/// (Earlier versions kept a summed-volume table: eight scattered lookups per query, and an
+/// update had to recompute every entry beyond the change's low corner, up to the whole table.)
 class ObstacleTable {
  public:
-  /// `half_size` in voxels, >= 1. Throws std::invalid_argument otherwise.
+  /// `half_size` in voxels, in [1, 19] (counts fit two bytes). Throws std::invalid_argument
+  /// otherwise.
   explicit ObstacleTable(int half_size = 3);
 
   /// Builds the table for `grid`.
   void build(const Grid3& grid);
-  /// The voxels in [lo, hi] (inclusive) changed: recomputes the entries that sum over them
-  /// (those with every coordinate beyond lo).
+  /// The voxels in [lo, hi] (inclusive) changed: counts again the voxels within half_size of
+  /// the box.
   void update(const Grid3& grid, const Index& lo, const Index& hi);
 
   /// f_dens in [0, 1]; 1 for a voxel outside the grid.
@@ -33,13 +38,13 @@ class ObstacleTable {
   int halfSize() const { return half_; }
 
  private:
-  long at(int x, int y, int z) const { return x + sx_ * (y + static_cast<long>(sy_) * z); }
-  void fill(const Grid3& grid, const Index& from);
+  /// Counts the voxels of [lo, hi] (clipped to the grid) from the grid.
+  void count(const Grid3& grid, Index lo, Index hi);
 
   int half_;
-  int sx_ = 0, sy_ = 0, sz_ = 0;  // table size: grid size + 1 per axis
   Index size_ = Index::Zero();
-  std::vector<std::int32_t> sum_;  // occupied voxels in [0, x) x [0, y) x [0, z)
+  std::vector<std::uint16_t> count_;  // per voxel, the grid's order
+  std::vector<std::uint16_t> along_x_, along_xy_;  // the passes' sums (scratch)
 };
 
 }  // namespace quadsim::planner::search

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <optional>
 #include <random>
+#include <stdexcept>
 
 #include "planner/search/astar.hpp"
 
@@ -55,6 +56,48 @@ TEST(ObstacleTable, DensityEqualsBruteForceAndFollowsUpdates) {
     ASSERT_NEAR(t.density(p), brute(p), 1e-12);
   }
   EXPECT_EQ(t.density(Index(-1, 0, 0)), 1.0);
+}
+
+// every voxel, after updates of boxes anywhere (corners and faces included, where the cube is
+// clipped), for several region sizes
+TEST(ObstacleTable, UpdatesOfBoxesAnywhereKeepEveryVoxelExact) {
+  for (const int h : {1, 2, 3}) {
+    std::mt19937_64 rng(40 + h);
+    Grid3 g = clutter(rng, 0.25);
+    ObstacleTable t(h);
+    t.build(g);
+    const Index n = g.size();
+    for (int change = 0; change < 25; ++change) {
+      Index lo, hi;
+      for (int i = 0; i < 3; ++i) {
+        lo[i] = change % 5 == 0 ? 0 : static_cast<int>(rng() % n[i]);  // some at the low faces
+        hi[i] = std::min(n[i] - 1, lo[i] + static_cast<int>(rng() % 4));
+        if (change % 5 == 1) hi[i] = n[i] - 1;  // and some at the high faces
+      }
+      for (int z = lo.z(); z <= hi.z(); ++z)
+        for (int y = lo.y(); y <= hi.y(); ++y)
+          for (int x = lo.x(); x <= hi.x(); ++x)
+            g.setBlocked(Index(x, y, z), !g.blocked(Index(x, y, z)));
+      t.update(g, lo, hi);
+      for (int z = 0; z < n.z(); ++z)
+        for (int y = 0; y < n.y(); ++y)
+          for (int x = 0; x < n.x(); ++x) {
+            int occ = 0, vol = 0;
+            for (int c = -h; c <= h; ++c)
+              for (int b = -h; b <= h; ++b)
+                for (int a = -h; a <= h; ++a) {
+                  const Index q(x + a, y + b, z + c);
+                  if (!g.inside(q)) continue;
+                  ++vol;
+                  occ += g.blocked(q);
+                }
+            ASSERT_EQ(t.density(Index(x, y, z)), double(occ) / vol)
+                << "h " << h << " change " << change << " at " << x << " " << y << " " << z;
+          }
+    }
+  }
+  EXPECT_THROW(ObstacleTable(0), std::invalid_argument);
+  EXPECT_THROW(ObstacleTable(20), std::invalid_argument);
 }
 
 // with λ = 0 and the admissible λ_Heur = 2 (eq. 10 is then (D + D_cheb) / 2 <= octile)
@@ -193,6 +236,63 @@ TEST(MJps, JumpPointTableSavesWorkAndFollowsMapChanges) {
     ASSERT_NEAR(incremental.cost, fresh.cost, 1e-9) << k;
     ASSERT_EQ(incremental.path, fresh.path) << k;
   }
+}
+
+// the jump point table forgets only the entries a change can reach (per direction, a lattice
+// period or two behind the changed box grown by a voxel): on sparse pillar maps, where runs are
+// as long as the lattice allows, searches after many small reported changes equal searches
+// from scratch, for short and long lattice periods
+TEST(MJps, JumpPointTableForgetsWhatAChangeCanReachOnSparseMaps) {
+  for (const int lattice : {4, 16, 32}) {
+    std::mt19937_64 rng(21 + lattice);
+    Grid3 g(Index(72, 60, 14));
+    for (int k = 0; k < 12; ++k) {  // pillars, full height
+      const int cx = 4 + rng() % 64, cy = 4 + rng() % 52, r = 1 + rng() % 3;
+      for (int y = cy - r; y <= cy + r; ++y)
+        for (int x = cx - r; x <= cx + r; ++x)
+          for (int z = 0; z < 14; ++z) g.setBlocked(Index(x, y, z), true);
+    }
+    MJpsParams params;
+    params.lattice = lattice;
+    MJps incremental(params);
+    const auto freeVoxel = [&] {
+      while (true) {
+        const Index p(rng() % 72, rng() % 60, rng() % 14);
+        if (!g.blocked(p)) return p;
+      }
+    };
+    int compared = 0;
+    for (int change = 0; change < 60; ++change) {
+      // a box of 1-3 voxels per axis toggled (blocked voxels freed, free ones blocked)
+      const Index lo(rng() % 70, rng() % 58, rng() % 12);
+      const Index hi = lo + Index(rng() % 3, rng() % 3, rng() % 3);
+      for (int z = lo.z(); z <= hi.z(); ++z)
+        for (int y = lo.y(); y <= hi.y(); ++y)
+          for (int x = lo.x(); x <= hi.x(); ++x)
+            g.setBlocked(Index(x, y, z), !g.blocked(Index(x, y, z)));
+      incremental.mapChanged(g, lo, hi);
+      for (int q = 0; q < 3; ++q) {
+        const Index s = freeVoxel(), e = freeVoxel();
+        const SearchResult a = incremental.search(g, s, e);
+        const SearchResult b = MJps(params).search(g, s, e);
+        ASSERT_EQ(a.status, b.status) << "lattice " << lattice << " change " << change;
+        ASSERT_EQ(a.path, b.path) << "lattice " << lattice << " change " << change;
+        ASSERT_EQ(a.expansions, b.expansions) << "lattice " << lattice << " change " << change;
+        ++compared;
+      }
+    }
+    EXPECT_EQ(compared, 180);
+  }
+}
+
+TEST(MJps, RejectsALatticeThatIsNotAPowerOfTwo) {
+  for (const int bad : {0, 1, 3, 12, 128}) {
+    MJpsParams p;
+    p.lattice = bad;
+    EXPECT_THROW(MJps{p}, std::invalid_argument) << bad;
+  }
+  EXPECT_THROW(Jps(6), std::invalid_argument);
+  EXPECT_EQ(Jps(32).lattice(), 32);
 }
 
 // caches key on the grid's identity, not its address: a new grid in the same storage, with as
