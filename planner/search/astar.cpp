@@ -69,7 +69,8 @@ SearchResult AStar::search(const Grid3& grid, const Index& start, const Index& g
       if (g < n.g) {
         n.g = g;
         n.parent = top.node;
-        open.push({g + octileDistance(q, goal), static_cast<float>(g), static_cast<std::int32_t>(qi)});
+        open.push(
+            {g + octileDistance(q, goal), static_cast<float>(g), static_cast<std::int32_t>(qi)});
       }
     }
   }

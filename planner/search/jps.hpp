@@ -24,8 +24,8 @@ namespace quadsim::planner::search {
 /// diagonal arrival has no lateral axis and never forces. This is a superset of the forced
 /// neighbours, so no optimal path is pruned (the property tests check cost = A*'s).
 /// Diagonal runs stop where a run along one of their sub-directions finds a jump point.
-/// Runs are bounded by a lattice (by default every 8th voxel along a run's axes is a jump point) and
-/// straight and planar runs are memoized in a run table that stays valid across searches while
+/// Runs are bounded by a lattice (by default every 8th voxel along a run's axes is a jump point)
+/// and straight and planar runs are memoized in a run table that stays valid across searches while
 /// the grid (same id, same version) is unchanged, or changed where invalidate() was told. The
 /// table is filled in lazily: a search on a new grid costs the voxels it touches, not the grid's
 /// size (a generation stamp per voxel, as the search arena); see jps.cpp.

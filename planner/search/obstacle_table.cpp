@@ -76,8 +76,8 @@ double ObstacleTable::density(const Index& p) const {
   const Index a = (p - Index::Constant(half_)).cwiseMax(Index::Zero());
   const Index b = (p + Index::Constant(half_ + 1)).cwiseMin(size_);  // exclusive
   const long volume = static_cast<long>(b.x() - a.x()) * (b.y() - a.y()) * (b.z() - a.z());
-  const long occupied =
-      count_[static_cast<size_t>(p.x() + size_.x() * (p.y() + static_cast<long>(size_.y()) * p.z()))];
+  const long occupied = count_[static_cast<size_t>(
+      p.x() + size_.x() * (p.y() + static_cast<long>(size_.y()) * p.z()))];
   return static_cast<double>(occupied) / volume;
 }
 

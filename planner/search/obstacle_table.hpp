@@ -43,7 +43,7 @@ class ObstacleTable {
 
   int half_;
   Index size_ = Index::Zero();
-  std::vector<std::uint16_t> count_;  // per voxel, the grid's order
+  std::vector<std::uint16_t> count_;               // per voxel, the grid's order
   std::vector<std::uint16_t> along_x_, along_xy_;  // the passes' sums (scratch)
 };
 
