@@ -53,7 +53,7 @@ void forLaterals(const Index& d, Fn&& fn) {
 }  // namespace
 
 Jps::Jps(int lattice) : lattice_(lattice) {
-  if (lattice < 2 || lattice > kMaxLattice || (lattice & (lattice - 1)) != 0)
+  if (!validLattice(lattice))
     throw std::invalid_argument("JPS: the lattice period must be a power of two in [2, 64]");
 }
 

@@ -48,6 +48,9 @@ class Jps {
   /// points and shorter runs: fewer voxels scanned on a new grid, more nodes to expand.
   explicit Jps(int lattice = kDefaultLattice);
   int lattice() const { return lattice_; }
+  static bool validLattice(int lattice) {
+    return lattice >= 2 && lattice <= kMaxLattice && (lattice & (lattice - 1)) == 0;
+  }
 
   SearchResult search(const Grid3& grid, const Index& start, const Index& goal,
                       const SearchParams& params = {}, Heuristic* heuristic = nullptr);

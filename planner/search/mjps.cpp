@@ -69,7 +69,7 @@ class DensityHeuristic final : public Jps::Heuristic {
 };
 
 int checkedLattice(int lattice) {
-  if (lattice < 2 || lattice > Jps::kMaxLattice || (lattice & (lattice - 1)) != 0)
+  if (!Jps::validLattice(lattice))
     throw std::invalid_argument("M-JPS: lattice must be a power of two in [2, 64]");
   return lattice;
 }
