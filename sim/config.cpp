@@ -245,7 +245,7 @@ std::vector<Field> fields(Config& c) {
                      "feedback never raises λ above this"));
   f.push_back(number("planner.frontend.lambda_step", &lp.frontend.lambda_step, 0.01, 100,
                      "feedback raises λ by this"));
-  f.push_back(integer("planner.frontend.density_half_size", &lp.frontend.density_half_size, 0, 10,
+  f.push_back(integer("planner.frontend.density_half_size", &lp.frontend.density_half_size, 1, 10,
                       "voxels: region R of eq. 9 is a (2h+1)^3 cube"));
   f.push_back(integer("planner.frontend.lattice", &lp.frontend.lattice, 2, 64,
                       "jump-point lattice period bounding JPS runs (a power of two)"));
