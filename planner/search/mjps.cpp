@@ -86,6 +86,7 @@ MJps::MJps(const MJpsParams& p)
 
 SearchResult MJps::search(const Grid3& grid, const Index& start, const Index& goal,
                           const SearchParams& params) {
+  const SearchClock clock;  // time_ms counts the table build as well as the search
   // the obstacle table follows the grid: built on a new grid, rebuilt on unreported changes
   if (table_grid_ != grid.id() || table_version_ != grid.version()) {
     table_.build(grid);
@@ -96,6 +97,7 @@ SearchResult MJps::search(const Grid3& grid, const Index& start, const Index& go
   SearchResult r = jps_.search(grid, start, goal, params, &h);
   last_lambda_ = h.lambda();
   last_adjustments_ = h.adjustments();
+  r.time_ms = clock.elapsedMs();
   return r;
 }
 

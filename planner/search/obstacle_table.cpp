@@ -32,19 +32,22 @@ void ObstacleTable::count(const Grid3& grid, Index lo, Index hi) {
   const int z0 = std::max(lo.z() - h, 0), z1 = std::min(hi.z() + h, last.z());
   const int w = hi.x() - lo.x() + 1, ny = y1 - y0 + 1, nz = z1 - z0 + 1;
   const int rows = hi.y() - lo.y() + 1;
-  along_x_.assign(static_cast<size_t>(w) * ny * nz, 0);
-  along_xy_.assign(static_cast<size_t>(w) * rows * nz, 0);
+  // each pass writes its first term and adds the others: no clearing of the buffers
+  along_x_.resize(static_cast<size_t>(w) * ny * nz);
+  along_xy_.resize(static_cast<size_t>(w) * rows * nz);
   const std::uint8_t* cells = grid.data();
-  // pass x: occupied voxels within h along x, for x in [lo.x, hi.x]
+  // pass x: occupied voxels within h along x, for x in [lo.x, hi.x] (at most 2h + 1: a byte)
   for (int z = z0; z <= z1; ++z)
     for (int y = y0; y <= y1; ++y) {
-      const std::uint8_t* row = cells + grid.linear(Index(0, y, z));
-      std::uint16_t* out = along_x_.data() + (static_cast<size_t>(z - z0) * ny + (y - y0)) * w;
+      const std::uint8_t* row = cells + grid.linear(Index(lo.x(), y, z));
+      std::uint8_t* out = along_x_.data() + (static_cast<size_t>(z - z0) * ny + (y - y0)) * w;
+      std::copy(row, row + w, out);
       for (int k = -h; k <= h; ++k) {
+        if (k == 0) continue;
         // x + k within the grid for x in [a, b]
-        const int a = std::max(lo.x(), -k), b = std::min(hi.x(), last.x() - k);
+        const int a = std::max(0, -k - lo.x()), b = std::min(w - 1, last.x() - k - lo.x());
         const std::uint8_t* in = row + k;
-        for (int x = a; x <= b; ++x) out[x - lo.x()] += in[x];
+        for (int x = a; x <= b; ++x) out[x] += in[x];
       }
     }
   // pass y: rows within h along y
@@ -53,20 +56,25 @@ void ObstacleTable::count(const Grid3& grid, Index lo, Index hi) {
       std::uint16_t* out = along_xy_.data() + (static_cast<size_t>(z) * rows + (y - lo.y())) * w;
       const int a = std::max(y - h, y0), b = std::min(y + h, y1);
       for (int yy = a; yy <= b; ++yy) {
-        const std::uint16_t* in = along_x_.data() + (static_cast<size_t>(z) * ny + (yy - y0)) * w;
-        for (int x = 0; x < w; ++x) out[x] += in[x];
+        const std::uint8_t* in = along_x_.data() + (static_cast<size_t>(z) * ny + (yy - y0)) * w;
+        if (yy == a)
+          for (int x = 0; x < w; ++x) out[x] = in[x];
+        else
+          for (int x = 0; x < w; ++x) out[x] += in[x];
       }
     }
   // pass z: planes within h along z, into the table
   for (int z = lo.z(); z <= hi.z(); ++z)
     for (int y = lo.y(); y <= hi.y(); ++y) {
       std::uint16_t* out = count_.data() + grid.linear(Index(lo.x(), y, z));
-      std::fill(out, out + w, std::uint16_t{0});
       const int a = std::max(z - h, z0), b = std::min(z + h, z1);
       for (int zz = a; zz <= b; ++zz) {
         const std::uint16_t* in =
             along_xy_.data() + (static_cast<size_t>(zz - z0) * rows + (y - lo.y())) * w;
-        for (int x = 0; x < w; ++x) out[x] += in[x];
+        if (zz == a)
+          std::copy(in, in + w, out);
+        else
+          for (int x = 0; x < w; ++x) out[x] += in[x];
       }
     }
 }

@@ -43,8 +43,9 @@ class ObstacleTable {
 
   int half_;
   Index size_ = Index::Zero();
-  std::vector<std::uint16_t> count_;               // per voxel, the grid's order
-  std::vector<std::uint16_t> along_x_, along_xy_;  // the passes' sums (scratch)
+  std::vector<std::uint16_t> count_;     // per voxel, the grid's order
+  std::vector<std::uint8_t> along_x_;    // the passes' sums (scratch): along x,
+  std::vector<std::uint16_t> along_xy_;  // then along x and y
 };
 
 }  // namespace quadsim::planner::search
