@@ -12,8 +12,55 @@ ObstacleTable::ObstacleTable(int half_size) : half_(half_size) {
 
 void ObstacleTable::build(const Grid3& grid) {
   size_ = grid.size();
-  count_.resize(static_cast<size_t>(grid.cellCount()));  // every entry is counted below
-  count(grid, Index::Zero(), size_ - Index::Ones());
+  const size_t n = static_cast<size_t>(grid.cellCount());
+  count_.resize(n);  // every entry is counted below
+  const int h = half_, nx = size_.x(), ny = size_.y(), nz = size_.z();
+  // The same three passes as count(), over the whole grid: its rows, planes and the grid
+  // itself are contiguous, so each pass adds shifted copies of one long array (vectorized
+  // loops of the grid's length instead of one per row), a term where the shift stays inside.
+  along_x_.resize(n);
+  along_xy_.resize(n);
+  const std::uint8_t* cells = grid.data();
+  std::uint8_t* a = along_x_.data();
+  std::uint16_t* b = along_xy_.data();
+  std::uint16_t* c = count_.data();
+  // pass x, first without regard to rows, then the voxels within h of a row's end lose what
+  // they took from the next or the previous row
+  std::copy(cells, cells + n, a);
+  for (int k = 1; k <= h; ++k) {
+    const size_t sk = static_cast<size_t>(k);
+    if (sk >= n) break;
+    for (size_t i = 0; i + sk < n; ++i) a[i] += cells[i + sk];
+    for (size_t i = sk; i < n; ++i) a[i] += cells[i - sk];
+  }
+  for (long row = 0; row < static_cast<long>(n); row += nx)
+    for (int k = 1; k <= h; ++k)
+      for (int j = 0; j < k && j < nx; ++j) {
+        // the first k voxels took cells[i - k] from the row before, the last k cells[i + k]
+        // from the row after
+        const long first = row + j, last = row + nx - 1 - j;
+        if (first - k >= 0) a[first] -= cells[first - k];
+        if (last + k < static_cast<long>(n)) a[last] -= cells[last + k];
+      }
+  // pass y: within each plane, rows k apart
+  const size_t plane = static_cast<size_t>(nx) * ny;
+  for (size_t i = 0; i < n; ++i) b[i] = a[i];
+  for (int k = 1; k <= h && k < ny; ++k) {
+    const size_t off = static_cast<size_t>(k) * nx, len = plane - off;
+    for (size_t p = 0; p < n; p += plane) {
+      std::uint16_t* out = b + p;
+      const std::uint8_t* in = a + p;
+      for (size_t i = 0; i < len; ++i) out[i] += in[i + off];
+      for (size_t i = 0; i < len; ++i) out[i + off] += in[i];
+    }
+  }
+  // pass z: planes k apart
+  std::copy(b, b + n, c);
+  for (int k = 1; k <= h && k < nz; ++k) {
+    const size_t off = static_cast<size_t>(k) * plane, len = n - off;
+    for (size_t i = 0; i < len; ++i) c[i] += b[i + off];
+    for (size_t i = 0; i < len; ++i) c[i + off] += b[i];
+  }
 }
 
 void ObstacleTable::update(const Grid3& grid, const Index& lo, const Index& hi) {
