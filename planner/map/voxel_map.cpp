@@ -143,7 +143,8 @@ VoxelMap::VoxelMap(const VoxelMapParams& p, const Eigen::Vector3d& center) : par
   origin_ = toIndex(center) - size_ / 2;
 
   // inflation kernel: voxel offsets whose centres lie within the radius
-  const int r = static_cast<int>(std::floor(p.inflation_radius / p.resolution));
+  kernel_reach_ = static_cast<int>(std::floor(p.inflation_radius / p.resolution));
+  const int r = kernel_reach_;
   for (int z = -r; z <= r; ++z)
     for (int y = -r; y <= r; ++y)
       for (int x = -r; x <= r; ++x)
@@ -602,7 +603,7 @@ bool VoxelMap::recenter(const Eigen::Vector3d& position) {
   // kernel's reach of a side where the new window extends beyond the old one can reach one:
   // the staying voxels outside `inner`, the old box shrunk by that reach on those sides.
   origin_ = new_box.lo;
-  const int reach = static_cast<int>(std::floor(params_.inflation_radius / params_.resolution));
+  const int reach = kernel_reach_;
   Box inner = old_box;
   for (int a = 0; a < 3; ++a) {
     if (new_box.lo[a] < old_box.lo[a]) inner.lo[a] += reach;

@@ -204,6 +204,7 @@ class VoxelMap {
   std::vector<float> column_x_, column_y_,
       column_z_;                      // per image column: ray direction part, voxel units
   std::vector<Index> kernel_;         // offsets within the inflation radius
+  int kernel_reach_ = 0;              // their largest coordinate
   std::vector<Index> nearest_first_;  // the same, by distance
   MapUpdate update_;
 };

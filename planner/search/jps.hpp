@@ -58,8 +58,9 @@ class Jps {
   /// Runs computed (not found in the run table) since construction: the work the table saves.
   long runsComputed() const { return runs_computed_; }
   /// Forgets the run-table entries whose runs may look at the voxels in [lo, hi] (inclusive):
-  /// per direction, the starts up to one lattice period (straight runs) or two (planar runs)
-  /// behind the box grown by one voxel, and the openness of the voxels in that grown box.
+  /// per direction, the starts up to one lattice period behind the box along the direction's
+  /// axes and within one voxel of it across them, and the openness of the voxels within one
+  /// voxel of the box (see jps.cpp).
   void invalidate(const Grid3& grid, const Index& lo, const Index& hi);
   /// Declares the table valid for the grid's current version (after invalidate() covered every
   /// change). Without it, a changed grid version rebuilds the whole table.
