@@ -4,6 +4,7 @@
 #include <array>
 #include <climits>
 #include <cmath>
+#include <cstring>
 #include <future>
 #include <limits>
 #include <stdexcept>
@@ -56,19 +57,26 @@ inline float rayEnd(float cam, float t, float column, float row) {
 }
 
 // One image row's rays: the voxel indices of their end points (voxel units) and a class per ray
-// (1 valid return, 2 nearer than min_range, 4 leaves the window); `same` flags a ray that ends
-// in the voxel of the ray `stride` pixels before it, with the same class and inside the window
-// (the caller skips those at once). Branch-free, and the restrict pointers rule out aliasing
-// between the arrays, so that the compiler vectorizes the loops.
+// (1 valid return, 2 nearer than min_range, 4 leaves the window), and which rays the caller
+// looks at (`look`, one byte per pixel, 1 or 0): every stride-th pixel except returns nearer
+// than min_range (no information) and rays that end in the voxel of the ray `stride` pixels
+// before them, with the same class and inside the window, short of `inner_end` (pixels from
+// there on are on the image border and always cast). Branch-free, and the restrict pointers
+// rule out aliasing between the arrays, so that the compiler vectorizes the loops; the caller
+// then skips eight pixels at a time where no byte is set (most of a row: testing every pixel
+// cost more than the rest of the row's work).
 struct RowGeometry {
   Eigen::Vector3f cam, row, lo, hi;  // camera, row direction part, window bounds (voxel units)
   float min_range, max_range;
 };
 
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 void castRow(int n, const RowGeometry& g, const float* __restrict depth,
              const float* __restrict cdx, const float* __restrict cdy, const float* __restrict cdz,
              int* __restrict ix, int* __restrict iy, int* __restrict iz, int* __restrict cls,
-             int stride, int* __restrict same) {
+             int stride, int inner_end, std::uint8_t* __restrict look) {
   const float rx = g.row.x(), ry = g.row.y(), rz = g.row.z();
   const float cx = g.cam.x(), cy = g.cam.y(), cz = g.cam.z();
   const float lx = g.lo.x(), ly = g.lo.y(), lz = g.lo.z();
@@ -86,11 +94,17 @@ void castRow(int n, const RowGeometry& g, const float* __restrict depth,
     const bool outside = (x > hx) | (x < lx) | (y > hy) | (y < ly) | (w > hz) | (w < lz);
     cls[u] = int{valid} | (int{valid & (z < min_range)} << 1) | (int{outside} << 2);
   }
-  for (int u = 0; u < std::min(stride, n); ++u) same[u] = 0;
-  for (int u = stride; u < n; ++u)
-    same[u] = int{(cls[u] & 6) == 0} & int{cls[u] == cls[u - stride]} &
-              int{ix[u] == ix[u - stride]} & int{iy[u] == iy[u - stride]} &
-              int{iz[u] == iz[u - stride]};
+  const int first = std::min(stride, n);
+  for (int u = 0; u < first; ++u) look[u] = (cls[u] & 2) == 0;
+  for (int u = first; u < n; ++u) {
+    const bool same = ((cls[u] & 6) == 0) & (cls[u] == cls[u - stride]) &
+                      (ix[u] == ix[u - stride]) & (iy[u] == iy[u - stride]) &
+                      (iz[u] == iz[u - stride]);
+    look[u] = ((cls[u] & 2) == 0) & (!same | (u >= inner_end));
+  }
+  if (stride > 1)
+    for (int u = 0; u < n; ++u)
+      if (u % stride) look[u] = 0;
 }
 
 }  // namespace
@@ -142,15 +156,22 @@ VoxelMap::VoxelMap(const VoxelMapParams& p, const Eigen::Vector3d& center) : par
   for (RayWork& w : work_) w.resize(n);
   origin_ = toIndex(center) - size_ / 2;
 
-  // inflation kernel: voxel offsets whose centres lie within the radius
+  // inflation kernel: voxel offsets whose centres lie within the radius, and the same as rows
+  // along x (the kernel is symmetric: offsets -half..half for each y and z offset)
   kernel_reach_ = static_cast<int>(std::floor(p.inflation_radius / p.resolution));
   const int r = kernel_reach_;
+  std::vector<Index> kernel;
   for (int z = -r; z <= r; ++z)
-    for (int y = -r; y <= r; ++y)
+    for (int y = -r; y <= r; ++y) {
+      int half = -1;
       for (int x = -r; x <= r; ++x)
-        if (std::sqrt(double(x * x + y * y + z * z)) * p.resolution <= p.inflation_radius + 1e-9)
-          kernel_.emplace_back(x, y, z);
-  nearest_first_ = kernel_;
+        if (std::sqrt(double(x * x + y * y + z * z)) * p.resolution <= p.inflation_radius + 1e-9) {
+          kernel.emplace_back(x, y, z);
+          half = std::max(half, x);
+        }
+      if (half >= 0) kernel_rows_.push_back({y, z, half});
+    }
+  nearest_first_ = kernel;
   std::stable_sort(
       nearest_first_.begin(), nearest_first_.end(),
       [](const Index& a, const Index& b) { return a.squaredNorm() < b.squaredNorm(); });
@@ -237,11 +258,32 @@ void VoxelMap::inflateChangedBox() {
 }
 
 void VoxelMap::occupancyChanged(const Index& i, bool now_occupied) {
-  for (const Index& k : kernel_) {
-    const Index n = i + k;
-    if (!inWindow(n)) continue;
-    std::uint16_t& c = inflation_[slot(n)];
-    c = now_occupied ? c + 1 : c - 1;
+  addInflation(i, now_occupied ? 1 : -1, Box{origin_, origin_ + size_}, nullptr);
+}
+
+void VoxelMap::addInflation(const Index& i, int delta, const Box& in, const Box* except) {
+  // row by row: the row's slot part in y and z once, then the voxels along x within `in` (and,
+  // where the row crosses `except`, only before and after it)
+  const int shift_z = shift_.x() + shift_.y();
+  for (const KernelRow& k : kernel_rows_) {
+    const int y = i.y() + k.dy, z = i.z() + k.dz;
+    if (y < in.lo.y() || y >= in.hi.y() || z < in.lo.z() || z >= in.hi.z()) continue;
+    const int a = std::max(i.x() - k.half, in.lo.x()), b = std::min(i.x() + k.half + 1, in.hi.x());
+    const size_t base = (static_cast<size_t>(y & mask_.y()) << shift_.x()) |
+                        (static_cast<size_t>(z & mask_.z()) << shift_z);
+    auto run = [&](int from, int to) {
+      for (int x = from; x < to; ++x) {
+        std::uint16_t& c = inflation_[base | static_cast<size_t>(x & mask_.x())];
+        c = static_cast<std::uint16_t>(c + delta);
+      }
+    };
+    if (except && y >= except->lo.y() && y < except->hi.y() && z >= except->lo.z() &&
+        z < except->hi.z()) {
+      run(a, std::min(b, except->lo.x()));
+      run(std::max(a, except->hi.x()), b);
+    } else {
+      run(a, b);
+    }
   }
 }
 
@@ -288,67 +330,71 @@ void VoxelMap::castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w)
   // vectorizes), then the few decisions per distinct voxel
   w.row_ix.resize(3 * static_cast<size_t>(width));
   w.row_class.resize(width);
-  w.row_same.resize(width);
+  // one byte per pixel, and zeros up to a multiple of eight (read eight at a time)
+  w.row_look.assign((static_cast<size_t>(width) + 7) / 8 * 8, 0);
   for (int v = v_begin; v < v_end; v += stride) {
     const Eigen::Vector3f row =
         ((((v - k.cy) / k.fy) * R.col(1) + R.col(2)) * inv_res).cast<float>();
     const float* depth_row = image.depth.data() + static_cast<size_t>(v) * image.width;
     const RowGeometry g{cam_v, row, lo_v, hi_v, min_range, max_range};
+    const bool border_row = v == 0 || v + stride >= height;
+    const int inner_end = border_row ? 0 : width - stride;  // pixels before it are not border
     castRow(width, g, depth_row, f.column_x, f.column_y, f.column_z, w.row_ix.data(),
             w.row_ix.data() + width, w.row_ix.data() + 2 * width, w.row_class.data(), stride,
-            w.row_same.data());
+            inner_end, w.row_look.data());
     const int* ix = w.row_ix.data();
     const int* iy = ix + width;
     const int* iz = iy + width;
     const int* cls = w.row_class.data();
-    const int* same = w.row_same.data();
-    const bool border_row = v == 0 || v + stride >= height;
-    const int inner_end = border_row ? 0 : width - stride;  // pixels before it are not border
-    for (int u = 0; u < width; u += stride) {
-      if (same[u] && u < inner_end) continue;  // the ray before ends in its voxel
-      const int c = cls[u];
-      if (c & 2) continue;  // a return nearer than min_range: no information
-      bool hit = c & 1;
-      Index idx(ix[u], iy[u], iz[u]);
-      // the end point again, as castRow computed it (the same float operations): storing it
-      // for every pixel cost more than this for the few looked at
-      const float t = (c & 1) ? depth_row[u] : max_range;
-      Eigen::Vector3f end(rayEnd(cam_v.x(), t, f.column_x[u], row.x()),
-                          rayEnd(cam_v.y(), t, f.column_y[u], row.y()),
-                          rayEnd(cam_v.z(), t, f.column_z[u], row.z()));
-      if (c & 4) {
-        // clip rays that leave the window: their end is then free space, not a hit
-        float t_exit = 1.0f;
-        for (int i = 0; i < 3; ++i) {
-          const float d = end[i] - cam_v[i];
-          if (d > 0 && end[i] > hi_v[i]) t_exit = std::min(t_exit, (hi_v[i] - cam_v[i]) / d);
-          if (d < 0 && end[i] < lo_v[i]) t_exit = std::min(t_exit, (lo_v[i] - cam_v[i]) / d);
+    const std::uint8_t* look = w.row_look.data();
+    for (int u8 = 0; u8 < width; u8 += 8) {
+      std::uint64_t bytes;
+      std::memcpy(&bytes, look + u8, 8);
+      for (; bytes != 0; bytes &= bytes - 1) {  // each set byte holds 1: one bit per pixel
+        const int u = u8 + (__builtin_ctzll(bytes) >> 3);
+        const int c = cls[u];
+        bool hit = c & 1;
+        Index idx(ix[u], iy[u], iz[u]);
+        // the end point again, as castRow computed it (the same float operations): storing it
+        // for every pixel cost more than this for the few looked at
+        const float t = (c & 1) ? depth_row[u] : max_range;
+        Eigen::Vector3f end(rayEnd(cam_v.x(), t, f.column_x[u], row.x()),
+                            rayEnd(cam_v.y(), t, f.column_y[u], row.y()),
+                            rayEnd(cam_v.z(), t, f.column_z[u], row.z()));
+        if (c & 4) {
+          // clip rays that leave the window: their end is then free space, not a hit
+          float t_exit = 1.0f;
+          for (int i = 0; i < 3; ++i) {
+            const float d = end[i] - cam_v[i];
+            if (d > 0 && end[i] > hi_v[i]) t_exit = std::min(t_exit, (hi_v[i] - cam_v[i]) / d);
+            if (d < 0 && end[i] < lo_v[i]) t_exit = std::min(t_exit, (lo_v[i] - cam_v[i]) / d);
+          }
+          end = cam_v + t_exit * (end - cam_v);
+          hit = false;
+          idx = Index(floorInt(end.x()), floorInt(end.y()), floorInt(end.z()));
         }
-        end = cam_v + t_exit * (end - cam_v);
-        hit = false;
-        idx = Index(floorInt(end.x()), floorInt(end.y()), floorInt(end.z()));
-      }
-      // one ray per distinct end voxel: pixels ending in a voxel another pixel already ended in
-      // are skipped (their paths run within a voxel of that pixel's). Pixels on the image border
-      // always cast, so that the edges of the view frustum are cleared too.
-      const bool border = u == 0 || u + stride >= width || v == 0 || v + stride >= height;
-      if (!border && idx == last_idx && hit == last_hit) continue;  // without touching memory
-      last_idx = idx;
-      last_hit = hit;
-      const size_t sl = slot(idx);
-      if (hit) {
-        if (!w.hit_marks.test(sl)) {
-          w.hit_marks.mark(sl);
-          w.hits.push_back(static_cast<std::uint32_t>(sl));
-        } else if (!border) {
-          continue;
+        // one ray per distinct end voxel: pixels ending in a voxel another pixel already ended in
+        // are skipped (their paths run within a voxel of that pixel's). Pixels on the image border
+        // always cast, so that the edges of the view frustum are cleared too.
+        const bool border = u == 0 || u + stride >= width || v == 0 || v + stride >= height;
+        if (!border && idx == last_idx && hit == last_hit) continue;  // without touching memory
+        last_idx = idx;
+        last_hit = hit;
+        const size_t sl = slot(idx);
+        if (hit) {
+          if (!w.hit_marks.test(sl)) {
+            w.hit_marks.mark(sl);
+            w.hits.push_back(static_cast<std::uint32_t>(sl));
+          } else if (!border) {
+            continue;
+          }
+        } else {
+          if (w.end_marks.test(sl) && !border) continue;
+          w.end_marks.mark(sl);
         }
-      } else {
-        if (w.end_marks.test(sl) && !border) continue;
-        w.end_marks.mark(sl);
+        w.ray_ends.push_back(end);
+        w.ray_hit.push_back(hit);
       }
-      w.ray_ends.push_back(end);
-      w.ray_hit.push_back(hit);
     }
   }
 
@@ -550,13 +596,7 @@ const MapUpdate& VoxelMap::integrate(const DepthImage& image, const CameraIntrin
 
 namespace {
 
-// an axis-aligned box of voxel indices, [lo, hi) per axis
-struct Box {
-  Index lo, hi;
-  bool contains(const Index& i) const {
-    return (i.array() >= lo.array()).all() && (i.array() < hi.array()).all();
-  }
-};
+using Box = VoxelMap::Box;
 
 // calls fn(i) for every voxel of `a` not in `b`, each once: whole planes and rows where they
 // lie outside b, and within the rows that cross b only the runs before and after it
@@ -583,17 +623,12 @@ bool VoxelMap::recenter(const Eigen::Vector3d& position) {
   beginUpdate();
   const Box old_box{origin_, origin_ + size_};
   const Box new_box{toIndex(position) - size_ / 2, toIndex(position) - size_ / 2 + size_};
-  auto stays = [&](const Index& i) { return old_box.contains(i) && new_box.contains(i); };
+  const Box staying{old_box.lo.cwiseMax(new_box.lo), old_box.hi.cwiseMin(new_box.hi)};
 
   // voxels leaving the window: take their inflation off the voxels that stay, then forget them
   forEachInAButNotB(old_box, new_box, [&](const Index& i) {
     const size_t sl = slot(i);
-    if (occupiedAt(sl)) {
-      for (const Index& k : kernel_) {
-        const Index n = i + k;
-        if (stays(n)) --inflation_[slot(n)];
-      }
-    }
+    if (occupiedAt(sl)) addInflation(i, -1, staying, nullptr);
     if (log_odds_[sl] != kUnknown) noteChange(i);
     log_odds_[sl] = kUnknown;
     inflation_[sl] = 0;
@@ -609,15 +644,10 @@ bool VoxelMap::recenter(const Eigen::Vector3d& position) {
     if (new_box.lo[a] < old_box.lo[a]) inner.lo[a] += reach;
     if (new_box.hi[a] > old_box.hi[a]) inner.hi[a] -= reach;
   }
-  const Box staying{old_box.lo.cwiseMax(new_box.lo), old_box.hi.cwiseMin(new_box.hi)};
   inner.lo = inner.lo.cwiseMax(staying.lo);
   inner.hi = inner.hi.cwiseMin(staying.hi).cwiseMax(inner.lo);
   forEachInAButNotB(staying, inner, [&](const Index& i) {
-    if (!occupiedAt(slot(i))) return;
-    for (const Index& k : kernel_) {
-      const Index n = i + k;
-      if (new_box.contains(n) && !old_box.contains(n)) ++inflation_[slot(n)];
-    }
+    if (occupiedAt(slot(i))) addInflation(i, 1, new_box, &old_box);
   });
   finishUpdate();
   return true;

@@ -104,6 +104,14 @@ class FrameMarks {
 /// The voxel map.
 class VoxelMap {
  public:
+  /// An axis-aligned box of voxel indices, [lo, hi) per axis.
+  struct Box {
+    Index lo, hi;
+    bool contains(const Index& i) const {
+      return (i.array() >= lo.array()).all() && (i.array() < hi.array()).all();
+    }
+  };
+
   /// Throws std::invalid_argument for out-of-range parameters. The window starts centred on
   /// `center`.
   explicit VoxelMap(const VoxelMapParams& params,
@@ -165,6 +173,9 @@ class VoxelMap {
   Index indexOf(size_t slot) const;   // and back, within the window
   bool occupiedAt(size_t slot) const { return log_odds_[slot] > l_occupied_; }
   void occupancyChanged(const Index& i, bool now_occupied);  // inflation counts and box
+  // adds delta to the inflation count of the voxels within the inflation radius of `i` that
+  // lie in `in` and not in `except` (if given)
+  void addInflation(const Index& i, int delta, const Box& in, const Box* except);
   void beginUpdate();
   void noteChange(const Index& i);
   void finishUpdate();
@@ -182,7 +193,7 @@ class VoxelMap {
     FrameMarks checkpoint_marks;                  // checkpoint voxels a ray passed this frame
     std::vector<int> row_ix;     // voxel indices of one image row's ray ends (x, y, z blocks)
     std::vector<int> row_class;  // 1 valid return, 2 too near, 4 leaves the window
-    std::vector<int> row_same;   // ends where the ray a stride before ends
+    std::vector<std::uint8_t> row_look;      // the pixels of the row that are looked at
     std::vector<std::uint32_t> hits, frees;  // this frame's updates (slots)
     std::vector<Eigen::Vector3f> ray_ends;   // voxel units
     std::vector<std::uint8_t> ray_hit;
@@ -202,10 +213,13 @@ class VoxelMap {
 
   std::vector<RayWork> work_;  // one per thread
   std::vector<float> column_x_, column_y_,
-      column_z_;                      // per image column: ray direction part, voxel units
-  std::vector<Index> kernel_;         // offsets within the inflation radius
-  int kernel_reach_ = 0;              // their largest coordinate
-  std::vector<Index> nearest_first_;  // the same, by distance
+      column_z_;  // per image column: ray direction part, voxel units
+  struct KernelRow {
+    int dy, dz, half;  // offsets (x, dy, dz) for x in [-half, half]
+  };
+  std::vector<KernelRow> kernel_rows_;  // offsets within the inflation radius, as rows along x
+  int kernel_reach_ = 0;                // their largest coordinate
+  std::vector<Index> nearest_first_;    // the same, by distance
   MapUpdate update_;
 };
 
