@@ -46,12 +46,16 @@ int runMapBenchmark(const std::string& json_path) {
   sim::DepthCamera camera(mw, config.perception.camera, 1);
   std::vector<sim::DepthFrame> frames;
   std::vector<double> render_ms;
+  sim::DepthFrame latest;  // passes 1 and 2 render into one frame, as a flight does
   for (int pass = 0; pass < 3; ++pass)
     for (const auto& [p, yaw] : poses) {
       mw.setPose(p, Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())));
-      sim::DepthFrame f = camera.capture();
-      if (pass > 0) render_ms.push_back(f.render_ms);  // pass 0 warms up
-      if (pass == 0) frames.push_back(std::move(f));
+      if (pass == 0) {  // warms up, and keeps the frames for the map
+        frames.push_back(camera.capture());
+      } else {
+        camera.capture(latest);
+        render_ms.push_back(latest.render_ms);
+      }
     }
 
   // map integration of the same frames: into a fresh map (first frame of a region) and into a

@@ -68,8 +68,9 @@ void DepthRenderer::render(mjData* data, double max_range, std::vector<float>& d
   int kept = 0;
   for (int g = 0; g < scene_.ngeom; ++g) {
     const mjvGeom& geom = scene_.geoms[g];
-    bool keep = true;
-    if (geom.objtype == mjOBJ_GEOM) {
+    // only geoms are surfaces the camera sees: sites (markers) and other decor are not drawn
+    bool keep = geom.objtype == mjOBJ_GEOM;
+    if (keep) {
       const int id = geom.objid;
       if (model_->geom_bodyid[id] == exclude_body_) {
         keep = false;

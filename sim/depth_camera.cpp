@@ -40,8 +40,13 @@ DepthCamera::DepthCamera(MujocoWorld& world, const DepthCameraConfig& config, st
 DepthCamera::~DepthCamera() = default;
 
 DepthFrame DepthCamera::capture() {
-  const auto start = std::chrono::steady_clock::now();
   DepthFrame frame;
+  capture(frame);
+  return frame;
+}
+
+void DepthCamera::capture(DepthFrame& frame) {
+  const auto start = std::chrono::steady_clock::now();
   frame.intrinsics = intrinsics_;
   frame.image.width = config_.width;
   frame.image.height = config_.height;
@@ -75,7 +80,6 @@ DepthFrame DepthCamera::capture() {
   frame.world_from_optical.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
   frame.render_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  return frame;
 }
 
 }  // namespace quadsim::sim

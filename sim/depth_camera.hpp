@@ -54,6 +54,9 @@ class DepthCamera {
 
   /// Renders the current state (kinematics of `world` must be current).
   DepthFrame capture();
+  /// The same into `frame`, reusing its image's storage (a new 1.2 MB image per 640x480 frame
+  /// costs its page faults and zero fill every time).
+  void capture(DepthFrame& frame);
 
   const DepthCameraConfig& config() const { return config_; }
   const planner::map::CameraIntrinsics& intrinsics() const { return intrinsics_; }

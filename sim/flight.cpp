@@ -164,6 +164,7 @@ FlightResult fly(const FlightSetup& s) {
   // perception: depth camera and voxel map
   const bool autonomous = s.reference == ReferenceKind::kPlanner;
   std::unique_ptr<DepthCamera> camera;
+  DepthFrame frame;  // the latest depth frame (its storage reused frame after frame)
   if (cfg.perception.enabled || autonomous) {
     camera =
         std::make_unique<DepthCamera>(mw, cfg.perception.camera, s.seed ^ 0x9e3779b97f4a7c15ULL);
@@ -433,7 +434,7 @@ FlightResult fly(const FlightSetup& s) {
       next_timeline += 1.0 / loop.timeline_rate_hz;
     }
     if (camera && t >= next_depth) {
-      const DepthFrame frame = camera->capture();
+      camera->capture(frame);
       result.map->recenter(st.position);
       const auto integrate_start = std::chrono::steady_clock::now();
       result.map->integrate(frame.image, frame.intrinsics, frame.world_from_optical);
