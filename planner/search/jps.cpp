@@ -1,6 +1,7 @@
 #include "planner/search/jps.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <limits>
 #include <stdexcept>
@@ -50,6 +51,54 @@ void forLaterals(const Index& d, Fn&& fn) {
         if (lx || ly || lz) fn(Index(lx, ly, lz));
 }
 
+// a neighbour offset's number, 0..26 (13 is the voxel itself)
+int neighbourCode(const Index& o) { return (o.x() + 1) + 3 * (o.y() + 1) + 9 * (o.z() + 1); }
+
+// What the search needs of an arrival direction d, listed once (the loops above, run per
+// expansion, cost more than the expansion's other work): the natural successors
+// (forSubOffsets(d, false, true)), the lateral sides in forLaterals() order, per side the forced
+// successors (side plus forSubOffsets(d, true, true)) and the cells behind p that make the side
+// forced (side sub-combination plus forSubOffsets(d, true, false)). Same orders as the loops.
+// The forced-neighbour test's cells are neighbours of p, also listed by neighbourCode(): x + l
+// is p + d + l.
+struct DirectionTable {
+  int natural_count = 0, lateral_count = 0, forced_count = 0;
+  std::array<Index, 7> natural;
+  std::array<Index, 8> lateral;
+  std::array<std::array<Index, 4>, 8> forced;
+  std::array<int, 8> behind_count{};
+  std::array<std::array<Index, 3>, 8> behind;
+  std::array<int, 8> side_code;                   // p + d + l
+  std::array<std::array<int, 3>, 8> behind_code;  // p + behind
+};
+
+const DirectionTable& directionTable(const Index& d) {
+  static const std::array<DirectionTable, 27> tables = [] {
+    std::array<DirectionTable, 27> all;
+    for (int code = 0; code < 27; ++code) {
+      const Index d(code % 3 - 1, code / 3 % 3 - 1, code / 9 - 1);
+      DirectionTable& t = all[static_cast<size_t>(code)];
+      forSubOffsets(d, false, true, [&](const Index& sub) { t.natural[t.natural_count++] = sub; });
+      forLaterals(d, [&](const Index& l) {
+        const int k = t.lateral_count++;
+        t.lateral[k] = l;
+        t.side_code[k] = neighbourCode(d + l);
+        int f = 0;
+        forSubOffsets(d, true, true, [&](const Index& sub) { t.forced[k][f++] = sub + l; });
+        t.forced_count = f;
+        forSubOffsets(l, false, true, [&](const Index& lsub) {
+          forSubOffsets(d, true, false, [&](const Index& sub) {
+            t.behind_code[k][t.behind_count[k]] = neighbourCode(sub + lsub);
+            t.behind[k][t.behind_count[k]++] = sub + lsub;
+          });
+        });
+      });
+    }
+    return all;
+  }();
+  return tables[static_cast<size_t>((d.x() + 1) + 3 * (d.y() + 1) + 9 * (d.z() + 1))];
+}
+
 }  // namespace
 
 Jps::Jps(int lattice) : lattice_(lattice) {
@@ -84,21 +133,39 @@ std::uint32_t Jps::forcedLaterals(const Grid3& grid, const Index& p, const Index
   // every cell looked at behind lies in p's 3x3x3 neighbourhood: none is blocked when p is open
   if (open(grid, p)) return 0;
   // bit k: the k-th lateral side of forLaterals() is forced
+  const DirectionTable& t = directionTable(d);
   std::uint32_t mask = 0;
-  int bit = 0;
-  forLaterals(d, [&](const Index& l) {
-    const int k = bit++;
-    if (grid.blocked(x + l)) return;
+  const Index& n = grid.size();
+  if ((p.array() > 0).all() && (p.array() + 1 < n.array()).all()) {
+    // inside the grid's border every cell looked at is in the grid: cells by linear offset
+    if (neighbours_size_ != n) {
+      neighbours_size_ = n;
+      for (int code = 0; code < 27; ++code)
+        neighbour_offset_[static_cast<size_t>(code)] =
+            (code % 3 - 1) + (code / 3 % 3 - 1) * static_cast<long>(n.x()) +
+            (code / 9 - 1) * static_cast<long>(n.x()) * n.y();
+    }
+    const std::uint8_t* c = grid.data() + grid.linear(p);
+    for (int k = 0; k < t.lateral_count; ++k) {
+      if (c[neighbour_offset_[static_cast<size_t>(t.side_code[k])]]) continue;
+      for (int b = 0; b < t.behind_count[k]; ++b)
+        if (c[neighbour_offset_[static_cast<size_t>(t.behind_code[k][b])]]) {
+          mask |= 1u << k;
+          break;
+        }
+    }
+    return mask;
+  }
+  for (int k = 0; k < t.lateral_count; ++k) {
+    if (grid.blocked(x + t.lateral[k])) continue;
     // the neighbours on side l are reachable from p without x unless a cell behind, on a
     // sub-combination of l, is blocked
-    bool blocked_behind = false;
-    forSubOffsets(l, false, true, [&](const Index& lsub) {
-      forSubOffsets(d, true, false, [&](const Index& s) {
-        blocked_behind = blocked_behind || grid.blocked(p + s + lsub);
-      });
-    });
-    if (blocked_behind) mask |= 1u << k;
-  });
+    for (int b = 0; b < t.behind_count[k]; ++b)
+      if (grid.blocked(p + t.behind[k][b])) {
+        mask |= 1u << k;
+        break;
+      }
+  }
   return mask;
 }
 
@@ -370,13 +437,13 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
       for (const Index& dir : directions26()) successors.push_back(dir);
     } else {
       const Index d = signOf(x - grid.fromLinear(node.parent));
-      forSubOffsets(d, false, true, [&](const Index& sub) { successors.push_back(sub); });
+      const DirectionTable& t = directionTable(d);
+      successors.insert(successors.end(), t.natural.begin(), t.natural.begin() + t.natural_count);
       const std::uint32_t mask = forcedLaterals(grid, x - d, x, d);
-      int bit = 0;
-      forLaterals(d, [&](const Index& l) {
-        if ((mask >> bit++) & 1)
-          forSubOffsets(d, true, true, [&](const Index& sub) { successors.push_back(sub + l); });
-      });
+      for (int k = 0; k < t.lateral_count; ++k)
+        if ((mask >> k) & 1)
+          successors.insert(successors.end(), t.forced[k].begin(),
+                            t.forced[k].begin() + t.forced_count);
     }
     // the jumps first, their arena nodes fetched meanwhile (touched at random: cache misses),
     // then the nodes in the same order as the jumps

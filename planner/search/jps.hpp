@@ -1,6 +1,7 @@
 #pragma once
 // 3D jump point search on the 26-connected grid without corner cutting.
 
+#include <array>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -106,6 +107,9 @@ class Jps {
   std::uint32_t generation_ = 0;
   std::vector<long> run_cells_, planar_cells_;
   std::vector<std::pair<Index, Index>> jumps_;  // one expansion's jump points and directions
+  // linear offsets of the 26 neighbours (and the voxel) on grids of size neighbours_size_
+  std::array<long, 27> neighbour_offset_{};
+  Index neighbours_size_ = Index::Zero();
   long runs_computed_ = 0;
   std::uint64_t table_grid_ = 0;  // id and version of the grid the table was built on
   std::uint64_t table_version_ = 0;
