@@ -72,31 +72,35 @@ struct DirectionTable {
   std::array<std::array<int, 3>, 8> behind_code;  // p + behind
 };
 
-const DirectionTable& directionTable(const Index& d) {
-  static const std::array<DirectionTable, 27> tables = [] {
-    std::array<DirectionTable, 27> all;
-    for (int code = 0; code < 27; ++code) {
-      const Index d(code % 3 - 1, code / 3 % 3 - 1, code / 9 - 1);
-      DirectionTable& t = all[static_cast<size_t>(code)];
-      forSubOffsets(d, false, true, [&](const Index& sub) { t.natural[t.natural_count++] = sub; });
-      forLaterals(d, [&](const Index& l) {
-        const int k = t.lateral_count++;
-        t.lateral[k] = l;
-        t.side_code[k] = neighbourCode(d + l);
-        int f = 0;
-        forSubOffsets(d, true, true, [&](const Index& sub) { t.forced[k][f++] = sub + l; });
-        t.forced_count = f;
-        forSubOffsets(l, false, true, [&](const Index& lsub) {
-          forSubOffsets(d, true, false, [&](const Index& sub) {
-            t.behind_code[k][t.behind_count[k]] = neighbourCode(sub + lsub);
-            t.behind[k][t.behind_count[k]++] = sub + lsub;
-          });
+std::array<DirectionTable, 27> buildDirectionTables() {
+  std::array<DirectionTable, 27> all;
+  for (int code = 0; code < 27; ++code) {
+    const Index d(code % 3 - 1, code / 3 % 3 - 1, code / 9 - 1);
+    DirectionTable& t = all[static_cast<size_t>(code)];
+    forSubOffsets(d, false, true, [&](const Index& sub) { t.natural[t.natural_count++] = sub; });
+    forLaterals(d, [&](const Index& l) {
+      const int k = t.lateral_count++;
+      t.lateral[k] = l;
+      t.side_code[k] = neighbourCode(d + l);
+      int f = 0;
+      forSubOffsets(d, true, true, [&](const Index& sub) { t.forced[k][f++] = sub + l; });
+      t.forced_count = f;
+      forSubOffsets(l, false, true, [&](const Index& lsub) {
+        forSubOffsets(d, true, false, [&](const Index& sub) {
+          t.behind_code[k][t.behind_count[k]] = neighbourCode(sub + lsub);
+          t.behind[k][t.behind_count[k]++] = sub + lsub;
         });
       });
-    }
-    return all;
-  }();
-  return tables[static_cast<size_t>((d.x() + 1) + 3 * (d.y() + 1) + 9 * (d.z() + 1))];
+    });
+  }
+  return all;
+}
+
+// built at start-up (a function-local static would check its guard on every call)
+const std::array<DirectionTable, 27> kDirectionTables = buildDirectionTables();
+
+const DirectionTable& directionTable(const Index& d) {
+  return kDirectionTables[static_cast<size_t>(neighbourCode(d))];
 }
 
 }  // namespace
@@ -274,25 +278,23 @@ void Jps::invalidate(const Grid3& grid, const Index& lo, const Index& hi) {
   // - runs along d: starts up to L behind the box along d's axes, within one voxel of it
   //   along the others.
   // A run continued from a later voxel's entry (see straightRun) depends on that entry's
-  // cells, which lie on its own way within these bounds. Entries of an earlier generation are
-  // unknown anyway and stay so. (Test JumpPointTableForgetsWhatAChangeCanReachOnSparseMaps
-  // fails with one voxel less either way.)
+  // cells, which lie on its own way within these bounds. (Test
+  // JumpPointTableForgetsWhatAChangeCanReachOnSparseMaps fails with one voxel less either way.)
   const Index last = grid.size() - Index::Ones();
   // slot -1: openness, else a run-table slot
+  // Entries of an earlier generation are cleared too (harmless: they read as unknown anyway,
+  // and are reset on first use), so the loops do not branch per cell.
   const auto forget = [&](Index a, Index b, int slot) {
     a = a.cwiseMax(Index::Zero());
     b = b.cwiseMin(last);
+    const int n = b.x() - a.x() + 1;
     for (int z = a.z(); z <= b.z(); ++z)
       for (int y = a.y(); y <= b.y(); ++y) {
         RunCell* row = cells_.data() + grid.linear(Index(a.x(), y, z));
-        for (int x = 0; x <= b.x() - a.x(); ++x) {
-          RunCell& c = row[x];
-          if (c.stamp != generation_) continue;
-          if (slot < 0)
-            c.open = 0;
-          else
-            c.run[slot] = 0;
-        }
+        if (slot < 0)
+          for (int x = 0; x < n; ++x) row[x].open = 0;
+        else
+          for (int x = 0; x < n; ++x) row[x].run[slot] = 0;
       }
   };
   forget(lo - Index::Ones(), hi + Index::Ones(), -1);
