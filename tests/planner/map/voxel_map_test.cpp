@@ -258,6 +258,54 @@ TEST(VoxelMap, BandsOnThreadsGiveTheMapOfOneThread) {
   }
 }
 
+TEST(VoxelMap, PixelStrideIsTheSubsampledImage) {
+  // integrating every second pixel of each second row equals integrating the image made of
+  // those pixels, with the intrinsics scaled to it (fx, cx chosen so that both give the same
+  // ray directions to the bit): the pass that picks the pixels to look at skips by stride
+  CameraIntrinsics k;
+  k.width = 320;
+  k.height = 240;
+  k.fx = k.fy = 256;
+  k.cx = 160;
+  k.cy = 128;
+  CameraIntrinsics half = k;
+  half.width = 160;
+  half.height = 120;
+  half.fx = half.fy = 128;
+  half.cx = 80;
+  half.cy = 64;
+  DepthImage img{k.width, k.height, std::vector<float>(static_cast<size_t>(k.width) * k.height)};
+  DepthImage sub{half.width, half.height,
+                 std::vector<float>(static_cast<size_t>(half.width) * half.height)};
+  for (int v = 0; v < k.height; ++v)
+    for (int u = 0; u < k.width; ++u) {
+      float d = 2.0f + 1.2f * std::sin(u / 17.0f) * std::cos(v / 11.0f);
+      if ((u / 40 + v / 30) % 5 == 0) d = 0.0f;  // no return
+      if ((u * 7 + v * 3) % 97 == 0) d = 0.1f;   // nearer than min_range
+      img.depth[static_cast<size_t>(v) * k.width + u] = d;
+      if (u % 2 == 0 && v % 2 == 0) sub.depth[static_cast<size_t>(v / 2) * half.width + u / 2] = d;
+    }
+  VoxelMapParams strided = smallMap();
+  strided.pixel_stride = 2;
+  VoxelMap a(strided, Eigen::Vector3d(0, 0, 1)), b(smallMap(), Eigen::Vector3d(0, 0, 1));
+  for (int i = 0; i < 3; ++i) {
+    const auto T = lookingAlongX(Eigen::Vector3d(0.3 * i, 0.1 * i, 1.0 + 0.05 * i));
+    const MapUpdate ua = a.integrate(img, k, T), ub = b.integrate(sub, half, T);
+    EXPECT_EQ(ua.hit_voxels, ub.hit_voxels);
+    EXPECT_EQ(ua.free_voxels, ub.free_voxels);
+  }
+  const Index o = a.windowOrigin(), s = a.windowSize();
+  int occupied = 0;
+  for (int z = o.z(); z < o.z() + s.z(); ++z)
+    for (int y = o.y(); y < o.y() + s.y(); ++y)
+      for (int x = o.x(); x < o.x() + s.x(); ++x) {
+        const Index i(x, y, z);
+        ASSERT_EQ(a.state(i), b.state(i)) << i.transpose();
+        occupied += a.state(i) == Occupancy::kOccupied;
+      }
+  EXPECT_GT(occupied, 300);  // the scene is seen
+}
+
 TEST(VoxelMap, FramesFromOutsideTheWindowAreIgnored) {
   VoxelMap map(smallMap(), Eigen::Vector3d(0, 0, 1));
   const MapUpdate& u =
