@@ -56,14 +56,17 @@ class SearchArena {
 };
 
 /// An open-list entry (16 bytes: four children fill a cache line). Lowest f first, ties to the
-/// larger g. g is kept in single precision: it only breaks ties and tells stale entries (the
+/// larger g, then to the lower node: a total order, so the order entries come out in does not
+/// depend on how the list holds them. g is kept in single precision: it only breaks ties and tells stale entries (the
 /// node's g in the arena, in double precision, is the one searches compute with).
 struct OpenEntry {
   double f;
   float g;
   std::int32_t node;
   /// True when this entry comes out before `o`.
-  bool before(const OpenEntry& o) const { return f < o.f || (f == o.f && g > o.g); }
+  bool before(const OpenEntry& o) const {
+    return f < o.f || (f == o.f && (g > o.g || (g == o.g && node < o.node)));
+  }
 };
 
 /// The open list: a 4-ary heap kept across searches, so its storage is allocated once. Four
@@ -71,10 +74,38 @@ struct OpenEntry {
 /// children share a cache line (the list outgrows the caches on large searches).
 class OpenList {
  public:
-  void clear() { heap_.clear(); }
-  bool empty() const { return heap_.empty(); }
-  const OpenEntry& top() const { return heap_.front(); }
+  void clear() {
+    heap_.clear();
+    has_first_ = false;
+  }
+  bool empty() const { return !has_first_ && heap_.empty(); }
+  const OpenEntry& top() const { return has_first_ ? first_ : heap_.front(); }
+  /// An entry that comes out before all others waits beside the heap: in a search the best
+  /// successor is often the next node expanded, and then it never enters the heap.
   void push(const OpenEntry& e) {
+    if (has_first_) {
+      if (e.before(first_)) {
+        heapPush(first_);
+        first_ = e;
+      } else {
+        heapPush(e);
+      }
+    } else if (heap_.empty() || e.before(heap_.front())) {
+      first_ = e;
+      has_first_ = true;
+    } else {
+      heapPush(e);
+    }
+  }
+  void pop() {
+    if (has_first_)
+      has_first_ = false;
+    else
+      heapPop();
+  }
+
+ private:
+  void heapPush(const OpenEntry& e) {
     size_t i = heap_.size();
     heap_.push_back(e);
     while (i > 0) {
@@ -85,7 +116,7 @@ class OpenList {
     }
     heap_[i] = e;
   }
-  void pop() {
+  void heapPop() {
     const OpenEntry last = heap_.back();
     heap_.pop_back();
     const size_t n = heap_.size();
@@ -105,8 +136,9 @@ class OpenList {
     heap_[i] = last;
   }
 
- private:
   std::vector<OpenEntry> heap_;
+  OpenEntry first_{};  // when has_first_: before every entry of the heap
+  bool has_first_ = false;
 };
 
 /// Wall clock of one search and its budget checks.
