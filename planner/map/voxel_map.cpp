@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <climits>
 #include <cmath>
 #include <cstring>
@@ -347,6 +348,8 @@ void VoxelMap::castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w)
     const int* iz = iy + width;
     const int* cls = w.row_class.data();
     const std::uint8_t* look = w.row_look.data();
+    // eight bytes as one word: byte k is bits 8k..8k+7 on a little-endian machine
+    static_assert(std::endian::native == std::endian::little);
     for (int u8 = 0; u8 < width; u8 += 8) {
       std::uint64_t bytes;
       std::memcpy(&bytes, look + u8, 8);

@@ -75,6 +75,7 @@ struct DirectionTable {
 std::array<DirectionTable, 27> buildDirectionTables() {
   std::array<DirectionTable, 27> all;
   for (int code = 0; code < 27; ++code) {
+    if (code == 13) continue;  // no direction (every offset would be a lateral side of it)
     const Index d(code % 3 - 1, code / 3 % 3 - 1, code / 9 - 1);
     DirectionTable& t = all[static_cast<size_t>(code)];
     forSubOffsets(d, false, true, [&](const Index& sub) { t.natural[t.natural_count++] = sub; });
