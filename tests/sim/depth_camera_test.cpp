@@ -99,5 +99,26 @@ TEST(DepthCamera, NoiseGrowsWithTheSquareOfDepthAndIsSeeded) {
   EXPECT_NE(a, c);
 }
 
+TEST(DepthCamera, CaptureIntoAReusedFrameEqualsAFreshCapture) {
+  // the flight loop renders every frame into the one before's storage: nothing of the earlier
+  // frame may survive (pose, image), and the result is the fresh capture's
+  const worlds::World world =
+      worlds::loadWorld(std::string(QUADSIM_SOURCE_DIR) + "/worlds/default.yaml");
+  MujocoWorld mw(world, defaultModelPath(), 1000);
+  DepthCamera camera(mw, DepthCameraConfig{}, 1);
+  DepthFrame reused;
+  place(mw, Eigen::Vector3d(4.0, 0.0, 1.2), 0.0);
+  camera.capture(reused);
+  const std::vector<float> first = reused.image.depth;
+  place(mw, Eigen::Vector3d(12.0, 0.5, 1.0), 0.3);
+  camera.capture(reused);
+  const DepthFrame fresh = camera.capture();
+  EXPECT_EQ(reused.image.width, fresh.image.width);
+  EXPECT_EQ(reused.image.height, fresh.image.height);
+  EXPECT_EQ(reused.image.depth, fresh.image.depth);
+  EXPECT_TRUE(reused.world_from_optical.isApprox(fresh.world_from_optical));
+  EXPECT_NE(reused.image.depth, first);  // the second pose sees another scene
+}
+
 }  // namespace
 }  // namespace quadsim::sim
