@@ -30,6 +30,13 @@ VoxelMapParams smallMap() {
 
 const CameraIntrinsics kCamera = CameraIntrinsics::fromFovy(160, 120, 58);
 
+// a scene of varying depth at pixel (u, v), with no-return and too-near pixels
+float variedDepth(int u, int v) {
+  if ((u * 7 + v * 3) % 97 == 0) return 0.1f;   // nearer than min_range
+  if ((u / 40 + v / 30) % 5 == 0) return 0.0f;  // no return
+  return 2.0f + 1.2f * std::sin(u / 17.0f) * std::cos(v / 11.0f);
+}
+
 TEST(VoxelMap, WallBecomesOccupiedAndSpaceBeforeItFree) {
   VoxelMap map(smallMap(), Eigen::Vector3d(0, 0, 1));
   const auto T = lookingAlongX(Eigen::Vector3d(0, 0, 1));
@@ -218,12 +225,8 @@ TEST(VoxelMap, BandsOnThreadsGiveTheMapOfOneThread) {
   const CameraIntrinsics k = CameraIntrinsics::fromFovy(320, 240, 58);
   DepthImage img{k.width, k.height, std::vector<float>(static_cast<size_t>(k.width) * k.height)};
   for (int v = 0; v < k.height; ++v)
-    for (int u = 0; u < k.width; ++u) {
-      float d = 2.0f + 1.2f * std::sin(u / 17.0f) * std::cos(v / 11.0f);
-      if ((u / 40 + v / 30) % 5 == 0) d = 0.0f;  // no return
-      if ((u * 7 + v * 3) % 97 == 0) d = 0.1f;   // nearer than min_range
-      img.depth[static_cast<size_t>(v) * k.width + u] = d;
-    }
+    for (int u = 0; u < k.width; ++u)
+      img.depth[static_cast<size_t>(v) * k.width + u] = variedDepth(u, v);
   auto build = [&](int threads) {
     VoxelMapParams p = smallMap();
     p.threads = threads;
@@ -279,11 +282,9 @@ TEST(VoxelMap, PixelStrideIsTheSubsampledImage) {
                  std::vector<float>(static_cast<size_t>(half.width) * half.height)};
   for (int v = 0; v < k.height; ++v)
     for (int u = 0; u < k.width; ++u) {
-      float d = 2.0f + 1.2f * std::sin(u / 17.0f) * std::cos(v / 11.0f);
-      if ((u / 40 + v / 30) % 5 == 0) d = 0.0f;  // no return
-      if ((u * 7 + v * 3) % 97 == 0) d = 0.1f;   // nearer than min_range
-      img.depth[static_cast<size_t>(v) * k.width + u] = d;
-      if (u % 2 == 0 && v % 2 == 0) sub.depth[static_cast<size_t>(v / 2) * half.width + u / 2] = d;
+      img.depth[static_cast<size_t>(v) * k.width + u] = variedDepth(u, v);
+      if (u % 2 == 0 && v % 2 == 0)
+        sub.depth[static_cast<size_t>(v / 2) * half.width + u / 2] = variedDepth(u, v);
     }
   VoxelMapParams strided = smallMap();
   strided.pixel_stride = 2;
