@@ -57,8 +57,9 @@ class SearchArena {
 
 /// An open-list entry (16 bytes: four children fill a cache line). Lowest f first, ties to the
 /// larger g, then to the lower node: a total order, so the order entries come out in does not
-/// depend on how the list holds them. g is kept in single precision: it only breaks ties and tells stale entries (the
-/// node's g in the arena, in double precision, is the one searches compute with).
+/// depend on how the list holds them. g is kept in single precision: it only breaks ties and tells
+/// stale entries (the node's g in the arena, in double precision, is the one searches compute
+/// with).
 struct OpenEntry {
   double f;
   float g;
