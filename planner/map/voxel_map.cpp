@@ -379,7 +379,7 @@ void VoxelMap::castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w)
         // one ray per distinct end voxel: pixels ending in a voxel another pixel already ended in
         // are skipped (their paths run within a voxel of that pixel's). Pixels on the image border
         // always cast, so that the edges of the view frustum are cleared too.
-        const bool border = u == 0 || u + stride >= width || v == 0 || v + stride >= height;
+        const bool border = border_row || u == 0 || u + stride >= width;
         if (!border && idx == last_idx && hit == last_hit) continue;  // without touching memory
         last_idx = idx;
         last_hit = hit;

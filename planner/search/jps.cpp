@@ -51,45 +51,48 @@ void forLaterals(const Index& d, Fn&& fn) {
         if (lx || ly || lz) fn(Index(lx, ly, lz));
 }
 
-// a neighbour offset's number, 0..26 (13 is the voxel itself)
+// a neighbour offset's number, 0..26 (13 is the voxel itself), and back
 int neighbourCode(const Index& o) { return (o.x() + 1) + 3 * (o.y() + 1) + 9 * (o.z() + 1); }
+const std::array<Index, 27> kNeighbourOffsets = [] {
+  std::array<Index, 27> o;
+  for (int code = 0; code < 27; ++code)
+    o[code] = Index(code % 3 - 1, code / 3 % 3 - 1, code / 9 - 1);
+  return o;
+}();
+const Index& neighbourOffset(int code) { return kNeighbourOffsets[static_cast<size_t>(code)]; }
 
 // What the search needs of an arrival direction d, listed once (the loops above, run per
 // expansion, cost more than the expansion's other work): the natural successors
 // (forSubOffsets(d, false, true)), the lateral sides in forLaterals() order, per side the forced
 // successors (side plus forSubOffsets(d, true, true)) and the cells behind p that make the side
 // forced (side sub-combination plus forSubOffsets(d, true, false)). Same orders as the loops.
-// The forced-neighbour test's cells are neighbours of p, also listed by neighbourCode(): x + l
-// is p + d + l.
+// The forced-neighbour test's cells are neighbours of p, listed by neighbourCode(): the side's
+// first cell x + l is p + d + l.
 struct DirectionTable {
   int natural_count = 0, lateral_count = 0, forced_count = 0;
   std::array<Index, 7> natural;
-  std::array<Index, 8> lateral;
   std::array<std::array<Index, 4>, 8> forced;
+  std::array<int, 8> side_code;  // p + d + l
   std::array<int, 8> behind_count{};
-  std::array<std::array<Index, 3>, 8> behind;
-  std::array<int, 8> side_code;                   // p + d + l
-  std::array<std::array<int, 3>, 8> behind_code;  // p + behind
+  std::array<std::array<int, 3>, 8> behind_code;  // p + sub-combination of l + sub-offset of d
 };
 
 std::array<DirectionTable, 27> buildDirectionTables() {
   std::array<DirectionTable, 27> all;
   for (int code = 0; code < 27; ++code) {
     if (code == 13) continue;  // no direction (every offset would be a lateral side of it)
-    const Index d(code % 3 - 1, code / 3 % 3 - 1, code / 9 - 1);
+    const Index& d = neighbourOffset(code);
     DirectionTable& t = all[static_cast<size_t>(code)];
     forSubOffsets(d, false, true, [&](const Index& sub) { t.natural[t.natural_count++] = sub; });
     forLaterals(d, [&](const Index& l) {
       const int k = t.lateral_count++;
-      t.lateral[k] = l;
       t.side_code[k] = neighbourCode(d + l);
       int f = 0;
       forSubOffsets(d, true, true, [&](const Index& sub) { t.forced[k][f++] = sub + l; });
       t.forced_count = f;
       forSubOffsets(l, false, true, [&](const Index& lsub) {
         forSubOffsets(d, true, false, [&](const Index& sub) {
-          t.behind_code[k][t.behind_count[k]] = neighbourCode(sub + lsub);
-          t.behind[k][t.behind_count[k]++] = sub + lsub;
+          t.behind_code[k][t.behind_count[k]++] = neighbourCode(sub + lsub);
         });
       });
     });
@@ -133,8 +136,7 @@ bool Jps::open(const Grid3& grid, const Index& p) {
   return c.open == 1;
 }
 
-std::uint32_t Jps::forcedLaterals(const Grid3& grid, const Index& p, const Index& x,
-                                  const Index& d) {
+std::uint32_t Jps::forcedLaterals(const Grid3& grid, const Index& p, const Index& d) {
   // every cell looked at behind lies in p's 3x3x3 neighbourhood: none is blocked when p is open
   if (open(grid, p)) return 0;
   // bit k: the k-th lateral side of forLaterals() is forced
@@ -143,18 +145,12 @@ std::uint32_t Jps::forcedLaterals(const Grid3& grid, const Index& p, const Index
   const Index& n = grid.size();
   if ((p.array() > 0).all() && (p.array() + 1 < n.array()).all()) {
     // inside the grid's border every cell looked at is in the grid: cells by linear offset
-    if (neighbours_size_ != n) {
-      neighbours_size_ = n;
-      for (int code = 0; code < 27; ++code)
-        neighbour_offset_[static_cast<size_t>(code)] =
-            (code % 3 - 1) + (code / 3 % 3 - 1) * static_cast<long>(n.x()) +
-            (code / 9 - 1) * static_cast<long>(n.x()) * n.y();
-    }
+    // (neighbour_linear_, set for the grid by search())
     const std::uint8_t* c = grid.data() + grid.linear(p);
     for (int k = 0; k < t.lateral_count; ++k) {
-      if (c[neighbour_offset_[static_cast<size_t>(t.side_code[k])]]) continue;
+      if (c[neighbour_linear_[static_cast<size_t>(t.side_code[k])]]) continue;
       for (int b = 0; b < t.behind_count[k]; ++b)
-        if (c[neighbour_offset_[static_cast<size_t>(t.behind_code[k][b])]]) {
+        if (c[neighbour_linear_[static_cast<size_t>(t.behind_code[k][b])]]) {
           mask |= 1u << k;
           break;
         }
@@ -162,11 +158,11 @@ std::uint32_t Jps::forcedLaterals(const Grid3& grid, const Index& p, const Index
     return mask;
   }
   for (int k = 0; k < t.lateral_count; ++k) {
-    if (grid.blocked(x + t.lateral[k])) continue;
+    if (grid.blocked(p + neighbourOffset(t.side_code[k]))) continue;
     // the neighbours on side l are reachable from p without x unless a cell behind, on a
     // sub-combination of l, is blocked
     for (int b = 0; b < t.behind_count[k]; ++b)
-      if (grid.blocked(p + t.behind[k][b])) {
+      if (grid.blocked(p + neighbourOffset(t.behind_code[k][b]))) {
         mask |= 1u << k;
         break;
       }
@@ -174,8 +170,8 @@ std::uint32_t Jps::forcedLaterals(const Grid3& grid, const Index& p, const Index
   return mask;
 }
 
-bool Jps::forced(const Grid3& grid, const Index& p, const Index& x, const Index& d) {
-  return forcedLaterals(grid, p, x, d) != 0;
+bool Jps::forced(const Grid3& grid, const Index& p, const Index& d) {
+  return forcedLaterals(grid, p, d) != 0;
 }
 
 // stores a run's result for each of its voxels: `result` belongs to the last one, and each
@@ -213,7 +209,7 @@ int Jps::straightRun(const Grid3& grid, const Index& start, const Index& d) {
     }
     const Index p = x;
     x += d;
-    if (onLattice(x, d, lattice_ - 1) || forced(grid, p, x, d)) {
+    if (onLattice(x, d, lattice_ - 1) || forced(grid, p, d)) {
       result = 1;
       break;
     }
@@ -252,7 +248,7 @@ int Jps::planarRun(const Grid3& grid, const Index& start, const Index& d) {
     }
     const Index p = x;
     x += d;
-    if (onLattice(x, d, lattice_ - 1) || forced(grid, p, x, d) || straightRun(grid, x, e1) > 0 ||
+    if (onLattice(x, d, lattice_ - 1) || forced(grid, p, d) || straightRun(grid, x, e1) > 0 ||
         straightRun(grid, x, e2) > 0) {
       result = 1;
       break;
@@ -366,7 +362,7 @@ bool Jps::jump(const Grid3& grid, Index x, const Index& d, const Index& goal, In
     if (!moveAllowed(grid, x, d)) return false;
     const Index p = x;
     x += d;
-    if (x == goal || onLattice(x, d, lattice_ - 1) || forced(grid, p, x, d)) {
+    if (x == goal || onLattice(x, d, lattice_ - 1) || forced(grid, p, d)) {
       out = x;
       return true;
     }
@@ -397,6 +393,12 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
   if (grid.blocked(start)) return finish(SearchStatus::kStartOccupied);
   if (grid.blocked(goal)) return finish(SearchStatus::kGoalOccupied);
   arena_.prepare(grid.cellCount());
+  for (int code = 0; code < 27; ++code) {
+    const Index& o = neighbourOffset(code);
+    neighbour_linear_[static_cast<size_t>(code)] =
+        o.x() +
+        static_cast<long>(grid.size().x()) * (o.y() + static_cast<long>(grid.size().y()) * o.z());
+  }
   // the run table (0: not known) stays valid across searches on the same, unchanged grid
   if (table_grid_ != grid.id() || table_version_ != grid.version()) {
     // a new generation: every voxel's entries are unknown until first used. The storage only
@@ -442,7 +444,7 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
       const Index d = signOf(x - grid.fromLinear(node.parent));
       const DirectionTable& t = directionTable(d);
       successors.insert(successors.end(), t.natural.begin(), t.natural.begin() + t.natural_count);
-      const std::uint32_t mask = forcedLaterals(grid, x - d, x, d);
+      const std::uint32_t mask = forcedLaterals(grid, x - d, d);
       for (int k = 0; k < t.lateral_count; ++k)
         if ((mask >> k) & 1)
           successors.insert(successors.end(), t.forced[k].begin(),

@@ -68,9 +68,10 @@ class Jps {
   void adoptVersion(const Grid3& grid);
 
  private:
-  bool forced(const Grid3& grid, const Index& p, const Index& x, const Index& d);
-  /// Bit mask of the forced lateral sides of x reached from p by d (see the class comment).
-  std::uint32_t forcedLaterals(const Grid3& grid, const Index& p, const Index& x, const Index& d);
+  bool forced(const Grid3& grid, const Index& p, const Index& d);
+  /// Bit mask of the forced lateral sides of x = p + d reached from p by d (see the class
+  /// comment).
+  std::uint32_t forcedLaterals(const Grid3& grid, const Index& p, const Index& d);
   /// Runs from `x` along `d`; on finding a jump point writes it to `out` and returns true.
   bool jump(const Grid3& grid, Index x, const Index& d, const Index& goal, Index& out);
   /// Straight runs, memoized: steps from `x` along axis direction `d` to the
@@ -107,9 +108,8 @@ class Jps {
   std::uint32_t generation_ = 0;
   std::vector<long> run_cells_, planar_cells_;
   std::vector<std::pair<Index, Index>> jumps_;  // one expansion's jump points and directions
-  // linear offsets of the 26 neighbours (and the voxel) on grids of size neighbours_size_
-  std::array<long, 27> neighbour_offset_{};
-  Index neighbours_size_ = Index::Zero();
+  // linear offsets of the 26 neighbours (and the voxel) on the grid being searched
+  std::array<long, 27> neighbour_linear_{};
   long runs_computed_ = 0;
   std::uint64_t table_grid_ = 0;  // id and version of the grid the table was built on
   std::uint64_t table_version_ = 0;
