@@ -203,13 +203,15 @@ int Jps::straightRun(const Grid3& grid, const Index& start, const Index& d) {
   int result;
   while (true) {
     run_cells_.push_back(grid.linear(x));
-    if (!moveAllowed(grid, x, d)) {
+    // an open voxel (itself and its 26 neighbours free) allows every move and forces nothing
+    const bool x_open = open(grid, x);
+    if (!x_open && !moveAllowed(grid, x, d)) {
       result = -1;  // blocked right after the last voxel
       break;
     }
     const Index p = x;
     x += d;
-    if (onLattice(x, d, lattice_ - 1) || forced(grid, p, d)) {
+    if (onLattice(x, d, lattice_ - 1) || (!x_open && forced(grid, p, d))) {
       result = 1;
       break;
     }
@@ -242,14 +244,15 @@ int Jps::planarRun(const Grid3& grid, const Index& start, const Index& d) {
   int result;
   while (true) {
     cells.push_back(grid.linear(x));
-    if (!moveAllowed(grid, x, d)) {
+    const bool x_open = open(grid, x);  // as in straightRun
+    if (!x_open && !moveAllowed(grid, x, d)) {
       result = -1;
       break;
     }
     const Index p = x;
     x += d;
-    if (onLattice(x, d, lattice_ - 1) || forced(grid, p, d) || straightRun(grid, x, e1) > 0 ||
-        straightRun(grid, x, e2) > 0) {
+    if (onLattice(x, d, lattice_ - 1) || (!x_open && forced(grid, p, d)) ||
+        straightRun(grid, x, e1) > 0 || straightRun(grid, x, e2) > 0) {
       result = 1;
       break;
     }
@@ -359,10 +362,11 @@ bool Jps::jump(const Grid3& grid, Index x, const Index& d, const Index& goal, In
     return false;
   }
   while (true) {
-    if (!moveAllowed(grid, x, d)) return false;
+    const bool x_open = open(grid, x);  // as in straightRun
+    if (!x_open && !moveAllowed(grid, x, d)) return false;
     const Index p = x;
     x += d;
-    if (x == goal || onLattice(x, d, lattice_ - 1) || forced(grid, p, d)) {
+    if (x == goal || onLattice(x, d, lattice_ - 1) || (!x_open && forced(grid, p, d))) {
       out = x;
       return true;
     }
