@@ -15,9 +15,10 @@ void ObstacleTable::build(const Grid3& grid) {
   const size_t n = static_cast<size_t>(grid.cellCount());
   count_.resize(n);  // every entry is counted below
   const int h = half_, nx = size_.x(), ny = size_.y(), nz = size_.z();
-  // The same three passes as count(), over the whole grid: its rows, planes and the grid
-  // itself are contiguous, so each pass adds shifted copies of one long array (vectorized
-  // loops of the grid's length instead of one per row), a term where the shift stays inside.
+  // The three passes of count() over the whole grid, in fewer operations: pass x adds shifted
+  // copies of the grid as one long array (its rows are contiguous: vectorized loops of the
+  // grid's length instead of one per row) and then mends the row ends; passes y and z slide a
+  // window along each plane and along the grid (two operations per voxel instead of 2h).
   along_x_.resize(n);
   along_xy_.resize(n);
   const std::uint8_t* cells = grid.data();
@@ -42,24 +43,35 @@ void ObstacleTable::build(const Grid3& grid) {
         if (first - k >= 0) a[first] -= cells[first - k];
         if (last + k < static_cast<long>(n)) a[last] -= cells[last + k];
       }
-  // pass y: within each plane, rows k apart
-  const size_t plane = static_cast<size_t>(nx) * ny;
-  for (size_t i = 0; i < n; ++i) b[i] = a[i];
-  for (int k = 1; k <= h && k < ny; ++k) {
-    const size_t off = static_cast<size_t>(k) * nx, len = plane - off;
-    for (size_t p = 0; p < n; p += plane) {
-      std::uint16_t* out = b + p;
-      const std::uint8_t* in = a + p;
-      for (size_t i = 0; i < len; ++i) out[i] += in[i + off];
-      for (size_t i = 0; i < len; ++i) out[i + off] += in[i];
+  // passes y and z: sliding windows of 2h + 1 rows (planes). Each row (plane) of sums is the one
+  // before, plus the row (plane) entering the window, minus the one leaving it
+  const size_t row = static_cast<size_t>(nx), plane = row * ny;
+  for (size_t p = 0; p < n; p += plane) slide(a + p, b + p, row, ny, h);
+  slide(b, c, plane, nz, h);
+}
+
+template <typename In>
+void ObstacleTable::slide(const In* in, std::uint16_t* out, size_t len, int count, int h) {
+  // the first line: lines 0..h
+  std::copy(in, in + len, out);
+  for (int k = 1; k <= h && k < count; ++k)
+    for (size_t i = 0; i < len; ++i) out[i] += in[static_cast<size_t>(k) * len + i];
+  for (int j = 1; j < count; ++j) {
+    std::uint16_t* o = out + static_cast<size_t>(j) * len;
+    const std::uint16_t* before = o - len;
+    const bool enters = j + h < count, leaves = j - h - 1 >= 0;
+    const In* enter = enters ? in + static_cast<size_t>(j + h) * len : nullptr;
+    const In* leave = leaves ? in + static_cast<size_t>(j - h - 1) * len : nullptr;
+    if (enters && leaves) {
+      for (size_t i = 0; i < len; ++i)
+        o[i] = static_cast<std::uint16_t>(before[i] + enter[i] - leave[i]);
+    } else {
+      std::copy(before, before + len, o);
+      if (enters)
+        for (size_t i = 0; i < len; ++i) o[i] += enter[i];
+      if (leaves)
+        for (size_t i = 0; i < len; ++i) o[i] -= leave[i];
     }
-  }
-  // pass z: planes k apart
-  std::copy(b, b + n, c);
-  for (int k = 1; k <= h && k < nz; ++k) {
-    const size_t off = static_cast<size_t>(k) * plane, len = n - off;
-    for (size_t i = 0; i < len; ++i) c[i] += b[i + off];
-    for (size_t i = 0; i < len; ++i) c[i + off] += b[i];
   }
 }
 

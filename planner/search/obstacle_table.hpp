@@ -17,8 +17,10 @@ namespace quadsim::planner::search {
 ///
 /// The table keeps each voxel's count of occupied voxels in its cube (two bytes per voxel), so a
 /// query is one lookup. Counting is a separable box sum: along x, then y, then z, each pass
-/// adding 2h + 1 rows of the one before (vectorized). A build counts every voxel; after a change
-/// only the voxels whose cube holds a changed voxel (the box grown by h) are counted again.
+/// adding 2h + 1 rows of the one before (vectorized; a build slides the window along y and z
+/// instead, adding the row entering it and taking away the one leaving). A build counts every
+/// voxel; after a change only the voxels whose cube holds a changed voxel (the box grown by h)
+/// are counted again.
 /// (Earlier versions kept a summed-volume table: eight scattered lookups per query, and an
 /// update had to recompute every entry beyond the change's low corner, up to the whole table.)
 class ObstacleTable {
@@ -40,6 +42,10 @@ class ObstacleTable {
  private:
   /// Counts the voxels of [lo, hi] (clipped to the grid) from the grid.
   void count(const Grid3& grid, Index lo, Index hi);
+  /// out line j = the sum of in lines j - h .. j + h (those among 0 .. count - 1), lines of
+  /// `len` values one after the other (build's passes along y and z).
+  template <typename In>
+  static void slide(const In* in, std::uint16_t* out, size_t len, int count, int h);
 
   int half_;
   Index size_ = Index::Zero();
