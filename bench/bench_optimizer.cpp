@@ -125,34 +125,34 @@ nlohmann::json runDensity(int cylinders, int trials, planner::optimize::Solver s
 int runOptimizerBenchmark(const std::string& json_path, int trials) {
   using planner::optimize::Solver;
   nlohmann::json densities = nlohmann::json::array(), gd = nlohmann::json::array(),
-                 greedy = nlohmann::json::array();
+                 admissible = nlohmann::json::array();
   const double lambda_heur = planner::search::MJpsParams{}.lambda_heur;
   for (int cylinders : {10, 20, 30}) {
-    // the defaults (L-BFGS, λ_Heur 2) give `densities`; gradient descent, and the greedier
-    // front end (λ_Heur 1), run the same worlds
+    // the defaults (L-BFGS, λ_Heur 1.5) give `densities`; gradient descent, and the front end
+    // at λ_Heur 2 (admissible at λ = 0, the default until session 8), run the same worlds
     densities.push_back(runDensity(cylinders, trials, Solver::kLbfgs, lambda_heur));
     gd.push_back(runDensity(cylinders, trials, Solver::kGradientDescent, lambda_heur));
-    greedy.push_back(runDensity(cylinders, trials, Solver::kLbfgs, 1.0));
+    admissible.push_back(runDensity(cylinders, trials, Solver::kLbfgs, 2.0));
     std::fprintf(stderr,
                  "[bench optimizer] %d cylinders: success L-BFGS %.2f, gradient descent %.2f, "
-                 "L-BFGS with lambda_heur 1 %.2f\n",
+                 "L-BFGS with lambda_heur 2 %.2f\n",
                  cylinders, densities.back()["success_rate"].get<double>(),
                  gd.back()["success_rate"].get<double>(),
-                 greedy.back()["success_rate"].get<double>());
+                 admissible.back()["success_rate"].get<double>());
   }
   nlohmann::json j = preamble("optimizer");
   j["solver"] = planner::optimize::toString(Solver::kLbfgs);
   j["densities"] = densities;
   j["gradient_descent"] = gd;
-  j["lambda_heur_1"] = greedy;
+  j["lambda_heur_2"] = admissible;
   j["setup"] =
       "0.1 m grid, cylinders r 0.25-0.55 m as seen (0.15-0.45 + 0.1 inflation) in x 1..7, y -3..3, "
       "ceiling 2.5 m; start (0,0,1), goal (7.5,0,1), from rest to rest; vmax 2 m/s, amax 3 m/s2; "
       "cold start: one planner for all trials as in flight (memory reused), each trial's map a "
       "new grid, so the M-JPS tables start empty; straight-line initial spline at 1.5 m/s, 0.2 s "
       "knots; planner::manager::LocalPlanner: M-JPS + shortcuts, optimizer (`densities`: L-BFGS, "
-      "`gradient_descent`: Barzilai-Borwein gradient descent on the same worlds; `lambda_heur_1`: "
-      "L-BFGS behind the greedier front end, M-JPS with lambda_heur 1), time "
+      "`gradient_descent`: Barzilai-Borwein gradient descent on the same worlds; `lambda_heur_2`: "
+      "L-BFGS behind M-JPS with lambda_heur 2 from the first search), time "
       "reallocation, up to 4 attempts with λ fed back (slower guesses after the second); success = "
       "sampled every 0.01 s "
       "collision-free on the inflated grid and within 1.05x the limits";

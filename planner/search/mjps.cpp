@@ -77,10 +77,16 @@ int checkedLattice(int lattice) {
 }  // namespace
 
 MJps::MJps(const MJpsParams& p)
-    : params_(p), jps_(checkedLattice(p.lattice)), table_(p.density_half_size), lambda_(p.lambda) {
+    : params_(p),
+      jps_(checkedLattice(p.lattice)),
+      table_(p.density_half_size),
+      lambda_(p.lambda),
+      lambda_heur_(p.lambda_heur) {
   if (!(p.lambda >= 0 && p.lambda <= p.lambda_max))
     throw std::invalid_argument("M-JPS: need 0 <= lambda <= lambda_max");
   if (!(p.lambda_heur > 0)) throw std::invalid_argument("M-JPS: lambda_heur must be > 0");
+  if (!(p.lambda_heur_feedback > 0))
+    throw std::invalid_argument("M-JPS: lambda_heur_feedback must be > 0");
   if (!(p.lambda_step > 0)) throw std::invalid_argument("M-JPS: lambda_step must be > 0");
 }
 
@@ -93,7 +99,7 @@ SearchResult MJps::search(const Grid3& grid, const Index& start, const Index& go
     table_grid_ = grid.id();
     table_version_ = grid.version();
   }
-  DensityHeuristic h(table_, lambda_, params_.lambda_heur);
+  DensityHeuristic h(table_, lambda_, lambda_heur_);
   SearchResult r = jps_.search(grid, start, goal, params, &h);
   last_lambda_ = h.lambda();
   last_adjustments_ = h.adjustments();
@@ -113,6 +119,7 @@ void MJps::mapChanged(const Grid3& grid, const Index& lo, const Index& hi) {
 SearchResult MJps::replanWithHigherLambda(const Grid3& grid, const Index& from, const Index& to,
                                           const SearchParams& params) {
   lambda_ = std::min(params_.lambda_max, lambda_ + params_.lambda_step);
+  lambda_heur_ = params_.lambda_heur_feedback;
   return search(grid, from, to, params);
 }
 

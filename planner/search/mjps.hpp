@@ -10,12 +10,13 @@ namespace quadsim::planner::search {
 
 /// M-JPS parameters.
 struct MJpsParams {
-  double lambda = 1.0;        ///< initial density weight λ of eq. (10), [0, lambda_max]
-  double lambda_heur = 2.0;   ///< λ_Heur of eq. (10), > 0. At 2 the λ = 0 heuristic
-                              ///< (Euclidean + Chebyshev) / 2 is admissible and consistent and
-                              ///< M-JPS is JPS. Below 2 the search is greedier: paths within
-                              ///< max(1, 2 / λ_Heur)(1 + λ) of the optimum, found with fewer
-                              ///< expansions (at 1: 3-10x faster on forests, README.md)
+  double lambda = 1.0;  ///< initial density weight λ of eq. (10), [0, lambda_max]
+  /// λ_Heur of eq. (10), > 0: the scale of the heuristic. At 2 the λ = 0 heuristic (Euclidean
+  /// + Chebyshev) / 2 is admissible and consistent and M-JPS is JPS; below 2 the search is
+  /// greedier: paths within max(1, 2 / λ_Heur)(1 + λ) of the optimum, found with fewer
+  /// expansions. 1.5 flies as well as 2 when feedback returns to 2 (lambda_heur_feedback) and
+  /// plans several times faster (README.md)
+  double lambda_heur = 1.5;
   int density_half_size = 2;  ///< voxels: the region R of eq. (9) is a (2h+1)³ cube (0.5 m
                               ///< at 0.1 m voxels: about the vehicle's size)
   int lattice = 16;           ///< period of the jump-point lattice that bounds runs (a power
@@ -24,6 +25,9 @@ struct MJpsParams {
                               ///< for longer runs (README.md); JPS alone uses 8
   double lambda_max = 4.0;    ///< feedback never raises λ above this
   double lambda_step = 0.5;   ///< feedback raises λ by this much per request
+  /// λ_Heur of the searches after back-end feedback, > 0: when the back end fails on a greedy
+  /// path, the next one is planned closer to the optimum as well as farther from obstacles
+  double lambda_heur_feedback = 2.0;
 };
 
 /// M-JPS. Not thread-safe; one instance per planner.
@@ -43,14 +47,19 @@ class MJps {
 
   /// Back-end feedback (Alg. 1 line 11, the paper's local re-partitioning): the optimizer
   /// could not make the path from `from` to `to` feasible, so λ rises by lambda_step (up to
-  /// lambda_max) and that sub-segment is planned again. λ stays raised for later searches until
-  /// resetLambda(); the manager resets it after a plan succeeds.
+  /// lambda_max), λ_Heur becomes lambda_heur_feedback, and that sub-segment is planned again.
+  /// Both stay so for later searches until resetLambda(); the local planner resets them at the
+  /// start of every problem.
   SearchResult replanWithHigherLambda(const Grid3& grid, const Index& from, const Index& to,
                                       const SearchParams& params = {});
-  /// Back to the configured initial λ.
-  void resetLambda() { lambda_ = params_.lambda; }
+  /// Back to the configured initial λ and λ_Heur.
+  void resetLambda() {
+    lambda_ = params_.lambda;
+    lambda_heur_ = params_.lambda_heur;
+  }
 
   double lambda() const { return lambda_; }               ///< λ at the start of the next search
+  double lambdaHeur() const { return lambda_heur_; }      ///< λ_Heur of the next search
   double lastLambdaUsed() const { return last_lambda_; }  ///< λ at the end of the last search
   int lastMonotonicityAdjustments() const { return last_adjustments_; }
   const ObstacleTable& obstacleTable() const { return table_; }
@@ -63,6 +72,7 @@ class MJps {
   std::uint64_t table_grid_ = 0;  // id and version of the grid the table was built on
   std::uint64_t table_version_ = 0;
   double lambda_;
+  double lambda_heur_;
   double last_lambda_ = 0;
   int last_adjustments_ = 0;
 };

@@ -143,13 +143,13 @@ Grid3 forest(std::mt19937_64& rng, int cylinders) {
 }
 
 // M-JPS finds a path whenever A* does, within the bound max(1, 2 / λ_Heur)(1 + λ) of the
-// optimum (mjps.cpp), for the default λ_Heur = 2 and the greedier 1; on cluttered maps and
+// optimum (mjps.cpp), for λ_Heur = 2, the default 1.5 and the greedier 1; on cluttered maps and
 // on forests (where, before closed jump points were reopened, goals in plain sight were
 // reported unreachable)
 TEST(MJps, FindsAPathWhenAStarDoesWithinItsBound) {
   std::mt19937_64 rng(6);
   AStar astar;
-  for (const double lambda_heur : {1.0, 2.0})  // greedier, and the default (admissible at λ 0)
+  for (const double lambda_heur : {1.0, 1.5, 2.0})  // greedier, the default, admissible at λ 0
     for (const double lambda : {0.5, 1.0}) {
       MJpsParams p;
       p.lambda_heur = lambda_heur;
@@ -330,14 +330,22 @@ TEST(MJps, FeedbackRaisesLambdaWithinItsBoundAndResets) {
   p.lambda = 1.0;
   p.lambda_step = 1.5;
   p.lambda_max = 3.0;
+  p.lambda_heur = 1.25;
+  p.lambda_heur_feedback = 1.75;
   MJps mjps(p);
+  EXPECT_DOUBLE_EQ(mjps.lambdaHeur(), 1.25);
   mjps.replanWithHigherLambda(g, Index(0, 0, 0), Index(19, 19, 2));
   EXPECT_DOUBLE_EQ(mjps.lambda(), 2.5);
+  EXPECT_DOUBLE_EQ(mjps.lambdaHeur(), 1.75);
   mjps.replanWithHigherLambda(g, Index(0, 0, 0), Index(19, 19, 2));
   EXPECT_DOUBLE_EQ(mjps.lambda(), 3.0);
   mjps.resetLambda();
   EXPECT_DOUBLE_EQ(mjps.lambda(), 1.0);
+  EXPECT_DOUBLE_EQ(mjps.lambdaHeur(), 1.25);
   p.lambda = 5.0;
+  EXPECT_THROW(MJps{p}, std::invalid_argument);
+  p.lambda = 1.0;
+  p.lambda_heur_feedback = 0.0;
   EXPECT_THROW(MJps{p}, std::invalid_argument);
 }
 
