@@ -17,9 +17,9 @@ namespace {
 // inequality where f_dens falls sharply far from the goal. When an edge fails, λ is lowered to
 // the largest value that satisfies it, and the search goes on with that λ. Bound: h / W is
 // consistent, so without reopening closed nodes the path costs at most max(1, W) times the
-// optimum. λ_Heur = 2, λ = 0 is JPS (W = 1, the optimum); the defaults λ_Heur = 2, λ = 1 give
-// W = 2; λ_Heur = 1, λ = 1 gives W = 4 in the worst case, and paths a few percent longer than
-// the optimum in forests (README.md), found with far fewer expansions.
+// optimum. λ_Heur = 2, λ = 0 is JPS (W = 1, the optimum); the defaults λ_Heur = 1.5, λ = 1 give
+// W = 8/3 (after feedback, λ_Heur = 2 and λ = 1.5: W = 2.5); λ_Heur = 1, λ = 1 gives W = 4 in the
+// worst case. Paths are a few percent longer than the optimum in forests (README.md).
 class DensityHeuristic final : public Jps::Heuristic {
  public:
   DensityHeuristic(const ObstacleTable& table, double lambda, double lambda_heur)
