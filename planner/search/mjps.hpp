@@ -15,7 +15,7 @@ struct MJpsParams {
   /// + Chebyshev) / 2 is admissible and consistent and M-JPS is JPS; below 2 the search is
   /// greedier: paths within max(1, 2 / λ_Heur)(1 + λ) of the optimum, found with fewer
   /// expansions. 1.5 flies as well as 2 when feedback returns to 2 (lambda_heur_feedback) and
-  /// plans several times faster (README.md)
+  /// plans faster: 1.1-2.5x on quadsim bench optimizer, the most at low density (README.md)
   double lambda_heur = 1.5;
   int density_half_size = 2;  ///< voxels: the region R of eq. (9) is a (2h+1)³ cube (0.5 m
                               ///< at 0.1 m voxels: about the vehicle's size)
