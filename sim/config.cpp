@@ -242,7 +242,7 @@ std::vector<Field> fields(Config& c) {
   f.push_back(number("planner.frontend.lambda_heur", &lp.frontend.lambda_heur, 0.1, 100,
                      "λ_Heur of eq. 10"));
   f.push_back(number("planner.frontend.lambda_heur_feedback", &lp.frontend.lambda_heur_feedback,
-                     0.1, 100, "λ_Heur of the searches after back-end feedback"));
+                     0.1, 100, "λ_Heur after back-end feedback (at least lambda_heur)"));
   f.push_back(number("planner.frontend.lambda_max", &lp.frontend.lambda_max, 0, 100,
                      "feedback never raises λ above this"));
   f.push_back(number("planner.frontend.lambda_step", &lp.frontend.lambda_step, 0.01, 100,

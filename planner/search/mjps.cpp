@@ -119,7 +119,8 @@ void MJps::mapChanged(const Grid3& grid, const Index& lo, const Index& hi) {
 SearchResult MJps::replanWithHigherLambda(const Grid3& grid, const Index& from, const Index& to,
                                           const SearchParams& params) {
   lambda_ = std::min(params_.lambda_max, lambda_ + params_.lambda_step);
-  lambda_heur_ = params_.lambda_heur_feedback;
+  // feedback never makes the search greedier than configured
+  lambda_heur_ = std::max(params_.lambda_heur, params_.lambda_heur_feedback);
   return search(grid, from, to, params);
 }
 

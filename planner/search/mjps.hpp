@@ -25,8 +25,9 @@ struct MJpsParams {
                               ///< for longer runs (README.md); JPS alone uses 8
   double lambda_max = 4.0;    ///< feedback never raises λ above this
   double lambda_step = 0.5;   ///< feedback raises λ by this much per request
-  /// λ_Heur of the searches after back-end feedback, > 0: when the back end fails on a greedy
-  /// path, the next one is planned closer to the optimum as well as farther from obstacles
+  /// λ_Heur of the searches after back-end feedback, > 0 (lambda_heur if that is larger): when
+  /// the back end fails on a greedy path, the next one is planned closer to the optimum as well
+  /// as farther from obstacles
   double lambda_heur_feedback = 2.0;
 };
 
@@ -47,7 +48,8 @@ class MJps {
 
   /// Back-end feedback (Alg. 1 line 11, the paper's local re-partitioning): the optimizer
   /// could not make the path from `from` to `to` feasible, so λ rises by lambda_step (up to
-  /// lambda_max), λ_Heur becomes lambda_heur_feedback, and that sub-segment is planned again.
+  /// lambda_max), λ_Heur becomes max(lambda_heur, lambda_heur_feedback), and that sub-segment
+  /// is planned again.
   /// Both stay so for later searches until resetLambda(); the local planner resets them at the
   /// start of every problem.
   SearchResult replanWithHigherLambda(const Grid3& grid, const Index& from, const Index& to,

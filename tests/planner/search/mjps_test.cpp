@@ -347,6 +347,12 @@ TEST(MJps, FeedbackRaisesLambdaWithinItsBoundAndResets) {
   p.lambda = 1.0;
   p.lambda_heur_feedback = 0.0;
   EXPECT_THROW(MJps{p}, std::invalid_argument);
+  // feedback never makes the search greedier than configured
+  p.lambda_heur = 3.0;
+  p.lambda_heur_feedback = 2.0;
+  MJps cautious(p);
+  cautious.replanWithHigherLambda(g, Index(0, 0, 0), Index(19, 19, 2));
+  EXPECT_DOUBLE_EQ(cautious.lambdaHeur(), 3.0);
 }
 
 }  // namespace
