@@ -476,11 +476,16 @@ FlightResult fly(const FlightSetup& s) {
         return map.state(p) == planner::map::Occupancy::kUnknown;
       };
       view.clearance = [&map](const Eigen::Vector3d& p) { return map.obstacleDistance(p); };
+      const auto update_start = std::chrono::steady_clock::now();
       const auto report = manager.update(t, view);
       using planner::manager::UpdateOutcome;
       if (report.plan) {
         result.frontend_ms.push_back(report.plan->frontend_ms);
         result.optimizer_ms.push_back(report.plan->optimizer_ms);
+        // the whole step: the check, the local grids read from the map, front and back end
+        result.replan_ms.push_back(std::chrono::duration<double, std::milli>(
+                                       std::chrono::steady_clock::now() - update_start)
+                                       .count());
       }
       if (report.outcome == UpdateOutcome::kReplanned ||
           report.outcome == UpdateOutcome::kResumed ||

@@ -108,21 +108,24 @@ struct FlightResult {
   std::unordered_map<std::uint64_t, int> depth_return_frames;
   /// autonomous missions: every manager update that did something other than find the way clear
   struct PlannerEvent {
-    double time = 0;            ///< s, sim time of the update
-    std::string outcome;        ///< replanned, replan_failed, emergency_stop, resumed, holding
-    std::string detail;         ///< local planner status (or why no plan was tried)
-    double collision_time = -1; ///< s, sim time of the collision found ahead (-1: none)
+    double time = 0;             ///< s, sim time of the update
+    std::string outcome;         ///< replanned, replan_failed, emergency_stop, resumed, holding
+    std::string detail;          ///< local planner status (or why no plan was tried)
+    double collision_time = -1;  ///< s, sim time of the collision found ahead (-1: none)
     Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< vehicle position
-    int attempts = 0;           ///< back-end attempts of the local plan
+    int attempts = 0;                                    ///< back-end attempts of the local plan
   };
   std::vector<PlannerEvent> planner_events;
   // autonomous missions: replans (local parts spliced in) and wall times per local plan
   int replans = 0;
   int emergency_stops = 0;
   std::vector<double> frontend_ms, optimizer_ms;
-  std::vector<Eigen::Vector3d> global_path;                ///< the global trajectory, sampled
-  std::vector<std::vector<Eigen::Vector3d>> local_paths;   ///< each spliced local part, sampled
-  std::vector<std::vector<Eigen::Vector3d>> guide_paths;   ///< their front-end paths
+  /// wall time of each manager update that planned: the trajectory check, the local search
+  /// grids read from the voxel map, and the local plans (front and back end, all tries)
+  std::vector<double> replan_ms;
+  std::vector<Eigen::Vector3d> global_path;               ///< the global trajectory, sampled
+  std::vector<std::vector<Eigen::Vector3d>> local_paths;  ///< each spliced local part, sampled
+  std::vector<std::vector<Eigen::Vector3d>> guide_paths;  ///< their front-end paths
 };
 
 /// Packs a voxel index into 64 bits (21 bits per axis, offset by 2^20).

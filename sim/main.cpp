@@ -6,10 +6,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <map>
-#include <sstream>
 #include <iostream>
+#include <map>
 #include <optional>
+#include <sstream>
 
 #include "bench/bench.hpp"
 #include "render/video_encoder.hpp"
@@ -180,10 +180,10 @@ int runSweep(const SweepOptions& o) {
   const sim::Config config = loadConfig(o.config, o.sets);
   std::ofstream runs(o.out + "/runs.jsonl");
   if (!runs) throw worlds::InputError(o.out + "/runs.jsonl: cannot write");
-  const char* columns[] = {"path_length_m",      "avg_speed_mps",      "max_speed_mps",
-                           "optimize_ms_median", "frontend_ms_median", "mapping_ms_median",
-                           "esdf_ms_median",     "replans",            "min_clearance_m",
-                           "tracking_rms_m"};
+  const char* columns[] = {
+      "path_length_m",      "avg_speed_mps",     "max_speed_mps",   "optimize_ms_median",
+      "frontend_ms_median", "mapping_ms_median", "esdf_ms_median",  "replans",
+      "min_clearance_m",    "tracking_rms_m",    "replan_ms_median"};
   std::map<std::string, std::vector<double>> values;
   std::map<std::string, int> failures;
   int successes = 0, done = 0;
@@ -225,8 +225,8 @@ int runSweep(const SweepOptions& o) {
     for (const char* c : columns)
       if (j[c].is_number()) values[c].push_back(j[c].get<double>());
     if (!o.quiet) {
-      std::fprintf(stderr, "\r[sweep] %d/%ld runs, %d successes  (seed %ld: %s)      ", done,
-                   total, successes, seed, r.success ? "success" : r.failure_reason.c_str());
+      std::fprintf(stderr, "\r[sweep] %d/%ld runs, %d successes  (seed %ld: %s)      ", done, total,
+                   successes, seed, r.success ? "success" : r.failure_reason.c_str());
       std::fflush(stderr);
     }
   }

@@ -52,6 +52,7 @@ nlohmann::json summaryJson(const FlightResult& r, const RunInfo& info) {
   j["emergency_stops"] = r.emergency_stops;
   j["frontend_ms_median"] = median(r.frontend_ms);
   j["optimize_ms_median"] = median(r.optimizer_ms);
+  j["replan_ms_median"] = median(r.replan_ms);
   j["mapping_ms_median"] = median(r.map_integrate_ms);
   j["esdf_ms_median"] = 0.0;  // no ESDF is built by this planner
   return j;
