@@ -476,6 +476,10 @@ FlightResult fly(const FlightSetup& s) {
         return map.state(p) == planner::map::Occupancy::kUnknown;
       };
       view.clearance = [&map](const Eigen::Vector3d& p) { return map.obstacleDistance(p); };
+      // view.origin is the map's voxel corner 0: the view's voxel indices are the map's
+      view.blocked_box = [&map](const planner::search::Index& first,
+                                const planner::search::Index& size,
+                                std::uint8_t* out) { map.inflatedOccupiedBox(first, size, out); };
       const auto update_start = std::chrono::steady_clock::now();
       const auto report = manager.update(t, view);
       using planner::manager::UpdateOutcome;

@@ -294,6 +294,7 @@ MapView TrajectoryManager::escapeView(const MapView& map, const Eigen::Vector3d&
     view.blocked = [map, at, reach](const Eigen::Vector3d& p) {
       return map.blocked(p) && (p - at).norm() > reach;
     };
+    view.exceptions.push_back({at, reach});
     return view;
   }
   // distances are between voxel centres, so that of `at` is its voxel's: points as far as that
@@ -303,6 +304,7 @@ MapView TrajectoryManager::escapeView(const MapView& map, const Eigen::Vector3d&
   view.blocked = [map, at, reach, depth](const Eigen::Vector3d& p) {
     return map.blocked(p) && ((p - at).norm() > reach || map.clearance(p) < depth);
   };
+  view.exceptions.push_back({at, reach});
   return view;
 }
 
@@ -319,6 +321,7 @@ UpdateReport TrajectoryManager::update(double now, const MapView& raw) {
       const double d2 = (p - at).squaredNorm();
       return d2 <= near2 && d2 > clear2 && raw.unknown(p);
     };
+    map.exceptions.push_back({at, params_.unknown_near_m});
   }
   // a vehicle inside the inflated map (see start_clear_m) is leaving it: near here, only
   // points closer to the obstacle than here count as blocked
@@ -357,6 +360,37 @@ LocalPlanResult TrajectoryManager::planBetween(const trajectory::BoundaryState& 
   return wide;
 }
 
+void TrajectoryManager::readGrid(const MapView& m, const GridFrame& frame, search::Grid3& grid) {
+  const search::Index& size = grid.size();
+  if (!m.blocked_box) {
+    for (int z = 0; z < size.z(); ++z)
+      for (int y = 0; y < size.y(); ++y)
+        for (int x = 0; x < size.x(); ++x)
+          if (m.blocked(frame.centre(search::Index(x, y, z))))
+            grid.setBlocked(search::Index(x, y, z), true);
+    return;
+  }
+  // the box in bulk (the frame's voxels are the view's, offset by a whole number), then the
+  // view's own rules voxel by voxel where they apply: the same grid as blocked() for every voxel
+  const search::Index first =
+      ((frame.origin - m.origin) / m.resolution).array().round().cast<int>().matrix();
+  cells_.resize(static_cast<size_t>(grid.cellCount()));
+  m.blocked_box(first, size, cells_.data());
+  for (const MapView::Exception& e : m.exceptions) {
+    const Eigen::Vector3d reach = Eigen::Vector3d::Constant(e.radius + frame.resolution);
+    const search::Index lo = frame.toIndex(e.centre - reach).cwiseMax(search::Index::Zero()),
+                        hi = frame.toIndex(e.centre + reach).cwiseMin(size - search::Index::Ones());
+    for (int z = lo.z(); z <= hi.z(); ++z)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int x = lo.x(); x <= hi.x(); ++x) {
+          const search::Index i(x, y, z);
+          cells_[static_cast<size_t>(grid.linear(i))] = m.blocked(frame.centre(i)) ? 1 : 0;
+        }
+  }
+  for (long k = 0; k < grid.cellCount(); ++k)
+    if (cells_[static_cast<size_t>(k)]) grid.setBlocked(grid.fromLinear(k), true);
+}
+
 LocalPlanResult TrajectoryManager::planInBox(const trajectory::BoundaryState& a,
                                              const trajectory::BoundaryState& b,
                                              const std::vector<Eigen::Vector3d>& through,
@@ -389,11 +423,7 @@ LocalPlanResult TrajectoryManager::planInBox(const trajectory::BoundaryState& a,
   const MapView view = escape ? escapeView(map, a.position) : MapView{};
   const MapView& m = escape ? view : map;
   search::Grid3 grid(size);
-  for (int z = 0; z < size.z(); ++z)
-    for (int y = 0; y < size.y(); ++y)
-      for (int x = 0; x < size.x(); ++x)
-        if (m.blocked(frame.centre(search::Index(x, y, z))))
-          grid.setBlocked(search::Index(x, y, z), true);
+  readGrid(m, frame, grid);
   // initial trajectory: the current one between the joints (`through` is uniform in time over
   // through_duration), re-fitted with the ends' states kept (eq. 6-8)
   std::optional<trajectory::UniformBspline> initial;

@@ -78,6 +78,20 @@ struct MapView {
   /// to points at least as far from the obstacle (see ManagerParams::start_clear_m); without it,
   /// anywhere within start_clear_m.
   std::function<double(const Eigen::Vector3d&)> clearance;
+  /// optional: blocked() for a box of voxels at once (voxel j centred at origin + (j + 0.5)
+  /// resolution; voxels first .. first + size - 1 into `out`, 1 or 0, x fastest, then y, then
+  /// z), so that local search grids are read row by row instead of voxel by voxel. It answers
+  /// for the map without the manager's rules near the vehicle, which hold only near the points
+  /// listed in `exceptions`.
+  std::function<void(const search::Index& first, const search::Index& size, std::uint8_t* out)>
+      blocked_box;
+  /// Where blocked() may differ from blocked_box(): within `radius` of `centre` (the manager's
+  /// views add them: unknown space near the vehicle, leaving the inflated map).
+  struct Exception {
+    Eigen::Vector3d centre;
+    double radius;
+  };
+  std::vector<Exception> exceptions;
 };
 
 struct ManagerParams {
@@ -189,6 +203,9 @@ class TrajectoryManager {
   LocalPlanResult planInBox(const trajectory::BoundaryState& a, const trajectory::BoundaryState& b,
                             const std::vector<Eigen::Vector3d>& through, double through_duration,
                             const MapView& map, double box_margin);
+  // the search grid of `frame` from the map: in bulk with MapView::blocked_box, else voxel by
+  // voxel; the same grid either way
+  void readGrid(const MapView& m, const GridFrame& frame, search::Grid3& grid);
 
   ManagerParams params_;
   LocalPlanner local_;
@@ -200,6 +217,7 @@ class TrajectoryManager {
   int resume_tries_ = 0;                        // plans tried since the stop
   int replans_ = 0;
   std::optional<LocalProblem> last_problem_;
+  std::vector<std::uint8_t> cells_;  // readGrid's scratch
 };
 
 /// Adapters.

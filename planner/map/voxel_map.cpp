@@ -219,6 +219,26 @@ bool VoxelMap::inflatedOccupied(const Index& i) const {
   return inWindow(i) && inflation_[slot(i)] > 0;
 }
 
+void VoxelMap::inflatedOccupiedBox(const Index& first, const Index& size, std::uint8_t* out) const {
+  const int shift_z = shift_.x() + shift_.y();
+  // x within the window, the same for every row
+  const int x0 = std::max(first.x(), origin_.x()),
+            x1 = std::min(first.x() + size.x(), origin_.x() + size_.x());
+  for (int z = 0; z < size.z(); ++z)
+    for (int y = 0; y < size.y(); ++y) {
+      std::uint8_t* row = out + (static_cast<size_t>(z) * size.y() + y) * size.x();
+      std::fill(row, row + size.x(), std::uint8_t{0});
+      const int gy = first.y() + y, gz = first.z() + z;
+      if (gy < origin_.y() || gy >= origin_.y() + size_.y() || gz < origin_.z() ||
+          gz >= origin_.z() + size_.z())
+        continue;
+      const size_t base = (static_cast<size_t>(gy & mask_.y()) << shift_.x()) |
+                          (static_cast<size_t>(gz & mask_.z()) << shift_z);
+      for (int gx = x0; gx < x1; ++gx)
+        row[gx - first.x()] = inflation_[base | static_cast<size_t>(gx & mask_.x())] > 0;
+    }
+}
+
 double VoxelMap::obstacleDistance(const Index& i) const {
   const double beyond = params_.inflation_radius + params_.resolution;
   if (!inflatedOccupied(i)) return beyond;

@@ -152,6 +152,10 @@ class VoxelMap {
   /// Whether an occupied voxel lies within inflation_radius of voxel `i` (outside: false).
   bool inflatedOccupied(const Index& i) const;
   bool inflatedOccupied(const Eigen::Vector3d& p) const { return inflatedOccupied(toIndex(p)); }
+  /// inflatedOccupied() of the box of voxels first .. first + size - 1 into `out` (1 or 0, x
+  /// fastest, then y, then z): what a planner's local grid reads, row by row instead of voxel by
+  /// voxel.
+  void inflatedOccupiedBox(const Index& first, const Index& size, std::uint8_t* out) const;
   /// Distance between the centres of voxel `i` and of the nearest occupied voxel, when one
   /// lies within inflation_radius (0 when `i` itself is occupied); otherwise, and outside the
   /// window, inflation_radius + resolution. Used to tell whether a move leads deeper into the
