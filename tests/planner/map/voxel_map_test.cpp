@@ -168,6 +168,28 @@ TEST(VoxelMap, RollingWindowKeepsItsContentsWhenItMoves) {
   EXPECT_FALSE(map.recenter(Eigen::Vector3d(5.6, -1.5, 1.2)));
 }
 
+// a box read at once equals inflatedOccupied() voxel by voxel, also where the box reaches
+// beyond the window (outside: not occupied) and after the window moved (rolling storage)
+TEST(VoxelMap, BoxReadsEqualVoxelQueries) {
+  VoxelMap map(smallMap(), Eigen::Vector3d(0, 0, 1));
+  for (int k = -5; k <= 5; ++k)
+    map.setState(map.toIndex(Eigen::Vector3d(0.7 * k, 0.3 * k, 1.0)), Occupancy::kOccupied);
+  ASSERT_TRUE(map.recenter(Eigen::Vector3d(1.7, -0.9, 1.1)));
+  const Index first = map.windowOrigin() - Index(4, 3, 2), size = map.windowSize() + Index(9, 5, 3);
+  std::vector<std::uint8_t> box(static_cast<size_t>(size.prod()), 7);
+  map.inflatedOccupiedBox(first, size, box.data());
+  long occupied = 0;
+  size_t k = 0;
+  for (int z = 0; z < size.z(); ++z)
+    for (int y = 0; y < size.y(); ++y)
+      for (int x = 0; x < size.x(); ++x, ++k) {
+        const Index i = first + Index(x, y, z);
+        ASSERT_EQ(box[k], map.inflatedOccupied(i) ? 1 : 0) << i.transpose();
+        occupied += box[k];
+      }
+  EXPECT_GT(occupied, 0);
+}
+
 TEST(VoxelMap, WindowMovesKeepInflationExact) {
   // moves along and across axes, backwards and one jump farther than the window: after each,
   // occupancy and inflation equal a map built from scratch at the new place, and clearing every
