@@ -175,6 +175,15 @@ TEST(VoxelMap, BoxReadsEqualVoxelQueries) {
   for (int k = -5; k <= 5; ++k)
     map.setState(map.toIndex(Eigen::Vector3d(0.7 * k, 0.3 * k, 1.0)), Occupancy::kOccupied);
   ASSERT_TRUE(map.recenter(Eigen::Vector3d(1.7, -0.9, 1.1)));
+  // and voxels on every face of the window: a read past a face that wrapped round the rolling
+  // storage would find their inflation on the opposite side
+  const Index lo = map.windowOrigin(), hi = lo + map.windowSize() - Index::Ones();
+  for (int a = 0; a < 3; ++a)
+    for (const int at : {lo[a], hi[a]}) {
+      Index i = lo + map.windowSize() / 2;
+      i[a] = at;
+      map.setState(i, Occupancy::kOccupied);
+    }
   const Index first = map.windowOrigin() - Index(4, 3, 2), size = map.windowSize() + Index(9, 5, 3);
   std::vector<std::uint8_t> box(static_cast<size_t>(size.prod()), 7);
   map.inflatedOccupiedBox(first, size, box.data());
