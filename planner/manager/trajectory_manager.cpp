@@ -377,6 +377,8 @@ void TrajectoryManager::readGrid(const MapView& m, const GridFrame& frame, searc
   cells_.resize(static_cast<size_t>(grid.cellCount()));
   m.blocked_box(first, size, cells_.data());
   for (const MapView::Exception& e : m.exceptions) {
+    // voxels whose centre lies within the radius (and a hair: a few more cost nothing but time)
+    const double r2 = (e.radius + 1e-6) * (e.radius + 1e-6);
     const Eigen::Vector3d reach = Eigen::Vector3d::Constant(e.radius + frame.resolution);
     const search::Index lo = frame.toIndex(e.centre - reach).cwiseMax(search::Index::Zero()),
                         hi = frame.toIndex(e.centre + reach).cwiseMin(size - search::Index::Ones());
@@ -384,7 +386,9 @@ void TrajectoryManager::readGrid(const MapView& m, const GridFrame& frame, searc
       for (int y = lo.y(); y <= hi.y(); ++y)
         for (int x = lo.x(); x <= hi.x(); ++x) {
           const search::Index i(x, y, z);
-          cells_[static_cast<size_t>(grid.linear(i))] = m.blocked(frame.centre(i)) ? 1 : 0;
+          const Eigen::Vector3d c = frame.centre(i);
+          if ((c - e.centre).squaredNorm() > r2) continue;
+          cells_[static_cast<size_t>(grid.linear(i))] = m.blocked(c) ? 1 : 0;
         }
   }
   for (long k = 0; k < grid.cellCount(); ++k)
