@@ -480,6 +480,9 @@ FlightResult fly(const FlightSetup& s) {
       view.blocked_box = [&map](const planner::search::Index& first,
                                 const planner::search::Index& size,
                                 std::uint8_t* out) { map.inflatedOccupiedBox(first, size, out); };
+      view.unknown_box = [&map](const planner::search::Index& first,
+                                const planner::search::Index& size,
+                                std::uint8_t* out) { map.unknownBox(first, size, out); };
       const auto update_start = std::chrono::steady_clock::now();
       const auto report = manager.update(t, view);
       using planner::manager::UpdateOutcome;

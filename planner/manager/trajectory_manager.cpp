@@ -294,7 +294,7 @@ MapView TrajectoryManager::escapeView(const MapView& map, const Eigen::Vector3d&
     view.blocked = [map, at, reach](const Eigen::Vector3d& p) {
       return map.blocked(p) && (p - at).norm() > reach;
     };
-    view.exceptions.push_back({at, reach});
+    view.exceptions.push_back({at, reach, {}});
     return view;
   }
   // distances are between voxel centres, so that of `at` is its voxel's: points as far as that
@@ -304,7 +304,7 @@ MapView TrajectoryManager::escapeView(const MapView& map, const Eigen::Vector3d&
   view.blocked = [map, at, reach, depth](const Eigen::Vector3d& p) {
     return map.blocked(p) && ((p - at).norm() > reach || map.clearance(p) < depth);
   };
-  view.exceptions.push_back({at, reach});
+  view.exceptions.push_back({at, reach, {}});
   return view;
 }
 
@@ -321,7 +321,29 @@ UpdateReport TrajectoryManager::update(double now, const MapView& raw) {
       const double d2 = (p - at).squaredNorm();
       return d2 <= near2 && d2 > clear2 && raw.unknown(p);
     };
-    map.exceptions.push_back({at, params_.unknown_near_m});
+    map.exceptions.push_back({at, params_.unknown_near_m, {}});
+    if (raw.blocked_box && raw.unknown_box)
+      map.exceptions.back().apply = [&raw, at, near2, clear2](
+                                        const GridFrame& frame, const search::Index& first,
+                                        const search::Index& size, const search::Index& lo,
+                                        const search::Index& hi, std::uint8_t* cells) {
+        // the rule above, with unknown() read in bulk: free and unknown voxels in the shell
+        const search::Index n = hi - lo + search::Index::Ones();
+        std::vector<std::uint8_t> unknown(static_cast<size_t>(n.prod()));
+        raw.unknown_box(first + lo, n, unknown.data());
+        size_t k = 0;
+        for (int z = lo.z(); z <= hi.z(); ++z)
+          for (int y = lo.y(); y <= hi.y(); ++y)
+            for (int x = lo.x(); x <= hi.x(); ++x, ++k) {
+              std::uint8_t& c =
+                  cells[static_cast<size_t>(x) +
+                        static_cast<size_t>(size.x()) *
+                            (static_cast<size_t>(y) + static_cast<size_t>(size.y()) * z)];
+              if (c || !unknown[k]) continue;
+              const double d2 = (frame.centre(search::Index(x, y, z)) - at).squaredNorm();
+              if (d2 <= near2 && d2 > clear2) c = 1;
+            }
+      };
   }
   // a vehicle inside the inflated map (see start_clear_m) is leaving it: near here, only
   // points closer to the obstacle than here count as blocked
@@ -376,12 +398,19 @@ void TrajectoryManager::readGrid(const MapView& m, const GridFrame& frame, searc
       ((frame.origin - m.origin) / m.resolution).array().round().cast<int>().matrix();
   cells_.resize(static_cast<size_t>(grid.cellCount()));
   m.blocked_box(first, size, cells_.data());
+  bool voxel_by_voxel = false;  // an exception was read voxel by voxel: no bulk ones after it
   for (const MapView::Exception& e : m.exceptions) {
     // voxels whose centre lies within the radius (and a hair: a few more cost nothing but time)
     const double r2 = (e.radius + 1e-6) * (e.radius + 1e-6);
     const Eigen::Vector3d reach = Eigen::Vector3d::Constant(e.radius + frame.resolution);
     const search::Index lo = frame.toIndex(e.centre - reach).cwiseMax(search::Index::Zero()),
                         hi = frame.toIndex(e.centre + reach).cwiseMin(size - search::Index::Ones());
+    if ((lo.array() > hi.array()).any()) continue;  // wholly outside the grid
+    if (e.apply && !voxel_by_voxel) {
+      e.apply(frame, first, size, lo, hi, cells_.data());
+      continue;
+    }
+    voxel_by_voxel = true;
     for (int z = lo.z(); z <= hi.z(); ++z)
       for (int y = lo.y(); y <= hi.y(); ++y)
         for (int x = lo.x(); x <= hi.x(); ++x) {

@@ -85,11 +85,24 @@ struct MapView {
   /// listed in `exceptions`.
   std::function<void(const search::Index& first, const search::Index& size, std::uint8_t* out)>
       blocked_box;
+  /// optional: unknown() for a box of voxels at once, as blocked_box().
+  std::function<void(const search::Index& first, const search::Index& size, std::uint8_t* out)>
+      unknown_box;
   /// Where blocked() may differ from blocked_box(): within `radius` of `centre` (the manager's
-  /// views add them: unknown space near the vehicle, leaving the inflated map).
+  /// views add them in the order they wrap the view: unknown space near the vehicle, leaving
+  /// the inflated map). Local grids read blocked() voxel by voxel there, or, with `apply`, in
+  /// bulk.
   struct Exception {
     Eigen::Vector3d centre;
     double radius;
+    /// optional: turns `cells` (a grid of `size` voxels of `frame`, whose voxel 0 is the view's
+    /// voxel `first`) within [lo, hi] from the view this rule wraps into the view it makes, at
+    /// the frame's voxel centres. Used only while no exception before it was read voxel by
+    /// voxel (cells then hold the wrapped view).
+    std::function<void(const GridFrame& frame, const search::Index& first,
+                       const search::Index& size, const search::Index& lo, const search::Index& hi,
+                       std::uint8_t* cells)>
+        apply;
   };
   std::vector<Exception> exceptions;
 };

@@ -219,7 +219,9 @@ bool VoxelMap::inflatedOccupied(const Index& i) const {
   return inWindow(i) && inflation_[slot(i)] > 0;
 }
 
-void VoxelMap::inflatedOccupiedBox(const Index& first, const Index& size, std::uint8_t* out) const {
+template <typename Fn>
+void VoxelMap::readBox(const Index& first, const Index& size, std::uint8_t outside,
+                       std::uint8_t* out, Fn&& at_slot) const {
   const int shift_z = shift_.x() + shift_.y();
   // x within the window, the same for every row
   const int x0 = std::max(first.x(), origin_.x()),
@@ -227,7 +229,7 @@ void VoxelMap::inflatedOccupiedBox(const Index& first, const Index& size, std::u
   for (int z = 0; z < size.z(); ++z)
     for (int y = 0; y < size.y(); ++y) {
       std::uint8_t* row = out + (static_cast<size_t>(z) * size.y() + y) * size.x();
-      std::fill(row, row + size.x(), std::uint8_t{0});
+      std::fill(row, row + size.x(), outside);
       const int gy = first.y() + y, gz = first.z() + z;
       if (gy < origin_.y() || gy >= origin_.y() + size_.y() || gz < origin_.z() ||
           gz >= origin_.z() + size_.z())
@@ -235,8 +237,16 @@ void VoxelMap::inflatedOccupiedBox(const Index& first, const Index& size, std::u
       const size_t base = (static_cast<size_t>(gy & mask_.y()) << shift_.x()) |
                           (static_cast<size_t>(gz & mask_.z()) << shift_z);
       for (int gx = x0; gx < x1; ++gx)
-        row[gx - first.x()] = inflation_[base | static_cast<size_t>(gx & mask_.x())] > 0;
+        row[gx - first.x()] = at_slot(base | static_cast<size_t>(gx & mask_.x())) ? 1 : 0;
     }
+}
+
+void VoxelMap::inflatedOccupiedBox(const Index& first, const Index& size, std::uint8_t* out) const {
+  readBox(first, size, 0, out, [this](size_t sl) { return inflation_[sl] > 0; });
+}
+
+void VoxelMap::unknownBox(const Index& first, const Index& size, std::uint8_t* out) const {
+  readBox(first, size, 1, out, [this](size_t sl) { return log_odds_[sl] == kUnknown; });
 }
 
 double VoxelMap::obstacleDistance(const Index& i) const {

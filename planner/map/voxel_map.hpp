@@ -156,6 +156,8 @@ class VoxelMap {
   /// fastest, then y, then z): what a planner's local grid reads, row by row instead of voxel by
   /// voxel.
   void inflatedOccupiedBox(const Index& first, const Index& size, std::uint8_t* out) const;
+  /// The same for state() == kUnknown (outside the window: unknown).
+  void unknownBox(const Index& first, const Index& size, std::uint8_t* out) const;
   /// Distance between the centres of voxel `i` and of the nearest occupied voxel, when one
   /// lies within inflation_radius (0 when `i` itself is occupied); otherwise, and outside the
   /// window, inflation_radius + resolution. Used to tell whether a move leads deeper into the
@@ -174,7 +176,11 @@ class VoxelMap {
 
  private:
   size_t slot(const Index& i) const;  // rolling storage: global index -> array slot
-  Index indexOf(size_t slot) const;   // and back, within the window
+  // the box reads: at_slot(slot) for the voxels in the window, `outside` for the others
+  template <typename Fn>
+  void readBox(const Index& first, const Index& size, std::uint8_t outside, std::uint8_t* out,
+               Fn&& at_slot) const;
+  Index indexOf(size_t slot) const;  // and back, within the window
   bool occupiedAt(size_t slot) const { return log_odds_[slot] > l_occupied_; }
   void occupancyChanged(const Index& i, bool now_occupied);  // inflation counts and box
   // adds delta to the inflation count of the voxels within the inflation radius of `i` that

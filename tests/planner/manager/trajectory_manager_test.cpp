@@ -366,36 +366,50 @@ TEST(TrajectoryManager, LocalGridsReadInBulkEqualThoseReadVoxelByVoxel) {
   const auto pillar = [](const Eigen::Vector3d& p) {
     return (p.head<2>() - Eigen::Vector2d(4.0, 0.05)).norm() < 0.5;
   };
+  // a side never seen, reaching within unknown_clear_m (0.5 m) of the vehicle, where it stays free
+  const auto unseen = [](const Eigen::Vector3d& p) { return p.y() > 0.3; };
   MapView slow = view(pillar);
-  slow.unknown = [](const Eigen::Vector3d& p) { return p.y() > 0.7; };  // a side never seen
-  MapView bulk = slow;
-  bulk.blocked_box = [&](const search::Index& first, const search::Index& size, std::uint8_t* out) {
-    for (int z = 0; z < size.z(); ++z)
-      for (int y = 0; y < size.y(); ++y)
-        for (int x = 0; x < size.x(); ++x) {
-          const search::Index j = first + search::Index(x, y, z);
-          const Eigen::Vector3d c =
-              slow.origin + (j.cast<double>() + Eigen::Vector3d::Constant(0.5)) * slow.resolution;
-          *out++ = pillar(c) ? 1 : 0;
-        }
+  slow.unknown = unseen;
+  // box readers of a predicate at the view's voxel centres
+  const auto box = [&slow](std::function<bool(const Eigen::Vector3d&)> f) {
+    return [&slow, f](const search::Index& first, const search::Index& size, std::uint8_t* out) {
+      for (int z = 0; z < size.z(); ++z)
+        for (int y = 0; y < size.y(); ++y)
+          for (int x = 0; x < size.x(); ++x) {
+            const search::Index j = first + search::Index(x, y, z);
+            *out++ = f(slow.origin +
+                       (j.cast<double>() + Eigen::Vector3d::Constant(0.5)) * slow.resolution)
+                         ? 1
+                         : 0;
+          }
+    };
   };
-  TrajectoryManager a(params()), b(params());
+  MapView blocked_only = slow;  // the rule near the vehicle read voxel by voxel
+  blocked_only.blocked_box = box(pillar);
+  MapView both = blocked_only;  // and in bulk
+  both.unknown_box = box(unseen);
+  TrajectoryManager a(params());
   a.setGlobal(straightLine(), 0.0);
-  b.setGlobal(straightLine(), 0.0);
-  const UpdateReport ra = a.update(1.0, slow), rb = b.update(1.0, bulk);
-  ASSERT_TRUE(a.lastProblem() && b.lastProblem());
-  const search::Grid3 &ga = a.lastProblem()->grid, &gb = b.lastProblem()->grid;
-  ASSERT_EQ(ga.size(), gb.size());
-  long differ = 0, near_unknown = 0;
-  for (long k = 0; k < ga.cellCount(); ++k) {
-    differ += ga.data()[k] != gb.data()[k];
-    const Eigen::Vector3d c = a.lastProblem()->frame.centre(ga.fromLinear(k));
-    near_unknown += ga.data()[k] && !pillar(c);
-  }
-  EXPECT_EQ(differ, 0);
+  const UpdateReport ra = a.update(1.0, slow);
+  ASSERT_TRUE(a.lastProblem());
+  const search::Grid3& ga = a.lastProblem()->grid;
+  long near_unknown = 0;
+  for (long k = 0; k < ga.cellCount(); ++k)
+    near_unknown += ga.data()[k] && !pillar(a.lastProblem()->frame.centre(ga.fromLinear(k)));
   EXPECT_GT(near_unknown, 0);  // the rule near the vehicle did block voxels the map has free
-  EXPECT_EQ(ra.outcome, rb.outcome);
-  EXPECT_EQ(ra.detail, rb.detail);
+  for (const MapView* bulk : {&blocked_only, &both}) {
+    TrajectoryManager b(params());
+    b.setGlobal(straightLine(), 0.0);
+    const UpdateReport rb = b.update(1.0, *bulk);
+    ASSERT_TRUE(b.lastProblem());
+    const search::Grid3& gb = b.lastProblem()->grid;
+    ASSERT_EQ(ga.size(), gb.size());
+    long differ = 0;
+    for (long k = 0; k < ga.cellCount(); ++k) differ += ga.data()[k] != gb.data()[k];
+    EXPECT_EQ(differ, 0) << (bulk == &both ? "unknown in bulk" : "unknown voxel by voxel");
+    EXPECT_EQ(ra.outcome, rb.outcome);
+    EXPECT_EQ(ra.detail, rb.detail);
+  }
 }
 
 }  // namespace

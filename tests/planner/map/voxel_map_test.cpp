@@ -168,7 +168,8 @@ TEST(VoxelMap, RollingWindowKeepsItsContentsWhenItMoves) {
   EXPECT_FALSE(map.recenter(Eigen::Vector3d(5.6, -1.5, 1.2)));
 }
 
-// a box read at once equals inflatedOccupied() voxel by voxel, also where the box reaches
+// a box read at once equals inflatedOccupied() (and state() == kUnknown) voxel by voxel, also
+// where the box reaches
 // beyond the window (outside: not occupied) and after the window moved (rolling storage)
 TEST(VoxelMap, BoxReadsEqualVoxelQueries) {
   VoxelMap map(smallMap(), Eigen::Vector3d(0, 0, 1));
@@ -185,18 +186,23 @@ TEST(VoxelMap, BoxReadsEqualVoxelQueries) {
       map.setState(i, Occupancy::kOccupied);
     }
   const Index first = map.windowOrigin() - Index(4, 3, 2), size = map.windowSize() + Index(9, 5, 3);
-  std::vector<std::uint8_t> box(static_cast<size_t>(size.prod()), 7);
+  map.setState(lo + map.windowSize() / 3, Occupancy::kFree);
+  std::vector<std::uint8_t> box(static_cast<size_t>(size.prod()), 7), unknown = box;
   map.inflatedOccupiedBox(first, size, box.data());
-  long occupied = 0;
+  map.unknownBox(first, size, unknown.data());
+  long occupied = 0, known = 0;
   size_t k = 0;
   for (int z = 0; z < size.z(); ++z)
     for (int y = 0; y < size.y(); ++y)
       for (int x = 0; x < size.x(); ++x, ++k) {
         const Index i = first + Index(x, y, z);
         ASSERT_EQ(box[k], map.inflatedOccupied(i) ? 1 : 0) << i.transpose();
+        ASSERT_EQ(unknown[k], map.state(i) == Occupancy::kUnknown ? 1 : 0) << i.transpose();
         occupied += box[k];
+        known += !unknown[k];
       }
   EXPECT_GT(occupied, 0);
+  EXPECT_GT(known, 0);
 }
 
 TEST(VoxelMap, WindowMovesKeepInflationExact) {
