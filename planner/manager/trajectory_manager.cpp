@@ -316,14 +316,17 @@ UpdateReport TrajectoryManager::update(double now, const MapView& raw) {
     const Eigen::Vector3d at = timeline_.evaluate(now, 0);
     const double near2 = params_.unknown_near_m * params_.unknown_near_m;
     const double clear2 = params_.unknown_clear_m * params_.unknown_clear_m;
-    map.blocked = [&raw, at, near2, clear2](const Eigen::Vector3d& p) {
-      if (raw.blocked(p)) return true;
+    // where unknown space counts as blocked: the shell the camera should have seen
+    const auto in_shell = [at, near2, clear2](const Eigen::Vector3d& p) {
       const double d2 = (p - at).squaredNorm();
-      return d2 <= near2 && d2 > clear2 && raw.unknown(p);
+      return d2 <= near2 && d2 > clear2;
+    };
+    map.blocked = [&raw, in_shell](const Eigen::Vector3d& p) {
+      return raw.blocked(p) || (in_shell(p) && raw.unknown(p));
     };
     map.exceptions.push_back({at, params_.unknown_near_m, {}});
     if (raw.blocked_box && raw.unknown_box)
-      map.exceptions.back().apply = [&raw, at, near2, clear2](
+      map.exceptions.back().apply = [&raw, in_shell](
                                         const GridFrame& frame, const search::Index& first,
                                         const search::Index& size, const search::Index& lo,
                                         const search::Index& hi, std::uint8_t* cells) {
@@ -339,9 +342,7 @@ UpdateReport TrajectoryManager::update(double now, const MapView& raw) {
                   cells[static_cast<size_t>(x) +
                         static_cast<size_t>(size.x()) *
                             (static_cast<size_t>(y) + static_cast<size_t>(size.y()) * z)];
-              if (c || !unknown[k]) continue;
-              const double d2 = (frame.centre(search::Index(x, y, z)) - at).squaredNorm();
-              if (d2 <= near2 && d2 > clear2) c = 1;
+              if (!c && unknown[k] && in_shell(frame.centre(search::Index(x, y, z)))) c = 1;
             }
       };
   }
