@@ -114,31 +114,63 @@ Jps::Jps(int lattice) : lattice_(lattice) {
     throw std::invalid_argument("JPS: the lattice period must be a power of two in [2, 64]");
 }
 
-bool Jps::open(const Grid3& grid, const Index& p) {
-  RunCell& c = cell(grid.linear(p));
-  if (c.open == 0) {
-    bool all_free = (p.array() > 0).all() && (p.array() + 1 < grid.size().array()).all();
-    if (all_free) {
-      // nine rows of three around p
-      const Index& n = grid.size();
-      const long sy = n.x(), sz = static_cast<long>(n.x()) * n.y();
-      const std::uint8_t* centre = grid.data() + grid.linear(p);
-      std::uint8_t any = 0;
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy) {
-          const std::uint8_t* row = centre + dz * sz + dy * sy;
-          any |= row[-1] | row[0] | row[1];
-        }
-      all_free = any == 0;
+bool Jps::openAt(const Grid3& grid, const Index& p) {
+  if (!((p.array() > 0).all() && (p.array() + 1 < grid.size().array()).all())) return false;
+  // nine rows of three around p
+  const Index& n = grid.size();
+  const long sy = n.x(), sz = static_cast<long>(n.x()) * n.y();
+  const std::uint8_t* centre = grid.data() + grid.linear(p);
+  std::uint8_t any = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy) {
+      const std::uint8_t* row = centre + dz * sz + dy * sy;
+      any |= row[-1] | row[0] | row[1];
     }
-    c.open = all_free ? 1 : 2;
+  return any == 0;
+}
+
+void Jps::computeOpenness(const Grid3& grid) {
+  // a 3x3x3 dilation of the blocked voxels, one axis at a time: the passes along x and y are
+  // flat loops over the whole array (vectorized), which mix in values from across the grid's
+  // border (the neighbouring row or slice) only at border voxels; those are never open
+  const Index& n = grid.size();
+  const size_t count = static_cast<size_t>(grid.cellCount());
+  const size_t nx = static_cast<size_t>(n.x()), sy = nx, sz = sy * static_cast<size_t>(n.y());
+  openness_.resize(count);
+  std::uint8_t* __restrict out = openness_.data();
+  if (n.x() < 3 || n.y() < 3 || n.z() < 3) {  // every voxel is on the border
+    std::fill(out, out + count, 0);
+    return;
   }
-  return c.open == 1;
+  along_x_.resize(count);
+  along_xy_.resize(count);
+  const std::uint8_t* __restrict g = grid.data();
+  std::uint8_t* __restrict a = along_x_.data();
+  std::uint8_t* __restrict b = along_xy_.data();
+  a[0] = a[count - 1] = 1;
+  for (size_t i = 1; i + 1 < count; ++i) a[i] = g[i - 1] | g[i] | g[i + 1];
+  for (size_t i = sy; i + sy < count; ++i) b[i] = a[i - sy] | a[i] | a[i + sy];
+  // along z, row by row, writing the answer: open where nothing is blocked around, and not on
+  // the border
+  std::fill(out, out + sz, 0);
+  std::fill(out + count - sz, out + count, 0);
+  for (int z = 1; z + 1 < n.z(); ++z) {
+    std::uint8_t* slice = out + z * sz;
+    std::fill(slice, slice + sy, 0);
+    std::fill(slice + sz - sy, slice + sz, 0);
+    for (int y = 1; y + 1 < n.y(); ++y) {
+      const size_t row = z * sz + y * sy;
+      const std::uint8_t *lo = b + row - sz, *mid = b + row, *hi = b + row + sz;
+      std::uint8_t* o = out + row;
+      for (size_t x = 0; x < nx; ++x) o[x] = (lo[x] | mid[x] | hi[x]) == 0;
+      o[0] = o[nx - 1] = 0;
+    }
+  }
 }
 
 std::uint32_t Jps::forcedLaterals(const Grid3& grid, const Index& p, const Index& d) {
   // every cell looked at behind lies in p's 3x3x3 neighbourhood: none is blocked when p is open
-  if (open(grid, p)) return 0;
+  if (open(grid.linear(p))) return 0;
   // bit k: the k-th lateral side of forLaterals() is forced
   const DirectionTable& t = directionTable(d);
   std::uint32_t mask = 0;
@@ -204,7 +236,7 @@ int Jps::straightRun(const Grid3& grid, const Index& start, const Index& d) {
   while (true) {
     run_cells_.push_back(grid.linear(x));
     // an open voxel (itself and its 26 neighbours free) allows every move and forces nothing
-    const bool x_open = open(grid, x);
+    const bool x_open = open(grid.linear(x));
     if (!x_open && !moveAllowed(grid, x, d)) {
       result = -1;  // blocked right after the last voxel
       break;
@@ -244,7 +276,7 @@ int Jps::planarRun(const Grid3& grid, const Index& start, const Index& d) {
   int result;
   while (true) {
     cells.push_back(grid.linear(x));
-    const bool x_open = open(grid, x);  // as in straightRun
+    const bool x_open = open(grid.linear(x));  // as in straightRun
     if (!x_open && !moveAllowed(grid, x, d)) {
       result = -1;
       break;
@@ -281,7 +313,6 @@ void Jps::invalidate(const Grid3& grid, const Index& lo, const Index& hi) {
   // cells, which lie on its own way within these bounds. (Test
   // JumpPointTableForgetsWhatAChangeCanReachOnSparseMaps fails with one voxel less either way.)
   const Index last = grid.size() - Index::Ones();
-  // slot -1: openness, else a run-table slot
   // Entries of an earlier generation are cleared too (harmless: they read as unknown anyway,
   // and are reset on first use), so the loops do not branch per cell.
   const auto forget = [&](Index a, Index b, int slot) {
@@ -291,13 +322,18 @@ void Jps::invalidate(const Grid3& grid, const Index& lo, const Index& hi) {
     for (int z = a.z(); z <= b.z(); ++z)
       for (int y = a.y(); y <= b.y(); ++y) {
         RunCell* row = cells_.data() + grid.linear(Index(a.x(), y, z));
-        if (slot < 0)
-          for (int x = 0; x < n; ++x) row[x].open = 0;
-        else
-          for (int x = 0; x < n; ++x) row[x].run[slot] = 0;
+        for (int x = 0; x < n; ++x) row[x].run[slot] = 0;
       }
   };
-  forget(lo - Index::Ones(), hi + Index::Ones(), -1);
+  {  // openness: computed again for the voxels within one voxel of the box
+    const Index a = (lo - Index::Ones()).cwiseMax(Index::Zero()),
+                b = (hi + Index::Ones()).cwiseMin(last);
+    for (int z = a.z(); z <= b.z(); ++z)
+      for (int y = a.y(); y <= b.y(); ++y)
+        for (int x = a.x(); x <= b.x(); ++x)
+          openness_[static_cast<size_t>(grid.linear(Index(x, y, z)))] =
+              openAt(grid, Index(x, y, z));
+  }
   for (const Index& d : directions26()) {
     const int n = dims(d);
     if (n == 3) continue;  // 3D diagonal runs are not memoized
@@ -362,7 +398,7 @@ bool Jps::jump(const Grid3& grid, Index x, const Index& d, const Index& goal, In
     return false;
   }
   while (true) {
-    const bool x_open = open(grid, x);  // as in straightRun
+    const bool x_open = open(grid.linear(x));  // as in straightRun
     if (!x_open && !moveAllowed(grid, x, d)) return false;
     const Index p = x;
     x += d;
@@ -408,13 +444,14 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
     // a new generation: every voxel's entries are unknown until first used. The storage only
     // grows, as the arena's: entries of earlier generations, of any grid, count as unknown
     if (cells_.size() < static_cast<size_t>(grid.cellCount()))
-      cells_.resize(static_cast<size_t>(grid.cellCount()), RunCell{0, {}, 0, 0});
+      cells_.resize(static_cast<size_t>(grid.cellCount()), RunCell{0, {}, {}});
     if (++generation_ == 0) {
       for (RunCell& c : cells_) c.stamp = 0;
       generation_ = 1;
     }
     table_grid_ = grid.id();
     table_version_ = grid.version();
+    computeOpenness(grid);
   }
 
   OpenList& open = open_;

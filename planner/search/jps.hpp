@@ -28,8 +28,9 @@ namespace quadsim::planner::search {
 /// Runs are bounded by a lattice (by default every 8th voxel along a run's axes is a jump point)
 /// and straight and planar runs are memoized in a run table that stays valid across searches while
 /// the grid (same id, same version) is unchanged, or changed where invalidate() was told. The
-/// table is filled in lazily: a search on a new grid costs the voxels it touches, not the grid's
-/// size (a generation stamp per voxel, as the search arena); see jps.cpp.
+/// table is filled in lazily (a generation stamp per voxel, as the search arena): a search on a
+/// new grid costs the voxels it touches, plus three vectorized passes over the grid for the
+/// open-neighbourhood flags; see jps.cpp.
 class Jps {
  public:
   /// A heuristic other than the octile distance (M-JPS). `onEdge` sees every generated edge,
@@ -85,26 +86,32 @@ class Jps {
 
   /// Per voxel, filled in on first use in a table generation: the run table (per direction a
   /// signed byte, 0: not known; runs are at most a lattice period long, so they fit; 6 axis
-  /// directions, then 12 planar diagonals) and whether the voxel and all 26 neighbours are free
-  /// (then nothing is forced for a move leaving it, the common case in open space).
+  /// directions, then 12 planar diagonals).
   struct RunCell {
     std::uint32_t stamp;  // table generation the entries belong to
     std::int8_t run[18];
-    std::uint8_t open;  // 0: not known, 1: open, 2: not open
-    std::uint8_t pad;
+    std::uint8_t pad[2];
   };
   /// The voxel's entries, reset first if they belong to an earlier generation.
   RunCell& cell(long i) {
     RunCell& c = cells_[static_cast<size_t>(i)];
-    if (c.stamp != generation_) c = RunCell{generation_, {}, 0, 0};
+    if (c.stamp != generation_) c = RunCell{generation_, {}, {}};
     return c;
   }
-  bool open(const Grid3& grid, const Index& p);
+  /// Whether a voxel and all 26 neighbours are free (then nothing is forced for a move leaving
+  /// it, the common case in open space): computed for the whole grid with each table
+  /// generation (computeOpenness(), a few vectorized passes: cheaper than voxel by voxel as
+  /// soon as a search touches a few percent of the grid), again where invalidate() is told.
+  bool open(long i) const { return openness_[static_cast<size_t>(i)] != 0; }
+  static bool openAt(const Grid3& grid, const Index& p);
+  void computeOpenness(const Grid3& grid);
 
   int lattice_;
   SearchArena arena_;
   OpenList open_;
   std::vector<RunCell> cells_;
+  std::vector<std::uint8_t> openness_;            // per voxel: open (1) or not
+  std::vector<std::uint8_t> along_x_, along_xy_;  // computeOpenness()'s passes (scratch)
   std::uint32_t generation_ = 0;
   std::vector<long> run_cells_, planar_cells_;
   std::vector<std::pair<Index, Index>> jumps_;  // one expansion's jump points and directions
