@@ -281,6 +281,10 @@ std::vector<Field> fields(Config& c) {
                       "iterations per round"));
   f.push_back(integer("planner.optimizer.max_rounds", &op.max_rounds, 1, 100,
                       "rounds (new collisions get guide pairs)"));
+  f.push_back(number("planner.optimizer.collision_escalation", &op.collision_escalation, 1, 1e6,
+                     "factor on λ2 when a round ends in a collision no new pair addresses"));
+  f.push_back(integer("planner.optimizer.max_escalations", &op.max_escalations, 0, 10,
+                      "times λ2 may be raised per optimization"));
   return f;
 }
 

@@ -48,6 +48,9 @@ LocalPlanner::LocalPlanner(const LocalPlannerParams& p) : params_(p), mjps_(p.fr
     throw std::invalid_argument("local planner: max_reallocations must be >= 0");
   if (!(p.optimizer.max_velocity > 0 && p.optimizer.max_acceleration > 0))
     throw std::invalid_argument("local planner: velocity and acceleration limits must be > 0");
+  if (!(p.optimizer.collision_escalation >= 1) || p.optimizer.max_escalations < 0)
+    throw std::invalid_argument(
+        "local planner: need collision_escalation >= 1 and max_escalations >= 0");
 }
 
 trajectory::UniformBspline splineAlongPath(const std::vector<Eigen::Vector3d>& path, double speed,
@@ -128,6 +131,7 @@ LocalPlanResult LocalPlanner::plan(const search::Grid3& grid, const GridFrame& f
             : splineAlongPath(r.guide, guessSpeed(attempt) * vmax, params_.knot_span, start, end);
     optimize::OptimizerResult o = optimize::optimizeBspline(spline, r.guide, occupied, op);
     r.iterations += o.iterations;
+    r.escalations += o.escalations;
     optimize::FeasibilityCheck check = optimize::checkFeasibility(o.spline, vmax, amax);
     for (int k = 0; k < params_.max_reallocations &&
                     o.status == optimize::OptimizerStatus::kSuccess && !check.feasible;
@@ -136,6 +140,7 @@ LocalPlanResult LocalPlanner::plan(const search::Grid3& grid, const GridFrame& f
       spline = optimize::reallocateTime(o.spline, check.stretch * 1.02, start, end);
       o = optimize::optimizeBspline(spline, r.guide, occupied, op);
       r.iterations += o.iterations;
+      r.escalations += o.escalations;
       check = optimize::checkFeasibility(o.spline, vmax, amax);
     }
     r.optimizer_ms += ms(tb);

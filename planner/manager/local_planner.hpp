@@ -55,7 +55,8 @@ struct LocalPlanResult {
   int attempts = 0;                                  ///< back-end attempts made
   int reallocations = 0;                             ///< time reallocations made
   int iterations = 0;                                ///< solver iterations, all attempts
-  double lambda = 0;                                 ///< λ of the last front-end search
+  int escalations = 0;  ///< times the optimizer raised λ2 (OptimizerResult), all attempts
+  double lambda = 0;    ///< λ of the last front-end search
   double frontend_ms = 0, optimizer_ms = 0, total_ms = 0;
   std::optional<optimize::OptimizerResult> last;  ///< the last optimization (terms, status)
 };

@@ -32,6 +32,7 @@ struct Objective {
   double ts;
   const std::vector<std::vector<GuidePair>>& pairs;
   FeasibilityPenalty vel, acc;
+  double lambda_collision;  // λ2, raised when a round ends in a collision (escalation)
   double js = 0, jc = 0, jf = 0;
   ControlPoints gs = {}, gc = {}, gf = {};
 
@@ -51,10 +52,9 @@ struct Objective {
     grad.resize(x.size());
     for (int i = freeBegin(); i < freeEnd(); ++i)
       grad.segment<3>(3 * (i - freeBegin())) = params.lambda_smoothness * gs[i] +
-                                               params.lambda_collision * gc[i] +
+                                               lambda_collision * gc[i] +
                                                params.lambda_feasibility * gf[i];
-    return params.lambda_smoothness * js + params.lambda_collision * jc +
-           params.lambda_feasibility * jf;
+    return params.lambda_smoothness * js + lambda_collision * jc + params.lambda_feasibility * jf;
   }
 };
 
@@ -119,6 +119,12 @@ int lbfgs(Objective& f, Eigen::VectorXd& x, const OptimizerParams& p, bool& fail
   return it;
 }
 
+bool anyWitness(const ControlPoints& q, const OccupiedFn& occupied, double step) {
+  for (const auto& w : collisionWitnesses(q, occupied, step))
+    if (w) return true;
+  return false;
+}
+
 }  // namespace
 
 OptimizerResult optimizeBspline(const trajectory::UniformBspline& initial,
@@ -132,7 +138,8 @@ OptimizerResult optimizeBspline(const trajectory::UniformBspline& initial,
               initial.knotSpan(),
               pairs,
               FeasibilityPenalty{p.max_velocity, p.elastic, 1.0},
-              FeasibilityPenalty{p.max_acceleration, p.elastic, 1.0}};
+              FeasibilityPenalty{p.max_acceleration, p.elastic, 1.0},
+              p.lambda_collision};
   if (f.dims() <= 0) {
     result.status = OptimizerStatus::kSuccess;
     return result;
@@ -141,12 +148,19 @@ OptimizerResult optimizeBspline(const trajectory::UniformBspline& initial,
   for (int i = f.freeBegin(); i < f.freeEnd(); ++i) x.segment<3>(3 * (i - f.freeBegin())) = f.q[i];
 
   // rounds: pairs for the control points answering for a collision, descent, then pairs for
-  // collisions that are new
+  // collisions that are new. A round that ends in a collision no new pair can address (the
+  // pairs there already see the witness inside: the descent settled where the other terms
+  // outweigh the collision term) raises λ2 and descends again, at most max_escalations times
   bool failed = false;
   for (int round = 0; round < p.max_rounds; ++round) {
     const int added = updateGuidePairs(f.q, guide_path, occupied, p.guide_step, pairs,
                                        f.freeBegin(), f.freeEnd());
-    if (round > 0 && added == 0) break;  // collision-free, or no pair left to add
+    if (round > 0 && added == 0) {
+      if (result.escalations >= p.max_escalations || !anyWitness(f.q, occupied, p.guide_step))
+        break;  // collision-free, or nothing left to try
+      ++result.escalations;
+      f.lambda_collision *= p.collision_escalation;
+    }
     result.iterations +=
         p.solver == Solver::kLbfgs ? lbfgs(f, x, p, failed) : gradientDescent(f, x, p);
     result.rounds = round + 1;
@@ -156,8 +170,7 @@ OptimizerResult optimizeBspline(const trajectory::UniformBspline& initial,
   result.smoothness = f.js;
   result.collision = f.jc;
   result.feasibility = f.jf;
-  bool inside = false;
-  for (const auto& w : collisionWitnesses(f.q, occupied, p.guide_step)) inside = inside || w;
+  const bool inside = anyWitness(f.q, occupied, p.guide_step);
   for (const auto& q : f.q) failed = failed || !q.allFinite();
   result.status = failed   ? OptimizerStatus::kSolverFailure
                   : inside ? OptimizerStatus::kCollision

@@ -26,13 +26,20 @@ struct OptimizerParams {
   double max_acceleration = 3.0;     ///< m/s² per axis, p_m for acceleration
   double elastic = 0.9;              ///< λ of eq. (20): the penalty starts at 0.9 p_m
   Solver solver = Solver::kLbfgs;
-  int max_iterations = 300;          ///< per round of descent
-  int max_rounds = 10;               ///< rounds: new collisions found after a round get pairs
-  double gradient_tolerance = 1e-3;  ///< stop when |∇J|∞ is below this
-  double objective_tolerance = 1e-2; ///< or when J fell by less than this fraction of |J| over
-                                     ///< the last 3 iterations (0: off). Loose on purpose: the
-                                     ///< next round's pairs matter more than a tight minimum
-  double guide_step = 0.02;          ///< m, step of the walk from a control point to its guide
+  int max_iterations = 300;           ///< per round of descent
+  int max_rounds = 10;                ///< rounds: new collisions found after a round get pairs
+  double gradient_tolerance = 1e-3;   ///< stop when |∇J|∞ is below this
+  double objective_tolerance = 1e-2;  ///< or when J fell by less than this fraction of |J| over
+                                      ///< the last 3 iterations (0: off). Loose on purpose: the
+                                      ///< next round's pairs matter more than a tight minimum
+  /// A round that ends in a collision for which no new guide pair can be made multiplies λ2 by
+  /// collision_escalation (>= 1) and descends again, at most max_escalations (>= 0) times per
+  /// optimization; each takes one of max_rounds. Not in the paper: without it the descent
+  /// settles, in dense patches, where smoothness and feasibility outweigh the last millimetres
+  /// of penetration (README.md)
+  double collision_escalation = 10.0;
+  int max_escalations = 1;
+  double guide_step = 0.02;  ///< m, step of the walk from a control point to its guide
 };
 
 enum class OptimizerStatus { kSuccess, kCollision, kSolverFailure };
@@ -44,6 +51,7 @@ struct OptimizerResult {
   trajectory::UniformBspline spline;
   int iterations = 0;
   int rounds = 0;
+  int escalations = 0;  ///< times λ2 was raised (OptimizerParams::collision_escalation)
   double smoothness = 0, collision = 0, feasibility = 0;  ///< the terms at the end (unweighted)
   double time_ms = 0;
 };

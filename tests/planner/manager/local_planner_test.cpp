@@ -75,9 +75,45 @@ TEST(LocalPlanner, ForestPlansAreCollisionFreeWithinLimitsAndKeepTheirEnds) {
   EXPECT_EQ(successes, 10);
 }
 
+// dense patches, one attempt from the straight line: raising λ2 when a round ends in a
+// collision that no new guide pair addresses turns failed first attempts into collision-free
+// ones (OptimizerParams::collision_escalation)
+TEST(LocalPlanner, RaisingTheCollisionWeightSavesFirstAttemptsInDensePatches) {
+  const trajectory::BoundaryState start{{0, 0, 1}, Z, Z}, end{Eigen::Vector3d(6, 0, 1), Z, Z};
+  std::vector<Eigen::Vector3d> line;
+  for (int k = 0; k <= 20; ++k)
+    line.push_back(start.position + (end.position - start.position) * k / 20.0);
+  const trajectory::UniformBspline straight = trajectory::fitBspline(line, 0.2, start, end);
+  int without = 0, with = 0, escalated = 0;
+  for (unsigned seed = 1; seed <= 30; ++seed) {
+    const Grid3 grid = forest(20, seed);
+    for (const int escalations : {0, 1}) {
+      LocalPlannerParams p = limits(2.0, 3.0);
+      p.max_attempts = 1;
+      p.optimizer.max_escalations = escalations;
+      LocalPlanner planner(p);
+      const LocalPlanResult r = planner.plan(grid, kFrame, start, end, straight);
+      ASSERT_TRUE(r.last);
+      if (!escalations) {
+        EXPECT_EQ(r.escalations, 0);
+      }
+      if (r.status != LocalPlanStatus::kSuccess) continue;
+      for (double t = 0; t <= r.spline->duration(); t += 0.01)
+        ASSERT_FALSE(grid.blocked(kFrame.toIndex(r.spline->position(t)))) << "seed " << seed;
+      (escalations ? with : without)++;
+      if (escalations && r.escalations > 0) ++escalated;
+    }
+  }
+  EXPECT_GT(escalated, 0);
+  EXPECT_GT(with, without);
+  RecordProperty("first_attempt_successes_without", without);
+  RecordProperty("first_attempt_successes_with", with);
+}
+
 TEST(LocalPlanner, OccupiedEndsAndUnreachableGoalsAreReported) {
   Grid3 grid(Index(80, 60, 25));
-  const trajectory::BoundaryState a{Eigen::Vector3d(0, 0, 1), Z, Z}, b{Eigen::Vector3d(6, 0, 1), Z, Z};
+  const trajectory::BoundaryState a{Eigen::Vector3d(0, 0, 1), Z, Z},
+      b{Eigen::Vector3d(6, 0, 1), Z, Z};
   // a block around the goal
   for (int x = 62; x <= 74; ++x)
     for (int y = 24; y <= 36; ++y)
@@ -103,6 +139,12 @@ TEST(LocalPlanner, RejectsBadParameters) {
   EXPECT_THROW(LocalPlanner{p}, std::invalid_argument);
   p = {};
   p.optimizer.max_velocity = -1;
+  EXPECT_THROW(LocalPlanner{p}, std::invalid_argument);
+  p = {};
+  p.optimizer.collision_escalation = 0.5;
+  EXPECT_THROW(LocalPlanner{p}, std::invalid_argument);
+  p = {};
+  p.optimizer.max_escalations = -1;
   EXPECT_THROW(LocalPlanner{p}, std::invalid_argument);
 }
 
