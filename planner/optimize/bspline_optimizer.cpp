@@ -119,8 +119,8 @@ int lbfgs(Objective& f, Eigen::VectorXd& x, const OptimizerParams& p, bool& fail
   return it;
 }
 
-bool anyWitness(const ControlPoints& q, const OccupiedFn& occupied, double step) {
-  for (const auto& w : collisionWitnesses(q, occupied, step))
+bool anyOf(const std::vector<std::optional<CollisionWitness>>& witnesses) {
+  for (const auto& w : witnesses)
     if (w) return true;
   return false;
 }
@@ -150,13 +150,17 @@ OptimizerResult optimizeBspline(const trajectory::UniformBspline& initial,
   // rounds: pairs for the control points answering for a collision, descent, then pairs for
   // collisions that are new. A round that ends in a collision no new pair can address (the
   // pairs there already see the witness inside: the descent settled where the other terms
-  // outweigh the collision term) raises λ2 and descends again, at most max_escalations times
+  // outweigh the collision term) raises λ2 and descends again, at most max_escalations times.
+  // One witness scan per round serves the pairs and the collision test
   bool failed = false;
+  std::optional<bool> inside;  // whether the current control points collide, once scanned
   for (int round = 0; round < p.max_rounds; ++round) {
-    const int added = updateGuidePairs(f.q, guide_path, occupied, p.guide_step, pairs,
+    const auto witnesses = collisionWitnesses(f.q, occupied, p.guide_step);
+    inside = anyOf(witnesses);
+    const int added = updateGuidePairs(f.q, witnesses, guide_path, occupied, p.guide_step, pairs,
                                        f.freeBegin(), f.freeEnd());
     if (round > 0 && added == 0) {
-      if (result.escalations >= p.max_escalations || !anyWitness(f.q, occupied, p.guide_step))
+      if (result.escalations >= p.max_escalations || !*inside)
         break;  // collision-free, or nothing left to try
       ++result.escalations;
       f.lambda_collision *= p.collision_escalation;
@@ -164,17 +168,18 @@ OptimizerResult optimizeBspline(const trajectory::UniformBspline& initial,
     result.iterations +=
         p.solver == Solver::kLbfgs ? lbfgs(f, x, p, failed) : gradientDescent(f, x, p);
     result.rounds = round + 1;
+    inside.reset();  // the control points moved
   }
 
   result.spline = trajectory::UniformBspline(f.q, f.ts);
   result.smoothness = f.js;
   result.collision = f.jc;
   result.feasibility = f.jf;
-  const bool inside = anyWitness(f.q, occupied, p.guide_step);
+  if (!inside) inside = anyOf(collisionWitnesses(f.q, occupied, p.guide_step));
   for (const auto& q : f.q) failed = failed || !q.allFinite();
-  result.status = failed   ? OptimizerStatus::kSolverFailure
-                  : inside ? OptimizerStatus::kCollision
-                           : OptimizerStatus::kSuccess;
+  result.status = failed    ? OptimizerStatus::kSolverFailure
+                  : *inside ? OptimizerStatus::kCollision
+                            : OptimizerStatus::kSuccess;
   result.time_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return result;

@@ -87,10 +87,21 @@ std::vector<std::optional<CollisionWitness>> collisionWitnesses(const ControlPoi
 int updateGuidePairs(const ControlPoints& q, const std::vector<Eigen::Vector3d>& guide_path,
                      const OccupiedFn& occupied, double step,
                      std::vector<std::vector<GuidePair>>& pairs, int first, int last) {
+  if (guide_path.empty() || !(step > 0)) {
+    pairs.resize(q.size());
+    return 0;
+  }
+  return updateGuidePairs(q, collisionWitnesses(q, occupied, step), guide_path, occupied, step,
+                          pairs, first, last);
+}
+
+int updateGuidePairs(const ControlPoints& q,
+                     const std::vector<std::optional<CollisionWitness>>& witnesses,
+                     const std::vector<Eigen::Vector3d>& guide_path, const OccupiedFn& occupied,
+                     double step, std::vector<std::vector<GuidePair>>& pairs, int first, int last) {
   pairs.resize(q.size());
-  if (guide_path.empty() || !(step > 0)) return 0;
+  if (guide_path.empty() || !(step > 0) || witnesses.size() != q.size()) return 0;
   if (last < 0 || last > static_cast<int>(q.size())) last = static_cast<int>(q.size());
-  const auto witnesses = collisionWitnesses(q, occupied, step);
   int added = 0;
   for (int i = std::max(first, 0); i < last; ++i) {
     if (!witnesses[i]) continue;

@@ -58,6 +58,12 @@ std::vector<std::optional<CollisionWitness>> collisionWitnesses(const ControlPoi
 int updateGuidePairs(const ControlPoints& q, const std::vector<Eigen::Vector3d>& guide_path,
                      const OccupiedFn& occupied, double step,
                      std::vector<std::vector<GuidePair>>& pairs, int first = 0, int last = -1);
+/// The same with the witnesses of `q` already found (collisionWitnesses(q, occupied, step)).
+int updateGuidePairs(const ControlPoints& q,
+                     const std::vector<std::optional<CollisionWitness>>& witnesses,
+                     const std::vector<Eigen::Vector3d>& guide_path, const OccupiedFn& occupied,
+                     double step, std::vector<std::vector<GuidePair>>& pairs, int first = 0,
+                     int last = -1);
 
 /// Collision cost, eq. (15)-(16): Jc = Σ_i Σ_pairs j(d), d = (X - P) · V with X the pair's
 /// guided point, with the penalty of collisionPenalty(). Adds dJc/dQ (j'(d) V, times the basis

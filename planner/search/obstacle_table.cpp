@@ -27,12 +27,33 @@ void ObstacleTable::build(const Grid3& grid) {
   std::uint16_t* c = count_.data();
   // pass x, first without regard to rows, then the voxels within h of a row's end lose what
   // they took from the next or the previous row
-  std::copy(cells, cells + n, a);
-  for (int k = 1; k <= h; ++k) {
-    const size_t sk = static_cast<size_t>(k);
-    if (sk >= n) break;
-    for (size_t i = 0; i + sk < n; ++i) a[i] += cells[i + sk];
-    for (size_t i = sk; i < n; ++i) a[i] += cells[i - sk];
+  const size_t hs = static_cast<size_t>(h);
+  if (n > 2 * hs) {
+    // the middle in one pass per voxel (h = 2, the default: five loads, one store), the ends
+    // term by term
+    if (h == 2) {
+      for (size_t i = hs; i + hs < n; ++i)
+        a[i] = static_cast<std::uint8_t>(cells[i - 2] + cells[i - 1] + cells[i] + cells[i + 1] +
+                                         cells[i + 2]);
+    } else {
+      std::copy(cells + hs, cells + n - hs, a + hs);
+      for (size_t k = 1; k <= hs; ++k)
+        for (size_t i = hs; i + hs < n; ++i) a[i] += cells[i - k] + cells[i + k];
+    }
+    for (size_t i : {size_t{0}, n - hs})
+      for (size_t j = i; j < i + hs; ++j) {
+        int sum = 0;
+        for (long k = static_cast<long>(j) - h; k <= static_cast<long>(j) + h; ++k)
+          if (k >= 0 && k < static_cast<long>(n)) sum += cells[k];
+        a[j] = static_cast<std::uint8_t>(sum);
+      }
+  } else {
+    for (size_t j = 0; j < n; ++j) {
+      int sum = 0;
+      for (long k = static_cast<long>(j) - h; k <= static_cast<long>(j) + h; ++k)
+        if (k >= 0 && k < static_cast<long>(n)) sum += cells[k];
+      a[j] = static_cast<std::uint8_t>(sum);
+    }
   }
   for (long row = 0; row < static_cast<long>(n); row += nx)
     for (int k = 1; k <= h; ++k)
