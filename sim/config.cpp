@@ -279,6 +279,8 @@ std::vector<Field> fields(Config& c) {
                     }});
   f.push_back(integer("planner.optimizer.max_iterations", &op.max_iterations, 1, 100000,
                       "iterations per round"));
+  f.push_back(integer("planner.optimizer.lbfgs_memory", &op.lbfgs_memory, 1, 100,
+                      "L-BFGS corrections kept (m)"));
   f.push_back(integer("planner.optimizer.max_rounds", &op.max_rounds, 1, 100,
                       "rounds (new collisions get guide pairs)"));
   f.push_back(number("planner.optimizer.collision_escalation", &op.collision_escalation, 1, 1e6,

@@ -48,6 +48,8 @@ LocalPlanner::LocalPlanner(const LocalPlannerParams& p) : params_(p), mjps_(p.fr
     throw std::invalid_argument("local planner: max_reallocations must be >= 0");
   if (!(p.optimizer.max_velocity > 0 && p.optimizer.max_acceleration > 0))
     throw std::invalid_argument("local planner: velocity and acceleration limits must be > 0");
+  if (p.optimizer.lbfgs_memory < 1)
+    throw std::invalid_argument("local planner: lbfgs_memory must be >= 1");
   if (!(p.optimizer.collision_escalation >= 1) || p.optimizer.max_escalations < 0)
     throw std::invalid_argument(
         "local planner: need collision_escalation >= 1 and max_escalations >= 0");

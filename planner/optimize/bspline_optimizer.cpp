@@ -99,6 +99,7 @@ int gradientDescent(Objective& f, Eigen::VectorXd& x, const OptimizerParams& p) 
 
 int lbfgs(Objective& f, Eigen::VectorXd& x, const OptimizerParams& p, bool& failed) {
   LBFGSpp::LBFGSParam<double> param;
+  param.m = p.lbfgs_memory;
   param.epsilon = p.gradient_tolerance;
   param.epsilon_rel = 0;
   param.max_iterations = p.max_iterations;

@@ -27,6 +27,7 @@ struct OptimizerParams {
   double elastic = 0.9;              ///< λ of eq. (20): the penalty starts at 0.9 p_m
   Solver solver = Solver::kLbfgs;
   int max_iterations = 300;           ///< per round of descent
+  int lbfgs_memory = 6;               ///< L-BFGS: corrections kept (LBFGSpp's m), >= 1
   int max_rounds = 10;                ///< rounds: new collisions found after a round get pairs
   double gradient_tolerance = 1e-3;   ///< stop when |∇J|∞ is below this
   double objective_tolerance = 1e-2;  ///< or when J fell by less than this fraction of |J| over

@@ -146,6 +146,9 @@ TEST(LocalPlanner, RejectsBadParameters) {
   p = {};
   p.optimizer.max_escalations = -1;
   EXPECT_THROW(LocalPlanner{p}, std::invalid_argument);
+  p = {};
+  p.optimizer.lbfgs_memory = 0;
+  EXPECT_THROW(LocalPlanner{p}, std::invalid_argument);
 }
 
 TEST(LocalPlanner, SplineAlongPathFollowsThePathAtTheGivenSpeed) {
