@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "planner/optimize/time_reallocation.hpp"
@@ -11,10 +12,19 @@ namespace quadsim::planner::manager {
 
 using search::Index;
 
+namespace {
+// std::floor then the cast, without the library's handling of values beyond the int range
+// (which the cast leaves undefined anyway): the same result for every finite value in range
+inline int floorToInt(double x) {
+  int i = static_cast<int>(x);
+  if (x < i && i > std::numeric_limits<int>::min()) --i;
+  return i;
+}
+}  // namespace
+
 search::Index GridFrame::toIndex(const Eigen::Vector3d& p) const {
   const Eigen::Vector3d v = (p - origin) / resolution;
-  return Index(static_cast<int>(std::floor(v.x())), static_cast<int>(std::floor(v.y())),
-               static_cast<int>(std::floor(v.z())));
+  return Index(floorToInt(v.x()), floorToInt(v.y()), floorToInt(v.z()));
 }
 
 Eigen::Vector3d GridFrame::centre(const search::Index& i) const {

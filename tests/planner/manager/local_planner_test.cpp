@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 namespace quadsim::planner::manager {
@@ -108,6 +109,23 @@ TEST(LocalPlanner, RaisingTheCollisionWeightSavesFirstAttemptsInDensePatches) {
   EXPECT_GT(with, without);
   RecordProperty("first_attempt_successes_without", without);
   RecordProperty("first_attempt_successes_with", with);
+}
+
+// the voxel of a point is std::floor of its grid coordinates, on both sides of the origin and
+// on voxel faces
+TEST(GridFrame, ToIndexIsTheFloorOfTheGridCoordinates) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-50.0, 50.0);
+  for (int k = 0; k < 10000; ++k) {
+    Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    if (k % 4 == 0) p = (p * 10).array().round() / 10;  // on faces (up to rounding)
+    const Eigen::Vector3d v = (p - kFrame.origin) / kFrame.resolution;
+    const Index expected(static_cast<int>(std::floor(v.x())), static_cast<int>(std::floor(v.y())),
+                         static_cast<int>(std::floor(v.z())));
+    ASSERT_EQ(kFrame.toIndex(p), expected) << p.transpose();
+  }
+  EXPECT_EQ(kFrame.toIndex(Eigen::Vector3d(-1.0, -3.0, 0.0)), Index(0, 0, 0));
+  EXPECT_EQ(kFrame.toIndex(Eigen::Vector3d(-1.05, -3.05, -0.05)), Index(-1, -1, -1));
 }
 
 TEST(LocalPlanner, OccupiedEndsAndUnreachableGoalsAreReported) {
