@@ -150,21 +150,16 @@ void Jps::computeOpenness(const Grid3& grid) {
   a[0] = a[count - 1] = 1;
   for (size_t i = 1; i + 1 < count; ++i) a[i] = g[i - 1] | g[i] | g[i + 1];
   for (size_t i = sy; i + sy < count; ++i) b[i] = a[i - sy] | a[i] | a[i + sy];
-  // along z, row by row, writing the answer: open where nothing is blocked around, and not on
-  // the border
+  // along z, writing the answer: open where nothing is blocked around...
+  for (size_t i = sz; i + sz < count; ++i) out[i] = (b[i - sz] | b[i] | b[i + sz]) == 0;
+  // ...and not on the border
   std::fill(out, out + sz, 0);
   std::fill(out + count - sz, out + count, 0);
   for (int z = 1; z + 1 < n.z(); ++z) {
     std::uint8_t* slice = out + z * sz;
     std::fill(slice, slice + sy, 0);
     std::fill(slice + sz - sy, slice + sz, 0);
-    for (int y = 1; y + 1 < n.y(); ++y) {
-      const size_t row = z * sz + y * sy;
-      const std::uint8_t *lo = b + row - sz, *mid = b + row, *hi = b + row + sz;
-      std::uint8_t* o = out + row;
-      for (size_t x = 0; x < nx; ++x) o[x] = (lo[x] | mid[x] | hi[x]) == 0;
-      o[0] = o[nx - 1] = 0;
-    }
+    for (size_t row = sy; row + sy < sz; row += sy) slice[row] = slice[row + nx - 1] = 0;
   }
 }
 
