@@ -26,11 +26,19 @@ void ObstacleTable::build(const Grid3& grid) {
   std::uint16_t* b = along_xy_.data();
   std::uint16_t* c = count_.data();
   // pass x, first without regard to rows, then the voxels within h of a row's end lose what
-  // they took from the next or the previous row
+  // they took from the next or the previous row. The middle of the array in one loop per voxel
+  // (h = 2, the default: five loads, one store; other h term by term); the h voxels at each end,
+  // whose window the array clips, one by one
   const size_t hs = static_cast<size_t>(h);
-  if (n > 2 * hs) {
-    // the middle in one pass per voxel (h = 2, the default: five loads, one store), the ends
-    // term by term
+  const auto clipped_sum = [&](size_t j) {
+    int sum = 0;
+    for (long k = static_cast<long>(j) - h; k <= static_cast<long>(j) + h; ++k)
+      if (k >= 0 && k < static_cast<long>(n)) sum += cells[k];
+    return static_cast<std::uint8_t>(sum);
+  };
+  const bool has_middle = n > 2 * hs;
+  const size_t ends = has_middle ? hs : n;  // voxels summed one by one from each end
+  if (has_middle) {
     if (h == 2) {
       for (size_t i = hs; i + hs < n; ++i)
         a[i] = static_cast<std::uint8_t>(cells[i - 2] + cells[i - 1] + cells[i] + cells[i + 1] +
@@ -40,21 +48,9 @@ void ObstacleTable::build(const Grid3& grid) {
       for (size_t k = 1; k <= hs; ++k)
         for (size_t i = hs; i + hs < n; ++i) a[i] += cells[i - k] + cells[i + k];
     }
-    for (size_t i : {size_t{0}, n - hs})
-      for (size_t j = i; j < i + hs; ++j) {
-        int sum = 0;
-        for (long k = static_cast<long>(j) - h; k <= static_cast<long>(j) + h; ++k)
-          if (k >= 0 && k < static_cast<long>(n)) sum += cells[k];
-        a[j] = static_cast<std::uint8_t>(sum);
-      }
-  } else {
-    for (size_t j = 0; j < n; ++j) {
-      int sum = 0;
-      for (long k = static_cast<long>(j) - h; k <= static_cast<long>(j) + h; ++k)
-        if (k >= 0 && k < static_cast<long>(n)) sum += cells[k];
-      a[j] = static_cast<std::uint8_t>(sum);
-    }
   }
+  for (size_t j = 0; j < ends; ++j) a[j] = clipped_sum(j);
+  for (size_t j = std::max(ends, n - ends); j < n; ++j) a[j] = clipped_sum(j);
   for (long row = 0; row < static_cast<long>(n); row += nx)
     for (int k = 1; k <= h; ++k)
       for (int j = 0; j < k && j < nx; ++j) {

@@ -169,8 +169,8 @@ TEST(VoxelMap, RollingWindowKeepsItsContentsWhenItMoves) {
 }
 
 // a box read at once equals inflatedOccupied() (and state() == kUnknown) voxel by voxel, also
-// where the box reaches
-// beyond the window (outside: not occupied) and after the window moved (rolling storage)
+// where the box reaches beyond the window (outside: not occupied) and after the window moved
+// (rolling storage)
 TEST(VoxelMap, BoxReadsEqualVoxelQueries) {
   VoxelMap map(smallMap(), Eigen::Vector3d(0, 0, 1));
   for (int k = -5; k <= 5; ++k)
