@@ -61,11 +61,13 @@ inline float rayEnd(float cam, float t, float column, float row) {
 // (1 valid return, 2 nearer than min_range, 4 leaves the window), and which rays the caller
 // looks at (`look`, one byte per pixel, 1 or 0): every stride-th pixel except returns nearer
 // than min_range (no information) and rays that end in the voxel of the ray `stride` pixels
-// before them, with the same class and inside the window, short of `inner_end` (pixels from
-// there on are on the image border and always cast). Branch-free, and the restrict pointers
-// rule out aliasing between the arrays, so that the compiler vectorizes the loops; the caller
-// then skips eight pixels at a time where no byte is set (most of a row: testing every pixel
-// cost more than the rest of the row's work).
+// before them or of the ray in the same column of the row above (`above`: that row's indices
+// and classes, class -1 where there is none), with the same class and inside the window, short
+// of `inner_end` (pixels from there on are on the image border and always cast). The caller
+// would skip those anyway: the earlier ray's voxel is marked already. Branch-free, and the
+// restrict pointers rule out aliasing between the arrays, so that the compiler vectorizes the
+// loops; the caller then skips eight pixels at a time where no byte is set (most of a row:
+// testing every pixel cost more than the rest of the row's work).
 struct RowGeometry {
   Eigen::Vector3f cam, row, lo, hi;  // camera, row direction part, window bounds (voxel units)
   float min_range, max_range;
@@ -77,7 +79,9 @@ __attribute__((target_clones("avx2", "default")))
 void castRow(int n, const RowGeometry& g, const float* __restrict depth,
              const float* __restrict cdx, const float* __restrict cdy, const float* __restrict cdz,
              int* __restrict ix, int* __restrict iy, int* __restrict iz, int* __restrict cls,
-             int stride, int inner_end, std::uint8_t* __restrict look) {
+             const int* __restrict above_ix, const int* __restrict above_iy,
+             const int* __restrict above_iz, const int* __restrict above_cls, int stride,
+             int inner_end, std::uint8_t* __restrict look) {
   const float rx = g.row.x(), ry = g.row.y(), rz = g.row.z();
   const float cx = g.cam.x(), cy = g.cam.y(), cz = g.cam.z();
   const float lx = g.lo.x(), ly = g.lo.y(), lz = g.lo.z();
@@ -98,9 +102,11 @@ void castRow(int n, const RowGeometry& g, const float* __restrict depth,
   const int first = std::min(stride, n);
   for (int u = 0; u < first; ++u) look[u] = (cls[u] & 2) == 0;
   for (int u = first; u < n; ++u) {
-    const bool same = ((cls[u] & 6) == 0) & (cls[u] == cls[u - stride]) &
-                      (ix[u] == ix[u - stride]) & (iy[u] == iy[u - stride]) &
-                      (iz[u] == iz[u - stride]);
+    const bool same_before = (cls[u] == cls[u - stride]) & (ix[u] == ix[u - stride]) &
+                             (iy[u] == iy[u - stride]) & (iz[u] == iz[u - stride]);
+    const bool same_above = (cls[u] == above_cls[u]) & (ix[u] == above_ix[u]) &
+                            (iy[u] == above_iy[u]) & (iz[u] == above_iz[u]);
+    const bool same = ((cls[u] & 6) == 0) & (same_before | same_above);
     look[u] = ((cls[u] & 2) == 0) & (!same | (u >= inner_end));
   }
   if (stride > 1)
@@ -359,8 +365,11 @@ void VoxelMap::castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w)
   bool last_hit = false;
   // per row: the end voxel and a class of every ray first (branch-free loops the compiler
   // vectorizes), then the few decisions per distinct voxel
-  w.row_ix.resize(3 * static_cast<size_t>(width));
-  w.row_class.resize(width);
+  // two rows of indices and classes, this row's and the one above (the band's first row has
+  // none above: class -1)
+  w.row_ix.resize(6 * static_cast<size_t>(width));
+  w.row_class.assign(2 * static_cast<size_t>(width), -1);
+  int this_row = 0;
   // one byte per pixel, and zeros up to a multiple of eight (read eight at a time)
   w.row_look.assign((static_cast<size_t>(width) + 7) / 8 * 8, 0);
   for (int v = v_begin; v < v_end; v += stride) {
@@ -370,13 +379,16 @@ void VoxelMap::castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w)
     const RowGeometry g{cam_v, row, lo_v, hi_v, min_range, max_range};
     const bool border_row = v == 0 || v + stride >= height;
     const int inner_end = border_row ? 0 : width - stride;  // pixels before it are not border
-    castRow(width, g, depth_row, f.column_x, f.column_y, f.column_z, w.row_ix.data(),
-            w.row_ix.data() + width, w.row_ix.data() + 2 * width, w.row_class.data(), stride,
-            inner_end, w.row_look.data());
-    const int* ix = w.row_ix.data();
-    const int* iy = ix + width;
-    const int* iz = iy + width;
-    const int* cls = w.row_class.data();
+    int* ix = w.row_ix.data() + static_cast<size_t>(3 * this_row) * width;
+    int* iy = ix + width;
+    int* iz = iy + width;
+    int* cls = w.row_class.data() + static_cast<size_t>(this_row) * width;
+    const int* above_ix = w.row_ix.data() + static_cast<size_t>(3 * (1 - this_row)) * width;
+    castRow(width, g, depth_row, f.column_x, f.column_y, f.column_z, ix, iy, iz, cls, above_ix,
+            above_ix + width, above_ix + 2 * width,
+            w.row_class.data() + static_cast<size_t>(1 - this_row) * width, stride, inner_end,
+            w.row_look.data());
+    this_row = 1 - this_row;
     const std::uint8_t* look = w.row_look.data();
     // eight bytes as one word: byte k is bits 8k..8k+7 on a little-endian machine
     static_assert(std::endian::native == std::endian::little);

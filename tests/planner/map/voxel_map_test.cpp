@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <set>
 
 namespace quadsim::planner::map {
 namespace {
@@ -296,6 +298,45 @@ TEST(VoxelMap, BandsOnThreadsGiveTheMapOfOneThread) {
     EXPECT_GT(occupied, 1000);  // the scene is seen: the comparison is not between empty maps
     EXPECT_GT(free, 10000);
   }
+}
+
+TEST(VoxelMap, EveryReturnsVoxelIsHit) {
+  // the pixels the integration skips (their ray ends in a voxel an earlier pixel of the row or
+  // the row above ended in) lose no hit: after three frames of a scene of varying depth, the
+  // occupied voxels are exactly those the returns end in (end points computed here in double;
+  // those within 1e-3 voxel of a face may fall on either side)
+  const CameraIntrinsics k = CameraIntrinsics::fromFovy(320, 240, 58);
+  DepthImage img{k.width, k.height, std::vector<float>(static_cast<size_t>(k.width) * k.height)};
+  for (int v = 0; v < k.height; ++v)
+    for (int u = 0; u < k.width; ++u)
+      img.depth[static_cast<size_t>(v) * k.width + u] = variedDepth(u, v);
+  const VoxelMapParams p = smallMap();
+  VoxelMap map(p, Eigen::Vector3d(0, 0, 1));
+  const Eigen::Isometry3d T = lookingAlongX(Eigen::Vector3d(0.05, 0.02, 1.03));
+  for (int i = 0; i < 3; ++i) map.integrate(img, k, T);
+  std::set<std::array<int, 3>> sure, possible;
+  for (int v = 0; v < k.height; ++v)
+    for (int u = 0; u < k.width; ++u) {
+      const double z = img.at(u, v);
+      if (z < p.min_range || z > p.max_range) continue;
+      const Eigen::Vector3d end =
+          T * Eigen::Vector3d(z * (u - k.cx) / k.fx, z * (v - k.cy) / k.fy, z) / p.resolution;
+      const Eigen::Vector3d lo = (end.array() - 1e-3).floor(), hi = (end.array() + 1e-3).floor();
+      if (lo == hi) sure.insert({int(lo.x()), int(lo.y()), int(lo.z())});
+      for (int c = 0; c < 8; ++c)
+        possible.insert(
+            {int((c & 1 ? hi : lo).x()), int((c & 2 ? hi : lo).y()), int((c & 4 ? hi : lo).z())});
+    }
+  for (const auto& i : sure)
+    ASSERT_EQ(map.state(Index(i[0], i[1], i[2])), Occupancy::kOccupied)
+        << i[0] << " " << i[1] << " " << i[2];
+  int occupied = 0;
+  map.forEachOccupied([&](const Index& i) {
+    ++occupied;
+    EXPECT_TRUE(possible.count({i.x(), i.y(), i.z()})) << i.transpose();
+  });
+  EXPECT_GT(sure.size(), 1000u);  // the scene is seen
+  EXPECT_LE(static_cast<size_t>(occupied), possible.size());
 }
 
 TEST(VoxelMap, PixelStrideIsTheSubsampledImage) {
