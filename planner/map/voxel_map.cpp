@@ -57,20 +57,27 @@ inline float rayEnd(float cam, float t, float column, float row) {
   return cam + t * (column + row);
 }
 
-// One image row's rays: the voxel indices of their end points (voxel units) and a class per ray
-// (1 valid return, 2 nearer than min_range, 4 leaves the window), and which rays the caller
-// looks at (`look`, one byte per pixel, 1 or 0): every stride-th pixel except returns nearer
-// than min_range (no information) and rays that end in the voxel of the ray `stride` pixels
-// before them or of the ray in the same column of the row above (`above`: that row's indices
-// and classes, class -1 where there is none), with the same class and inside the window, short
-// of `inner_end` (pixels from there on are on the image border and always cast). The caller
-// would skip those anyway: the earlier ray's voxel is marked already. Branch-free, and the
-// restrict pointers rule out aliasing between the arrays, so that the compiler vectorizes the
-// loops; the caller then skips eight pixels at a time where no byte is set (most of a row:
-// testing every pixel cost more than the rest of the row's work).
+// A ray's end as one word: the storage slot of its end voxel in the low bits (meaningful inside
+// the window only) and its class above them: 1 valid return, 2 nearer than min_range, 4 leaves
+// the window. Equal words inside the window are equal end voxels and classes.
+constexpr int kClassShift = 27;  // the window holds at most 2^27 voxels
+constexpr std::uint32_t kSlotBits = (std::uint32_t{1} << kClassShift) - 1;
+constexpr std::uint32_t kNoRay = ~std::uint32_t{0};  // class 7: equals no ray's word
+
+// One image row's rays: their end words (`ends`, above), and which rays the caller looks at
+// (`look`, one byte per pixel, 1 or 0): every stride-th pixel except returns nearer than
+// min_range (no information) and rays that end in the voxel of the ray `stride` pixels before
+// them or of the ray in the same column of the row above (`above`: that row's words, kNoRay
+// where there is none), with the same class and inside the window, short of `inner_end`
+// (pixels from there on are on the image border and always cast). The caller would skip those
+// anyway: the earlier ray's voxel is marked already. Branch-free, and the restrict pointers
+// rule out aliasing between the arrays, so that the compiler vectorizes the loops; the caller
+// then skips eight pixels at a time where no byte is set (most of a row: testing every pixel
+// cost more than the rest of the row's work).
 struct RowGeometry {
   Eigen::Vector3f cam, row, lo, hi;  // camera, row direction part, window bounds (voxel units)
   float min_range, max_range;
+  int mask_x, mask_y, mask_z, shift_y, shift_z;  // the window's storage layout (VoxelMap::slot)
 };
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -78,36 +85,35 @@ __attribute__((target_clones("avx2", "default")))
 #endif
 void castRow(int n, const RowGeometry& g, const float* __restrict depth,
              const float* __restrict cdx, const float* __restrict cdy, const float* __restrict cdz,
-             int* __restrict ix, int* __restrict iy, int* __restrict iz, int* __restrict cls,
-             const int* __restrict above_ix, const int* __restrict above_iy,
-             const int* __restrict above_iz, const int* __restrict above_cls, int stride,
+             std::uint32_t* __restrict ends, const std::uint32_t* __restrict above, int stride,
              int inner_end, std::uint8_t* __restrict look) {
   const float rx = g.row.x(), ry = g.row.y(), rz = g.row.z();
   const float cx = g.cam.x(), cy = g.cam.y(), cz = g.cam.z();
   const float lx = g.lo.x(), ly = g.lo.y(), lz = g.lo.z();
   const float hx = g.hi.x(), hy = g.hi.y(), hz = g.hi.z();
   const float min_range = g.min_range, max_range = g.max_range;
+  const int mask_x = g.mask_x, mask_y = g.mask_y, mask_z = g.mask_z;
+  const int shift_y = g.shift_y, shift_z = g.shift_z;
   for (int u = 0; u < n; ++u) {
     const float z = depth[u];
     const bool valid = (z > 0) & (z <= max_range);  // false for NaN too
     const float t = valid ? z : max_range;
     const float x = rayEnd(cx, t, cdx[u], rx), y = rayEnd(cy, t, cdy[u], ry),
                 w = rayEnd(cz, t, cdz[u], rz);
-    ix[u] = floorInt(x);
-    iy[u] = floorInt(y);
-    iz[u] = floorInt(w);
+    const int slot = (floorInt(x) & mask_x) | ((floorInt(y) & mask_y) << shift_y) |
+                     ((floorInt(w) & mask_z) << shift_z);
     const bool outside = (x > hx) | (x < lx) | (y > hy) | (y < ly) | (w > hz) | (w < lz);
-    cls[u] = int{valid} | (int{valid & (z < min_range)} << 1) | (int{outside} << 2);
+    const int cls = int{valid} | (int{valid & (z < min_range)} << 1) | (int{outside} << 2);
+    ends[u] = static_cast<std::uint32_t>(slot) | (static_cast<std::uint32_t>(cls) << kClassShift);
   }
+  constexpr std::uint32_t kTooNear = std::uint32_t{2} << kClassShift;
+  constexpr std::uint32_t kTooNearOrOutside = std::uint32_t{6} << kClassShift;
   const int first = std::min(stride, n);
-  for (int u = 0; u < first; ++u) look[u] = (cls[u] & 2) == 0;
+  for (int u = 0; u < first; ++u) look[u] = (ends[u] & kTooNear) == 0;
   for (int u = first; u < n; ++u) {
-    const bool same_before = (cls[u] == cls[u - stride]) & (ix[u] == ix[u - stride]) &
-                             (iy[u] == iy[u - stride]) & (iz[u] == iz[u - stride]);
-    const bool same_above = (cls[u] == above_cls[u]) & (ix[u] == above_ix[u]) &
-                            (iy[u] == above_iy[u]) & (iz[u] == above_iz[u]);
-    const bool same = ((cls[u] & 6) == 0) & (same_before | same_above);
-    look[u] = ((cls[u] & 2) == 0) & (!same | (u >= inner_end));
+    const bool same = ((ends[u] & kTooNearOrOutside) == 0) &
+                      ((ends[u] == ends[u - stride]) | (ends[u] == above[u]));
+    look[u] = ((ends[u] & kTooNear) == 0) & (!same | (u >= inner_end));
   }
   if (stride > 1)
     for (int u = 0; u < n; ++u)
@@ -361,14 +367,12 @@ void VoxelMap::castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w)
   const float inv_res = f.inv_res, min_range = f.min_range, max_range = f.max_range;
   const int width = f.width, height = f.height, stride = f.stride;
   // pass 1: end point of every pixel's ray; hits are marked (once per voxel)
-  Index last_idx(INT_MIN, INT_MIN, INT_MIN);
+  size_t last_slot = SIZE_MAX;
   bool last_hit = false;
-  // per row: the end voxel and a class of every ray first (branch-free loops the compiler
-  // vectorizes), then the few decisions per distinct voxel
-  // two rows of indices and classes, this row's and the one above (the band's first row has
-  // none above: class -1)
-  w.row_ix.resize(6 * static_cast<size_t>(width));
-  w.row_class.assign(2 * static_cast<size_t>(width), -1);
+  // per row: the end word of every ray first (branch-free loops the compiler vectorizes), then
+  // the few decisions per distinct voxel. Two rows of words, this row's and the one above (the
+  // band's first row has none above: kNoRay).
+  w.row_ends.assign(2 * static_cast<size_t>(width), kNoRay);
   int this_row = 0;
   // one byte per pixel, and zeros up to a multiple of eight (read eight at a time)
   w.row_look.assign((static_cast<size_t>(width) + 7) / 8 * 8, 0);
@@ -376,17 +380,22 @@ void VoxelMap::castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w)
     const Eigen::Vector3f row =
         ((((v - k.cy) / k.fy) * R.col(1) + R.col(2)) * inv_res).cast<float>();
     const float* depth_row = image.depth.data() + static_cast<size_t>(v) * image.width;
-    const RowGeometry g{cam_v, row, lo_v, hi_v, min_range, max_range};
+    const RowGeometry g{cam_v,
+                        row,
+                        lo_v,
+                        hi_v,
+                        min_range,
+                        max_range,
+                        mask_.x(),
+                        mask_.y(),
+                        mask_.z(),
+                        shift_.x(),
+                        shift_.x() + shift_.y()};
     const bool border_row = v == 0 || v + stride >= height;
     const int inner_end = border_row ? 0 : width - stride;  // pixels before it are not border
-    int* ix = w.row_ix.data() + static_cast<size_t>(3 * this_row) * width;
-    int* iy = ix + width;
-    int* iz = iy + width;
-    int* cls = w.row_class.data() + static_cast<size_t>(this_row) * width;
-    const int* above_ix = w.row_ix.data() + static_cast<size_t>(3 * (1 - this_row)) * width;
-    castRow(width, g, depth_row, f.column_x, f.column_y, f.column_z, ix, iy, iz, cls, above_ix,
-            above_ix + width, above_ix + 2 * width,
-            w.row_class.data() + static_cast<size_t>(1 - this_row) * width, stride, inner_end,
+    std::uint32_t* ends = w.row_ends.data() + static_cast<size_t>(this_row) * width;
+    castRow(width, g, depth_row, f.column_x, f.column_y, f.column_z, ends,
+            w.row_ends.data() + static_cast<size_t>(1 - this_row) * width, stride, inner_end,
             w.row_look.data());
     this_row = 1 - this_row;
     const std::uint8_t* look = w.row_look.data();
@@ -397,9 +406,9 @@ void VoxelMap::castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w)
       std::memcpy(&bytes, look + u8, 8);
       for (; bytes != 0; bytes &= bytes - 1) {  // each set byte holds 1: one bit per pixel
         const int u = u8 + (__builtin_ctzll(bytes) >> 3);
-        const int c = cls[u];
+        const int c = static_cast<int>(ends[u] >> kClassShift);
         bool hit = c & 1;
-        Index idx(ix[u], iy[u], iz[u]);
+        size_t sl = ends[u] & kSlotBits;
         // the end point again, as castRow computed it (the same float operations): storing it
         // for every pixel cost more than this for the few looked at
         const float t = (c & 1) ? depth_row[u] : max_range;
@@ -416,16 +425,15 @@ void VoxelMap::castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w)
           }
           end = cam_v + t_exit * (end - cam_v);
           hit = false;
-          idx = Index(floorInt(end.x()), floorInt(end.y()), floorInt(end.z()));
+          sl = slot(Index(floorInt(end.x()), floorInt(end.y()), floorInt(end.z())));
         }
         // one ray per distinct end voxel: pixels ending in a voxel another pixel already ended in
         // are skipped (their paths run within a voxel of that pixel's). Pixels on the image border
         // always cast, so that the edges of the view frustum are cleared too.
         const bool border = border_row || u == 0 || u + stride >= width;
-        if (!border && idx == last_idx && hit == last_hit) continue;  // without touching memory
-        last_idx = idx;
+        if (!border && sl == last_slot && hit == last_hit) continue;  // without touching memory
+        last_slot = sl;
         last_hit = hit;
-        const size_t sl = slot(idx);
         if (hit) {
           if (!w.hit_marks.test(sl)) {
             w.hit_marks.mark(sl);

@@ -201,10 +201,9 @@ class VoxelMap {
   struct RayWork {
     FrameMarks hit_marks, free_marks, end_marks;  // this frame's hit / free / ray-end marks
     FrameMarks checkpoint_marks;                  // checkpoint voxels a ray passed this frame
-    // voxel indices of two image rows' ray ends (this row and the one above, alternating;
-    // x, y, z blocks each) and their classes (1 valid return, 2 too near, 4 leaves the window)
-    std::vector<int> row_ix;
-    std::vector<int> row_class;
+    // two image rows' ray ends (this row and the one above, alternating), each as its end
+    // voxel's slot and its class in one word (voxel_map.cpp)
+    std::vector<std::uint32_t> row_ends;
     std::vector<std::uint8_t> row_look;      // the pixels of the row that are looked at
     std::vector<std::uint32_t> hits, frees;  // this frame's updates (slots)
     std::vector<Eigen::Vector3f> ray_ends;   // voxel units
