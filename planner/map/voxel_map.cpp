@@ -451,61 +451,69 @@ void VoxelMap::castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w)
     }
   }
 
-  // pass 2: walk each ray from its end back to the camera, marking free voxels. The same 3D DDA
-  // as VoxelRay, specialised: voxel units in float, the storage slot updated per axis.
+  // pass 2: walk each ray from its end back to the camera, marking free voxels
+  if (params_.core_clearing)
+    walkRays<true>(cam_v, w);
+  else
+    walkRays<false>(cam_v, w);
+}
+
+// The same 3D DDA as VoxelRay, specialised: voxel units in float, and per axis the steps left to
+// the camera's voxel and the storage slot's part, stepped with wrap-around in the window; the
+// state stays in registers. kCoreOnly: params_.core_clearing (a template parameter, so that the
+// default path pays nothing for it).
+template <bool kCoreOnly>
+void VoxelMap::walkRays(const Eigen::Vector3f& cam_v, RayWork& w) const {
   const Index cam_idx(floorInt(cam_v.x()), floorInt(cam_v.y()), floorInt(cam_v.z()));
   const int shift_y = shift_.x(), shift_z = shift_.x() + shift_.y();
-  const bool core_only = params_.core_clearing;
+  const size_t mask_x = static_cast<size_t>(mask_.x()),
+               mask_y = static_cast<size_t>(mask_.y()) << shift_y,
+               mask_z = static_cast<size_t>(mask_.z()) << shift_z;
+  const bool early_termination = params_.early_termination;
+  const std::uint64_t* const hit_words = w.hit_marks.words();
+  const std::uint64_t* const free_words = w.free_marks.words();
+  constexpr float kNever = std::numeric_limits<float>::infinity();
   for (size_t r = 0; r < w.ray_ends.size(); ++r) {
     const Eigen::Vector3f a = w.ray_ends[r];
     const Eigen::Vector3f d = cam_v - a;
-    // the ray's direction, for core_clearing only (the hot path pays nothing otherwise)
-    const Eigen::Vector3f unit =
-        core_only ? Eigen::Vector3f(d / std::max(d.norm(), 1e-6f)) : Eigen::Vector3f::Zero();
-    int v[3] = {floorInt(a.x()), floorInt(a.y()), floorInt(a.z())};
-    int step[3];
-    float t_max[3], t_delta[3];
-    constexpr float kNever = std::numeric_limits<float>::infinity();
+    const Index v(floorInt(a.x()), floorInt(a.y()), floorInt(a.z()));
+    // per axis: steps left, next crossing (never once the camera's voxel is reached: rounding
+    // at edges and corners must not step past it), crossing interval, slot step
+    int n[3];
+    float t[3], dt[3];
+    size_t ds[3];
+    const size_t unit[3] = {1, size_t{1} << shift_y, size_t{1} << shift_z};
     for (int i = 0; i < 3; ++i) {
+      n[i] = std::abs(cam_idx[i] - v[i]);
       if (d[i] > 0) {
-        step[i] = 1;
-        t_delta[i] = 1.0f / d[i];
-        t_max[i] = (v[i] + 1 - a[i]) * t_delta[i];
-      } else if (d[i] < 0) {
-        step[i] = -1;
-        t_delta[i] = -1.0f / d[i];
-        t_max[i] = (a[i] - v[i]) * t_delta[i];
+        dt[i] = 1.0f / d[i];
+        t[i] = (v[i] + 1 - a[i]) * dt[i];
+        ds[i] = unit[i];
       } else {
-        step[i] = 0;
-        t_delta[i] = t_max[i] = kNever;
+        dt[i] = d[i] < 0 ? -1.0f / d[i] : kNever;
+        t[i] = d[i] < 0 ? (a[i] - v[i]) * dt[i] : kNever;
+        ds[i] = size_t{0} - unit[i];  // -unit, wrapping: the mask keeps the axis' bits
       }
-      // an axis that has reached the camera's voxel is not stepped again (rounding at edges and
-      // corners must not step past it): its next crossing is never
-      if (v[i] == cam_idx[i]) t_max[i] = kNever;
+      if (n[i] == 0) t[i] = kNever;
     }
-    int left =
-        std::abs(cam_idx.x() - v[0]) + std::abs(cam_idx.y() - v[1]) + std::abs(cam_idx.z() - v[2]);
-    // the walk's state in scalars, so that it stays in registers: voxel, next crossing and
-    // storage-slot part per axis
-    int vx = v[0], vy = v[1], vz = v[2];
-    float tx = t_max[0], ty = t_max[1], tz = t_max[2];
-    size_t px = static_cast<size_t>(vx & mask_.x()),
-           py = static_cast<size_t>(vy & mask_.y()) << shift_y,
-           pz = static_cast<size_t>(vz & mask_.z()) << shift_z;
+    int nx = n[0], ny = n[1], nz = n[2];
+    float tx = t[0], ty = t[1], tz = t[2];
+    const float dtx = dt[0], dty = dt[1], dtz = dt[2];
+    const size_t dsx = ds[0], dsy = ds[1], dsz = ds[2];
+    int left = nx + ny + nz;
+    size_t px = slot(Index(v.x(), 0, 0)), py = slot(Index(0, v.y(), 0)),
+           pz = slot(Index(0, 0, v.z()));
     // cross the nearest face, the lowest axis on ties (call only with left > 0)
     auto advance = [&] {
       if (tx <= ty && tx <= tz) {
-        vx += step[0];
-        tx = vx == cam_idx.x() ? kNever : tx + t_delta[0];
-        px = static_cast<size_t>(vx & mask_.x());
+        px = (px + dsx) & mask_x;
+        tx = --nx == 0 ? kNever : tx + dtx;
       } else if (ty <= tz) {
-        vy += step[1];
-        ty = vy == cam_idx.y() ? kNever : ty + t_delta[1];
-        py = static_cast<size_t>(vy & mask_.y()) << shift_y;
+        py = (py + dsy) & mask_y;
+        ty = --ny == 0 ? kNever : ty + dty;
       } else {
-        vz += step[2];
-        tz = vz == cam_idx.z() ? kNever : tz + t_delta[2];
-        pz = static_cast<size_t>(vz & mask_.z()) << shift_z;
+        pz = (pz + dsz) & mask_z;
+        tz = --nz == 0 ? kNever : tz + dtz;
       }
       --left;
     };
@@ -516,11 +524,15 @@ void VoxelMap::castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w)
     // core_clearing: an occupied voxel is cleared only by a ray through its core (within half
     // a voxel of its centre): rays grazing an obstacle's edge cross the empty corner of its
     // surface voxel; the voxel waits for a ray through its core (this frame or a later one)
+    [[maybe_unused]] const Eigen::Vector3f dir = d / std::max(d.norm(), 1e-6f);
     auto grazes = [&](size_t sl) {
-      if (!core_only) return false;
-      const Eigen::Vector3f c(vx + 0.5f - a.x(), vy + 0.5f - a.y(), vz + 0.5f - a.z());
-      const float along = c.dot(unit);
-      return c.squaredNorm() - along * along > kCoreRadius2 && occupiedAt(sl);
+      if constexpr (!kCoreOnly) {
+        return false;
+      } else {
+        const Eigen::Vector3f c = indexOf(sl).cast<float>() + Eigen::Vector3f::Constant(0.5f) - a;
+        const float along = c.dot(dir);
+        return c.squaredNorm() - along * along > kCoreRadius2 && occupiedAt(sl);
+      }
     };
     while (true) {
       const size_t sl = px | py | pz;
@@ -531,12 +543,13 @@ void VoxelMap::castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w)
         merged = w.checkpoint_marks.test(sl);
         w.checkpoint_marks.mark(sl);
       }
-      const bool cleared = w.free_marks.test(sl);
+      const std::uint64_t bit = std::uint64_t{1} << (sl & 63);
+      const bool cleared = free_words[sl >> 6] & bit;
       if (!cleared && !grazes(sl)) {
         w.free_marks.mark(sl);
-        if (!w.hit_marks.test(sl)) w.frees.push_back(static_cast<std::uint32_t>(sl));
+        if (!(hit_words[sl >> 6] & bit)) w.frees.push_back(static_cast<std::uint32_t>(sl));
       }
-      if (merged || (cleared && params_.early_termination) || left == 0) break;
+      if (merged || (cleared && early_termination) || left == 0) break;
       advance();
     }
   }

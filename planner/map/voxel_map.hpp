@@ -86,6 +86,7 @@ class FrameMarks {
     touched_.clear();
   }
   bool test(size_t i) const { return (words_[i >> 6] >> (i & 63)) & 1; }
+  const std::uint64_t* words() const { return words_.data(); }  ///< bit i: slot i marked
   void mark(size_t i) {
     std::uint64_t& w = words_[i >> 6];
     if (w == 0) touched_.push_back(static_cast<std::uint32_t>(i >> 6));
@@ -221,6 +222,8 @@ class VoxelMap {
     }
   };
   void castBand(const FrameSetup& f, int v_begin, int v_end, RayWork& w) const;
+  template <bool kCoreOnly>
+  void walkRays(const Eigen::Vector3f& cam_v, RayWork& w) const;  // pass 2 of castBand
 
   std::vector<RayWork> work_;  // one per thread
   std::vector<float> column_x_, column_y_,
