@@ -534,21 +534,35 @@ void VoxelMap::walkRays(const Eigen::Vector3f& cam_v, RayWork& w) const {
         return c.squaredNorm() - along * along > kCoreRadius2 && occupiedAt(sl);
       }
     };
-    while (true) {
-      const size_t sl = px | py | pz;
-      // near the camera rays are denser than voxels: at a few checkpoint distances keep one ray
-      // per voxel, as the end points do (the paths of the others run within a voxel of its path)
-      bool merged = false;
-      if (left <= kLastCheckpointStep && kIsCheckpoint[left]) {
-        merged = w.checkpoint_marks.test(sl);
-        w.checkpoint_marks.mark(sl);
-      }
+    // marks the voxel free (unless it grazes it) and says whether it was cleared before
+    auto clear = [&](size_t sl) {
       const std::uint64_t bit = std::uint64_t{1} << (sl & 63);
       const bool cleared = free_words[sl >> 6] & bit;
       if (!cleared && !grazes(sl)) {
         w.free_marks.mark(sl);
         if (!(hit_words[sl >> 6] & bit)) w.frees.push_back(static_cast<std::uint32_t>(sl));
       }
+      return cleared;
+    };
+    bool stop = false;
+    // beyond the last checkpoint (most of the steps) the walk only clears
+    while (left > kLastCheckpointStep) {
+      if (clear(px | py | pz) && early_termination) {
+        stop = true;
+        break;
+      }
+      advance();
+    }
+    while (!stop) {
+      const size_t sl = px | py | pz;
+      // near the camera rays are denser than voxels: at a few checkpoint distances keep one ray
+      // per voxel, as the end points do (the paths of the others run within a voxel of its path)
+      bool merged = false;
+      if (kIsCheckpoint[left]) {
+        merged = w.checkpoint_marks.test(sl);
+        w.checkpoint_marks.mark(sl);
+      }
+      const bool cleared = clear(sl);
       if (merged || (cleared && early_termination) || left == 0) break;
       advance();
     }
