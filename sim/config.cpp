@@ -279,6 +279,11 @@ std::vector<Field> fields(Config& c) {
                     }});
   f.push_back(integer("planner.optimizer.max_iterations", &op.max_iterations, 1, 100000,
                       "iterations per round"));
+  f.push_back(number("planner.optimizer.gradient_tolerance", &op.gradient_tolerance, 1e-12, 1e6,
+                     "a round stops when |grad J| (max norm) is below this"));
+  f.push_back(number("planner.optimizer.objective_tolerance", &op.objective_tolerance, 0, 0.5,
+                     "a round stops when J fell by less than this fraction over 3 iterations "
+                     "(0: off)"));
   f.push_back(integer("planner.optimizer.lbfgs_memory", &op.lbfgs_memory, 1, 100,
                       "L-BFGS corrections kept (m)"));
   f.push_back(integer("planner.optimizer.max_rounds", &op.max_rounds, 1, 100,

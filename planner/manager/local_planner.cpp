@@ -60,6 +60,10 @@ LocalPlanner::LocalPlanner(const LocalPlannerParams& p) : params_(p), mjps_(p.fr
     throw std::invalid_argument("local planner: velocity and acceleration limits must be > 0");
   if (p.optimizer.lbfgs_memory < 1)
     throw std::invalid_argument("local planner: lbfgs_memory must be >= 1");
+  if (!(p.optimizer.gradient_tolerance > 0) ||
+      !(p.optimizer.objective_tolerance >= 0 && p.optimizer.objective_tolerance < 1))
+    throw std::invalid_argument(
+        "local planner: need gradient_tolerance > 0 and 0 <= objective_tolerance < 1");
   if (!(p.optimizer.collision_escalation >= 1) || p.optimizer.max_escalations < 0)
     throw std::invalid_argument(
         "local planner: need collision_escalation >= 1 and max_escalations >= 0");

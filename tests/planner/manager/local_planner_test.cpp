@@ -167,6 +167,16 @@ TEST(LocalPlanner, RejectsBadParameters) {
   p = {};
   p.optimizer.lbfgs_memory = 0;
   EXPECT_THROW(LocalPlanner{p}, std::invalid_argument);
+  for (double bad : {0.0, -1.0, std::nan("")}) {
+    p = {};
+    p.optimizer.gradient_tolerance = bad;
+    EXPECT_THROW(LocalPlanner{p}, std::invalid_argument) << bad;
+  }
+  for (double bad : {-0.01, 1.0, std::nan("")}) {
+    p = {};
+    p.optimizer.objective_tolerance = bad;
+    EXPECT_THROW(LocalPlanner{p}, std::invalid_argument) << bad;
+  }
 }
 
 TEST(LocalPlanner, SplineAlongPathFollowsThePathAtTheGivenSpeed) {
