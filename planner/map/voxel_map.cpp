@@ -64,16 +64,16 @@ constexpr int kClassShift = 27;  // the window holds at most 2^27 voxels
 constexpr std::uint32_t kSlotBits = (std::uint32_t{1} << kClassShift) - 1;
 constexpr std::uint32_t kNoRay = ~std::uint32_t{0};  // class 7: equals no ray's word
 
-// One image row's rays: their end words (`ends`, above), and which rays the caller looks at
-// (`look`, one byte per pixel, 1 or 0): every stride-th pixel except returns nearer than
-// min_range (no information) and rays that end in the voxel of the ray `stride` pixels before
-// them or of the ray in the same column of the row above (`above`: that row's words, kNoRay
-// where there is none), with the same class and inside the window, short of `inner_end`
-// (pixels from there on are on the image border and always cast). The caller would skip those
-// anyway: the earlier ray's voxel is marked already. Branch-free, and the restrict pointers
-// rule out aliasing between the arrays, so that the compiler vectorizes the loops; the caller
-// then skips eight pixels at a time where no byte is set (most of a row: testing every pixel
-// cost more than the rest of the row's work).
+// One image row's rays: their end words (`ends`, as just described) and which rays the caller
+// looks at (`look`, one byte per pixel, 1 or 0): every stride-th pixel except returns nearer
+// than min_range (no information) and rays that end in the voxel of the ray `stride` pixels
+// before them or of the ray in the same column of the row above (`above`: that row's words,
+// kNoRay where there is none), with the same class and inside the window, short of
+// `inner_end` (pixels from there on are on the image border and always cast). The caller would
+// skip those anyway: the earlier ray's voxel is marked already. Branch-free, and the restrict
+// pointers rule out aliasing between the arrays, so that the compiler vectorizes the loops; the
+// caller then skips eight pixels at a time where no byte is set (most of a row: testing every
+// pixel cost more than the rest of the row's work).
 struct RowGeometry {
   Eigen::Vector3f cam, row, lo, hi;  // camera, row direction part, window bounds (voxel units)
   float min_range, max_range;
@@ -524,7 +524,8 @@ void VoxelMap::walkRays(const Eigen::Vector3f& cam_v, RayWork& w) const {
     // core_clearing: an occupied voxel is cleared only by a ray through its core (within half
     // a voxel of its centre): rays grazing an obstacle's edge cross the empty corner of its
     // surface voxel; the voxel waits for a ray through its core (this frame or a later one)
-    [[maybe_unused]] const Eigen::Vector3f dir = d / std::max(d.norm(), 1e-6f);
+    const Eigen::Vector3f dir =
+        kCoreOnly ? Eigen::Vector3f(d / std::max(d.norm(), 1e-6f)) : Eigen::Vector3f::Zero();
     auto grazes = [&](size_t sl) {
       if constexpr (!kCoreOnly) {
         return false;
