@@ -39,6 +39,15 @@ float variedDepth(int u, int v) {
   return 2.0f + 1.2f * std::sin(u / 17.0f) * std::cos(v / 11.0f);
 }
 
+// the image of variedDepth for camera k
+DepthImage variedImage(const CameraIntrinsics& k) {
+  DepthImage img{k.width, k.height, std::vector<float>(static_cast<size_t>(k.width) * k.height)};
+  for (int v = 0; v < k.height; ++v)
+    for (int u = 0; u < k.width; ++u)
+      img.depth[static_cast<size_t>(v) * k.width + u] = variedDepth(u, v);
+  return img;
+}
+
 TEST(VoxelMap, WallBecomesOccupiedAndSpaceBeforeItFree) {
   VoxelMap map(smallMap(), Eigen::Vector3d(0, 0, 1));
   const auto T = lookingAlongX(Eigen::Vector3d(0, 0, 1));
@@ -262,10 +271,7 @@ TEST(VoxelMap, BandsOnThreadsGiveTheMapOfOneThread) {
   // and inflation exactly, and its free voxels plus a few more (rays of different bands do not
   // merge, so a band boundary casts a few rays the one thread skips)
   const CameraIntrinsics k = CameraIntrinsics::fromFovy(320, 240, 58);
-  DepthImage img{k.width, k.height, std::vector<float>(static_cast<size_t>(k.width) * k.height)};
-  for (int v = 0; v < k.height; ++v)
-    for (int u = 0; u < k.width; ++u)
-      img.depth[static_cast<size_t>(v) * k.width + u] = variedDepth(u, v);
+  const DepthImage img = variedImage(k);
   auto build = [&](int threads) {
     VoxelMapParams p = smallMap();
     p.threads = threads;
@@ -306,10 +312,7 @@ TEST(VoxelMap, EveryReturnsVoxelIsHit) {
   // occupied voxels are exactly those the returns end in (end points computed here in double;
   // those within 1e-3 voxel of a face may fall on either side)
   const CameraIntrinsics k = CameraIntrinsics::fromFovy(320, 240, 58);
-  DepthImage img{k.width, k.height, std::vector<float>(static_cast<size_t>(k.width) * k.height)};
-  for (int v = 0; v < k.height; ++v)
-    for (int u = 0; u < k.width; ++u)
-      img.depth[static_cast<size_t>(v) * k.width + u] = variedDepth(u, v);
+  const DepthImage img = variedImage(k);
   const VoxelMapParams p = smallMap();
   VoxelMap map(p, Eigen::Vector3d(0, 0, 1));
   const Eigen::Isometry3d T = lookingAlongX(Eigen::Vector3d(0.05, 0.02, 1.03));
