@@ -227,6 +227,8 @@ std::vector<Field> fields(Config& c) {
                      "m: unknown space nearer than this counts as blocked"));
   f.push_back(number("planner.unknown_clear_m", &mp.unknown_clear_m, 0, 20,
                      "m: ... but not nearer than this (outside the camera's view)"));
+  f.push_back(number("planner.unknown_radius_m", &mp.unknown_radius_m, 0, 2,
+                     "m: ... and so does space with unknown space this near (0: the point only)"));
   f.push_back(number("planner.start_clear_m", &mp.start_clear_m, 0, 2,
                      "m a vehicle inside the inflated map may move to leave it"));
   planner::manager::LocalPlannerParams& lp = mp.local;

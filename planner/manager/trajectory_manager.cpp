@@ -264,6 +264,8 @@ TrajectoryManager::TrajectoryManager(const ManagerParams& p) : params_(p), local
         p.margin_after_s >= 0 && p.emergency_time_s >= 0 && p.box_margin_m > 0 &&
         p.z_max > p.z_min))
     throw std::invalid_argument("trajectory manager: horizon, steps and margins out of range");
+  if (!(p.unknown_radius_m >= 0 && p.unknown_radius_m <= 2))
+    throw std::invalid_argument("trajectory manager: unknown_radius_m must be in [0, 2] m");
 }
 
 void TrajectoryManager::setGlobal(const trajectory::PiecewisePolynomial& global, double t0) {
@@ -321,27 +323,73 @@ UpdateReport TrajectoryManager::update(double now, const MapView& raw) {
       const double d2 = (p - at).squaredNorm();
       return d2 <= near2 && d2 > clear2;
     };
-    map.blocked = [&raw, in_shell](const Eigen::Vector3d& p) {
-      return raw.blocked(p) || (in_shell(p) && raw.unknown(p));
+    // unknown space within `reach` voxels (along every axis) of a point's voxel counts for it
+    const int reach =
+        params_.unknown_radius_m > 0
+            ? static_cast<int>(std::ceil(params_.unknown_radius_m / raw.resolution - 1e-9))
+            : 0;
+    const auto unknown_near = [&raw, reach](const Eigen::Vector3d& p) {
+      if (raw.unknown(p)) return true;
+      if (reach == 0) return false;
+      const Eigen::Vector3d voxel =
+          ((p - raw.origin) / raw.resolution).array().floor().matrix();  // p's voxel
+      for (int dz = -reach; dz <= reach; ++dz)
+        for (int dy = -reach; dy <= reach; ++dy)
+          for (int dx = -reach; dx <= reach; ++dx) {
+            const Eigen::Vector3d c =
+                raw.origin +
+                (voxel + Eigen::Vector3d(dx + 0.5, dy + 0.5, dz + 0.5)) * raw.resolution;
+            if (raw.unknown(c)) return true;
+          }
+      return false;
+    };
+    map.blocked = [&raw, in_shell, unknown_near](const Eigen::Vector3d& p) {
+      return raw.blocked(p) || (in_shell(p) && unknown_near(p));
     };
     map.exceptions.push_back({at, params_.unknown_near_m, {}});
     if (raw.blocked_box && raw.unknown_box)
-      map.exceptions.back().apply = [&raw, in_shell](
+      map.exceptions.back().apply = [&raw, in_shell, reach](
                                         const GridFrame& frame, const search::Index& first,
                                         const search::Index& size, const search::Index& lo,
                                         const search::Index& hi, std::uint8_t* cells) {
-        // the rule above, with unknown() read in bulk: free and unknown voxels in the shell
-        const search::Index n = hi - lo + search::Index::Ones();
+        // the rule above, with unknown() read in bulk (over the box grown by `reach`, then
+        // dilated by a cube of that reach, one axis at a time): free voxels in the shell with
+        // unknown space near them
+        const search::Index g = search::Index::Constant(reach);
+        const search::Index n = hi - lo + search::Index::Ones() + 2 * g;
         std::vector<std::uint8_t> unknown(static_cast<size_t>(n.prod()));
-        raw.unknown_box(first + lo, n, unknown.data());
-        size_t k = 0;
+        raw.unknown_box(first + lo - g, n, unknown.data());
+        if (reach > 0) {
+          std::vector<std::uint8_t> line;
+          const long stride[3] = {1, n.x(), static_cast<long>(n.x()) * n.y()};
+          for (int axis = 0; axis < 3; ++axis) {
+            const int len = n[axis];
+            line.resize(static_cast<size_t>(len));
+            const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+            for (int j = 0; j < n[a2]; ++j)
+              for (int i = 0; i < n[a1]; ++i) {
+                std::uint8_t* base = unknown.data() + i * stride[a1] + j * stride[a2];
+                for (int k = 0; k < len; ++k) line[static_cast<size_t>(k)] = base[k * stride[axis]];
+                for (int k = 0; k < len; ++k) {
+                  std::uint8_t any = 0;
+                  for (int d = std::max(0, k - reach); d <= std::min(len - 1, k + reach); ++d)
+                    any |= line[static_cast<size_t>(d)];
+                  base[k * stride[axis]] = any;
+                }
+              }
+          }
+        }
         for (int z = lo.z(); z <= hi.z(); ++z)
           for (int y = lo.y(); y <= hi.y(); ++y)
-            for (int x = lo.x(); x <= hi.x(); ++x, ++k) {
+            for (int x = lo.x(); x <= hi.x(); ++x) {
               std::uint8_t& c =
                   cells[static_cast<size_t>(x) +
                         static_cast<size_t>(size.x()) *
                             (static_cast<size_t>(y) + static_cast<size_t>(size.y()) * z)];
+              const size_t k =
+                  static_cast<size_t>(x - lo.x() + reach) +
+                  static_cast<size_t>(n.x()) * (static_cast<size_t>(y - lo.y() + reach) +
+                                                static_cast<size_t>(n.y()) * (z - lo.z() + reach));
               if (!c && unknown[k] && in_shell(frame.centre(search::Index(x, y, z)))) c = 1;
             }
       };

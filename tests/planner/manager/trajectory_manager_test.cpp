@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace quadsim::planner::manager {
 namespace {
 
@@ -206,6 +208,42 @@ TEST(TrajectoryManager, UnknownSpaceIsBlockedOnlyNearTheVehicle) {
   EXPECT_GT(r.collision_time, t);
 }
 
+// with unknown_radius_m, unknown space beside the trajectory near the vehicle blocks it too:
+// a patch 1 m ahead, 0.12-0.5 m to the side of the path, is clear for the point rule (0) and
+// blocks with 0.19 m (the vehicle's radius)
+TEST(TrajectoryManager, UnknownSpaceWithinTheRadiusBesideThePathBlocksIt) {
+  for (double radius : {0.0, 0.19}) {
+    ManagerParams p;
+    p.local.optimizer.max_velocity = 2.0;
+    p.local.optimizer.max_acceleration = 3.0;
+    p.unknown_radius_m = radius;
+    TrajectoryManager m(p);
+    m.setGlobal(trajectory::minimumSnap(
+                    {{0, 0, 1}, {12, 0, 1}},
+                    trajectory::BoundaryState{Eigen::Vector3d(0, 0, 1), Eigen::Vector3d::Zero(),
+                                              Eigen::Vector3d::Zero()},
+                    2.0, 3.0),
+                0.0);
+    const double t = 3.0;
+    const double x = m.evaluate(t, 0).x();
+    MapView beside;
+    beside.blocked = [](const Eigen::Vector3d&) { return false; };
+    beside.unknown = [x](const Eigen::Vector3d& q) {
+      return std::abs(q.x() - (x + 1.0)) < 0.3 && q.y() > 0.12 && q.y() < 0.5;
+    };
+    const UpdateReport r = m.update(t, beside);
+    if (radius == 0)
+      EXPECT_EQ(r.outcome, UpdateOutcome::kClear);
+    else
+      EXPECT_NE(r.outcome, UpdateOutcome::kClear);
+  }
+  for (double bad : {-0.1, 3.0, std::nan("")}) {
+    ManagerParams p;
+    p.unknown_radius_m = bad;
+    EXPECT_THROW(TrajectoryManager{p}, std::invalid_argument) << bad;
+  }
+}
+
 }  // namespace
 }  // namespace quadsim::planner::manager
 
@@ -363,52 +401,63 @@ namespace {
 // manager's rules near the vehicle (unknown space nearby counts as blocked) applied where its
 // views list them; without the exceptions the unknown voxels near the vehicle would read free
 TEST(TrajectoryManager, LocalGridsReadInBulkEqualThoseReadVoxelByVoxel) {
-  const auto pillar = [](const Eigen::Vector3d& p) {
-    return (p.head<2>() - Eigen::Vector2d(4.0, 0.05)).norm() < 0.5;
-  };
-  // a side never seen, reaching within unknown_clear_m (0.5 m) of the vehicle, where it stays free
-  const auto unseen = [](const Eigen::Vector3d& p) { return p.y() > 0.3; };
-  MapView slow = view(pillar);
-  slow.unknown = unseen;
-  // box readers of a predicate at the view's voxel centres
-  const auto box = [&slow](std::function<bool(const Eigen::Vector3d&)> f) {
-    return [&slow, f](const search::Index& first, const search::Index& size, std::uint8_t* out) {
-      for (int z = 0; z < size.z(); ++z)
-        for (int y = 0; y < size.y(); ++y)
-          for (int x = 0; x < size.x(); ++x) {
-            const search::Index j = first + search::Index(x, y, z);
-            *out++ = f(slow.origin +
-                       (j.cast<double>() + Eigen::Vector3d::Constant(0.5)) * slow.resolution)
-                         ? 1
-                         : 0;
-          }
+  long near_unknown_at_radius_0 = 0;
+  for (double radius : {0.0, 0.19}) {  // unknown_radius_m: the point, or a cube around it
+    ManagerParams p = params();
+    p.unknown_radius_m = radius;
+    const auto pillar = [](const Eigen::Vector3d& p) {
+      return (p.head<2>() - Eigen::Vector2d(4.0, 0.05)).norm() < 0.5;
     };
-  };
-  MapView blocked_only = slow;  // the rule near the vehicle read voxel by voxel
-  blocked_only.blocked_box = box(pillar);
-  MapView both = blocked_only;  // and in bulk
-  both.unknown_box = box(unseen);
-  TrajectoryManager a(params());
-  a.setGlobal(straightLine(), 0.0);
-  const UpdateReport ra = a.update(1.0, slow);
-  ASSERT_TRUE(a.lastProblem());
-  const search::Grid3& ga = a.lastProblem()->grid;
-  long near_unknown = 0;
-  for (long k = 0; k < ga.cellCount(); ++k)
-    near_unknown += ga.data()[k] && !pillar(a.lastProblem()->frame.centre(ga.fromLinear(k)));
-  EXPECT_GT(near_unknown, 0);  // the rule near the vehicle did block voxels the map has free
-  for (const MapView* bulk : {&blocked_only, &both}) {
-    TrajectoryManager b(params());
-    b.setGlobal(straightLine(), 0.0);
-    const UpdateReport rb = b.update(1.0, *bulk);
-    ASSERT_TRUE(b.lastProblem());
-    const search::Grid3& gb = b.lastProblem()->grid;
-    ASSERT_EQ(ga.size(), gb.size());
-    long differ = 0;
-    for (long k = 0; k < ga.cellCount(); ++k) differ += ga.data()[k] != gb.data()[k];
-    EXPECT_EQ(differ, 0) << (bulk == &both ? "unknown in bulk" : "unknown voxel by voxel");
-    EXPECT_EQ(ra.outcome, rb.outcome);
-    EXPECT_EQ(ra.detail, rb.detail);
+    // a side never seen, reaching within unknown_clear_m (0.5 m) of the vehicle, where it stays
+    // free
+    const auto unseen = [](const Eigen::Vector3d& p) { return p.y() > 0.3; };
+    MapView slow = view(pillar);
+    slow.unknown = unseen;
+    // box readers of a predicate at the view's voxel centres
+    const auto box = [&slow](std::function<bool(const Eigen::Vector3d&)> f) {
+      return [&slow, f](const search::Index& first, const search::Index& size, std::uint8_t* out) {
+        for (int z = 0; z < size.z(); ++z)
+          for (int y = 0; y < size.y(); ++y)
+            for (int x = 0; x < size.x(); ++x) {
+              const search::Index j = first + search::Index(x, y, z);
+              *out++ = f(slow.origin +
+                         (j.cast<double>() + Eigen::Vector3d::Constant(0.5)) * slow.resolution)
+                           ? 1
+                           : 0;
+            }
+      };
+    };
+    MapView blocked_only = slow;  // the rule near the vehicle read voxel by voxel
+    blocked_only.blocked_box = box(pillar);
+    MapView both = blocked_only;  // and in bulk
+    both.unknown_box = box(unseen);
+    TrajectoryManager a(p);
+    a.setGlobal(straightLine(), 0.0);
+    const UpdateReport ra = a.update(1.0, slow);
+    ASSERT_TRUE(a.lastProblem());
+    const search::Grid3& ga = a.lastProblem()->grid;
+    long near_unknown = 0;
+    for (long k = 0; k < ga.cellCount(); ++k)
+      near_unknown += ga.data()[k] && !pillar(a.lastProblem()->frame.centre(ga.fromLinear(k)));
+    EXPECT_GT(near_unknown, 0);  // the rule near the vehicle did block voxels the map has free
+    if (radius == 0)
+      near_unknown_at_radius_0 = near_unknown;
+    else
+      EXPECT_GT(near_unknown, near_unknown_at_radius_0);  // and more of them with the radius
+    for (const MapView* bulk : {&blocked_only, &both}) {
+      TrajectoryManager b(p);
+      b.setGlobal(straightLine(), 0.0);
+      const UpdateReport rb = b.update(1.0, *bulk);
+      ASSERT_TRUE(b.lastProblem());
+      const search::Grid3& gb = b.lastProblem()->grid;
+      ASSERT_EQ(ga.size(), gb.size());
+      long differ = 0;
+      for (long k = 0; k < ga.cellCount(); ++k) differ += ga.data()[k] != gb.data()[k];
+      EXPECT_EQ(differ, 0) << (bulk == &both ? "unknown in bulk" : "unknown voxel by voxel")
+                           << ", radius " << radius;
+      EXPECT_EQ(ra.outcome, rb.outcome);
+      EXPECT_EQ(ra.detail, rb.detail);
+    }
   }
 }
 
