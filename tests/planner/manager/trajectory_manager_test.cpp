@@ -213,17 +213,10 @@ TEST(TrajectoryManager, UnknownSpaceIsBlockedOnlyNearTheVehicle) {
 // blocks with 0.19 m (the vehicle's radius)
 TEST(TrajectoryManager, UnknownSpaceWithinTheRadiusBesideThePathBlocksIt) {
   for (double radius : {0.0, 0.19}) {
-    ManagerParams p;
-    p.local.optimizer.max_velocity = 2.0;
-    p.local.optimizer.max_acceleration = 3.0;
+    ManagerParams p = params();
     p.unknown_radius_m = radius;
     TrajectoryManager m(p);
-    m.setGlobal(trajectory::minimumSnap(
-                    {{0, 0, 1}, {12, 0, 1}},
-                    trajectory::BoundaryState{Eigen::Vector3d(0, 0, 1), Eigen::Vector3d::Zero(),
-                                              Eigen::Vector3d::Zero()},
-                    2.0, 3.0),
-                0.0);
+    m.setGlobal(straightLine(), 0.0);
     const double t = 3.0;
     const double x = m.evaluate(t, 0).x();
     MapView beside;
