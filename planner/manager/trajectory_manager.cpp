@@ -329,8 +329,7 @@ UpdateReport TrajectoryManager::update(double now, const MapView& raw) {
             ? static_cast<int>(std::ceil(params_.unknown_radius_m / raw.resolution - 1e-9))
             : 0;
     const auto unknown_near = [&raw, reach](const Eigen::Vector3d& p) {
-      if (raw.unknown(p)) return true;
-      if (reach == 0) return false;
+      if (reach == 0) return raw.unknown(p);
       const Eigen::Vector3d voxel =
           ((p - raw.origin) / raw.resolution).array().floor().matrix();  // p's voxel
       for (int dz = -reach; dz <= reach; ++dz)
