@@ -201,13 +201,13 @@ bool Jps::forced(const Grid3& grid, const Index& p, const Index& d) {
   return forcedLaterals(grid, p, d) != 0;
 }
 
-// stores a run's result for each of its voxels: `result` belongs to the last one, and each
-// voxel before it is one step farther from the run's end
-void Jps::storeRun(const std::vector<long>& cells, int slot, int result) {
-  for (size_t k = cells.size(); k-- > 0;) {
-    const int steps_from_end = static_cast<int>(cells.size() - 1 - k);
-    cell(cells[k]).run[slot] =
-        static_cast<std::int8_t>(result > 0 ? result + steps_from_end : result - steps_from_end);
+// stores a run's result for each of its `count` voxels, first + k stride: `result` belongs to
+// the last one, and each voxel before it is one step farther from the run's end
+void Jps::storeRun(long first, long stride, int count, int slot, int result) {
+  for (int k = 0; k < count; ++k) {
+    const int from_end = count - 1 - k;
+    cell(first + k * stride).run[slot] =
+        static_cast<std::int8_t>(result > 0 ? result + from_end : result - from_end);
   }
 }
 
@@ -222,33 +222,42 @@ int axisSlot(const Index& d) {  // 0..5 for +x, -x, +y, -y, +z, -z
 
 int Jps::straightRun(const Grid3& grid, const Index& start, const Index& d) {
   const int slot = axisSlot(d);
-  if (const int known = cell(grid.linear(start)).run[slot]) return known;
+  const long first = grid.linear(start);
+  if (const int known = knownRun(first, slot)) return known;
   ++runs_computed_;
-  // walk until blocked, forced or on the lattice, then store every voxel of the run at once
-  run_cells_.clear();
-  Index x = start;
+  // Walk until blocked, forced or on the lattice, then store every voxel of the run at once.
+  // The walk steps by the axis' linear stride: the lattice and the grid's border are a known
+  // number of steps away along the axis, and the other coordinates do not change
+  const int axis = slot / 2, sign = d[axis], c = start[axis], mask = lattice_ - 1;
+  const long stride = sign * axis_stride_[static_cast<size_t>(axis)];
+  const int to_lattice = sign > 0 ? lattice_ - (c & mask) : ((c & mask) ? (c & mask) : lattice_);
+  const int to_border = sign > 0 ? grid.size()[axis] - 1 - c : c;  // steps that stay inside
+  const std::uint8_t* cells = grid.data();
+  long x = first;
+  int steps = 0;  // voxels stepped onto
   int result;
   while (true) {
-    run_cells_.push_back(grid.linear(x));
     // an open voxel (itself and its 26 neighbours free) allows every move and forces nothing
-    const bool x_open = open(grid.linear(x));
-    if (!x_open && !moveAllowed(grid, x, d)) {
-      result = -1;  // blocked right after the last voxel
+    // (and is never on the border)
+    const bool x_open = open(x);
+    if (!x_open && (steps == to_border || cells[x + stride])) {
+      result = -1;  // blocked right after this voxel, the run's last
+      ++steps;      // (which the run holds)
       break;
     }
-    const Index p = x;
-    x += d;
-    if (onLattice(x, d, lattice_ - 1) || (!x_open && forced(grid, p, d))) {
+    ++steps;
+    x += stride;
+    if (steps == to_lattice || (!x_open && forced(grid, start + (steps - 1) * d, d))) {
       result = 1;
       break;
     }
-    if (const int known = cell(grid.linear(x)).run[slot]) {  // continue from a known voxel
+    if (const int known = knownRun(x, slot)) {  // continue from a known voxel
       result = known > 0 ? known + 1 : known - 1;
       break;
     }
   }
-  storeRun(run_cells_, slot, result);
-  return cell(grid.linear(start)).run[slot];
+  storeRun(first, stride, steps, slot, result);
+  return cell(first).run[slot];
 }
 
 namespace {
@@ -261,35 +270,49 @@ int planeSlot(const Index& d) {  // 6..17: plane (xy, xz, yz) times the four sig
 
 int Jps::planarRun(const Grid3& grid, const Index& start, const Index& d) {
   const int slot = planeSlot(d);
-  if (const int known = cell(grid.linear(start)).run[slot]) return known;
+  const long first = grid.linear(start);
+  if (const int known = knownRun(first, slot)) return known;
   ++runs_computed_;
-  const Index e1 = d.x() ? Index(d.x(), 0, 0) : Index(0, d.y(), 0);
-  const Index e2 = d.z() ? Index(0, 0, d.z()) : Index(0, d.y(), 0);
-  std::vector<long>& cells = planar_cells_;
-  cells.clear();
-  Index x = start;
+  // as straightRun: steps by the linear stride, the lattice and the border counted per axis
+  int axis[2], n = 0;
+  for (int i = 0; i < 3; ++i)
+    if (d[i]) axis[n++] = i;
+  const Index e1 = Index::Unit(axis[0]) * d[axis[0]], e2 = Index::Unit(axis[1]) * d[axis[1]];
+  const long s1 = d[axis[0]] * axis_stride_[static_cast<size_t>(axis[0])],
+             s2 = d[axis[1]] * axis_stride_[static_cast<size_t>(axis[1])], stride = s1 + s2;
+  int to_lattice = lattice_, to_border = std::numeric_limits<int>::max();
+  for (const int i : axis) {
+    const int c = start[i], mask = lattice_ - 1;
+    to_lattice = std::min(to_lattice,
+                          d[i] > 0 ? lattice_ - (c & mask) : ((c & mask) ? (c & mask) : lattice_));
+    to_border = std::min(to_border, d[i] > 0 ? grid.size()[i] - 1 - c : c);
+  }
+  const std::uint8_t* cells = grid.data();
+  long x = first;
+  int steps = 0;
   int result;
   while (true) {
-    cells.push_back(grid.linear(x));
-    const bool x_open = open(grid.linear(x));  // as in straightRun
-    if (!x_open && !moveAllowed(grid, x, d)) {
+    const bool x_open = open(x);  // as in straightRun
+    if (!x_open && (steps == to_border || cells[x + s1] || cells[x + s2] || cells[x + stride])) {
       result = -1;
+      ++steps;
       break;
     }
-    const Index p = x;
-    x += d;
-    if (onLattice(x, d, lattice_ - 1) || (!x_open && forced(grid, p, d)) ||
-        straightRun(grid, x, e1) > 0 || straightRun(grid, x, e2) > 0) {
+    ++steps;
+    x += stride;
+    const Index at = start + steps * d;
+    if (steps == to_lattice || (!x_open && forced(grid, at - d, d)) ||
+        straightRun(grid, at, e1) > 0 || straightRun(grid, at, e2) > 0) {
       result = 1;
       break;
     }
-    if (const int known = cell(grid.linear(x)).run[slot]) {
+    if (const int known = knownRun(x, slot)) {
       result = known > 0 ? known + 1 : known - 1;
       break;
     }
   }
-  storeRun(cells, slot, result);
-  return cell(grid.linear(start)).run[slot];
+  storeRun(first, stride, steps, slot, result);
+  return cell(first).run[slot];
 }
 
 void Jps::invalidate(const Grid3& grid, const Index& lo, const Index& hi) {
@@ -434,6 +457,7 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
         o.x() +
         static_cast<long>(grid.size().x()) * (o.y() + static_cast<long>(grid.size().y()) * o.z());
   }
+  axis_stride_ = {1, grid.size().x(), static_cast<long>(grid.size().x()) * grid.size().y()};
   // the run table (0: not known) stays valid across searches on the same, unchanged grid
   if (table_grid_ != grid.id() || table_version_ != grid.version()) {
     // a new generation: every voxel's entries are unknown until first used. The storage only

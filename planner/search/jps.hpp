@@ -81,8 +81,8 @@ class Jps {
   /// The same for planar diagonal directions (a step is a jump point when it is forced or a
   /// straight run along one of the two axes from it finds one).
   int planarRun(const Grid3& grid, const Index& x, const Index& d);
-  /// Stores a run's result for each voxel of `cells` (see jps.cpp).
-  void storeRun(const std::vector<long>& cells, int slot, int result);
+  /// Stores a run's result for each of its `count` voxels, `first` + k `stride` (see jps.cpp).
+  void storeRun(long first, long stride, int count, int slot, int result);
 
   /// Per voxel, filled in on first use in a table generation: the run table (per direction a
   /// signed byte, 0: not known; runs are at most a lattice period long, so they fit; 6 axis
@@ -97,6 +97,11 @@ class Jps {
     RunCell& c = cells_[static_cast<size_t>(i)];
     if (c.stamp != generation_) c = RunCell{generation_, {}, {}};
     return c;
+  }
+  /// The voxel's entry for a run slot, 0 (not known) if it belongs to an earlier generation.
+  int knownRun(long i, int slot) const {
+    const RunCell& c = cells_[static_cast<size_t>(i)];
+    return c.stamp == generation_ ? c.run[slot] : 0;
   }
   /// Whether a voxel and all 26 neighbours are free (then nothing is forced for a move leaving
   /// it, the common case in open space): computed for the whole grid with each table
@@ -113,10 +118,10 @@ class Jps {
   std::vector<std::uint8_t> openness_;            // per voxel: open (1) or not
   std::vector<std::uint8_t> along_x_, along_xy_;  // computeOpenness()'s passes (scratch)
   std::uint32_t generation_ = 0;
-  std::vector<long> run_cells_, planar_cells_;
   std::vector<std::pair<Index, Index>> jumps_;  // one expansion's jump points and directions
   // linear offsets of the 26 neighbours (and the voxel) on the grid being searched
   std::array<long, 27> neighbour_linear_{};
+  std::array<long, 3> axis_stride_{};  // linear offsets of a step along x, y and z
   long runs_computed_ = 0;
   std::uint64_t table_grid_ = 0;  // id and version of the grid the table was built on
   std::uint64_t table_version_ = 0;
