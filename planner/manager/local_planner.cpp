@@ -13,6 +13,11 @@ namespace quadsim::planner::manager {
 using search::Index;
 
 namespace {
+// the stretch of a time reallocation beyond what checkFeasibility() asks: rescaleTime() scales
+// the interior velocity control points by exactly 1 / stretch, so this only keeps rounding from
+// leaving one a hair above the limit
+constexpr double kStretchMargin = 1.001;
+
 // std::floor then the cast, without the library's handling of values beyond the int range
 // (which the cast leaves undefined anyway): the same result for every finite value in range
 inline int floorToInt(double x) {
@@ -148,20 +153,29 @@ LocalPlanResult LocalPlanner::plan(const search::Grid3& grid, const GridFrame& f
     optimize::OptimizerResult o = optimize::optimizeBspline(spline, r.guide, occupied, op);
     r.iterations += o.iterations;
     r.escalations += o.escalations;
-    optimize::FeasibilityCheck check = optimize::checkFeasibility(o.spline, vmax, amax);
+    trajectory::UniformBspline result = o.spline;
+    optimize::FeasibilityCheck check = optimize::checkFeasibility(result, vmax, amax);
     for (int k = 0; k < params_.max_reallocations &&
                     o.status == optimize::OptimizerStatus::kSuccess && !check.feasible;
          ++k) {
+      // time reallocation: the optimized curve flown slower (its interior kept, its ends solved
+      // again for the boundary states); optimized again only when the new ends collide or
+      // leave it beyond the limits
       ++r.reallocations;
-      spline = optimize::reallocateTime(o.spline, check.stretch * 1.02, start, end);
-      o = optimize::optimizeBspline(spline, r.guide, occupied, op);
+      result = optimize::rescaleTime(result, check.stretch * kStretchMargin, start, end);
+      check = optimize::checkFeasibility(result, vmax, amax);
+      if (check.feasible && !optimize::collides(result.controlPoints(), occupied, op.guide_step))
+        break;
+      ++r.reoptimizations;
+      o = optimize::optimizeBspline(result, r.guide, occupied, op);
       r.iterations += o.iterations;
       r.escalations += o.escalations;
-      check = optimize::checkFeasibility(o.spline, vmax, amax);
+      result = o.spline;
+      check = optimize::checkFeasibility(result, vmax, amax);
     }
     r.optimizer_ms += ms(tb);
     r.last = o;
-    r.spline = o.spline;
+    r.spline = result;
     if (o.status == optimize::OptimizerStatus::kSuccess) {
       r.status = check.feasible ? LocalPlanStatus::kSuccess : LocalPlanStatus::kInfeasible;
       if (check.feasible) break;

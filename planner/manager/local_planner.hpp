@@ -33,7 +33,9 @@ struct LocalPlannerParams {
   double reference_speed = 0.75;  ///< fraction of max_velocity for fitted guesses, (0, 1];
                                   ///< each attempt after the second 0.7 times slower
   int max_attempts = 4;           ///< back-end attempts, each after the first with λ raised
-  int max_reallocations = 3;      ///< time reallocations (each followed by a re-optimization)
+  /// time reallocations per attempt (optimize::rescaleTime()), each followed by a
+  /// re-optimization when the slower trajectory collides or is still beyond the limits
+  int max_reallocations = 3;
 };
 
 enum class LocalPlanStatus {
@@ -54,11 +56,14 @@ struct LocalPlanResult {
   std::vector<Eigen::Vector3d> guide;                ///< the last front-end path, m
   int attempts = 0;                                  ///< back-end attempts made
   int reallocations = 0;                             ///< time reallocations made
-  int iterations = 0;                                ///< solver iterations, all attempts
-  int escalations = 0;  ///< times the optimizer raised λ2 (OptimizerResult), all attempts
-  double lambda = 0;    ///< λ of the last front-end search
+  int reoptimizations = 0;  ///< of those, the ones followed by a re-optimization
+  int iterations = 0;       ///< solver iterations, all attempts
+  int escalations = 0;      ///< times the optimizer raised λ2 (OptimizerResult), all attempts
+  double lambda = 0;        ///< λ of the last front-end search
   double frontend_ms = 0, optimizer_ms = 0, total_ms = 0;
-  std::optional<optimize::OptimizerResult> last;  ///< the last optimization (terms, status)
+  /// the last optimization (terms, status); its spline is `spline` before the time
+  /// reallocations that followed it without a re-optimization
+  std::optional<optimize::OptimizerResult> last;
 };
 
 /// The front end and back end of one vehicle. Keeps its M-JPS (and with it the obstacle and

@@ -176,7 +176,7 @@ OptimizerResult optimizeBspline(const trajectory::UniformBspline& initial,
   result.smoothness = f.js;
   result.collision = f.jc;
   result.feasibility = f.jf;
-  if (!inside) inside = anyOf(collisionWitnesses(f.q, occupied, p.guide_step));
+  if (!inside) inside = collides(f.q, occupied, p.guide_step);
   for (const auto& q : f.q) failed = failed || !q.allFinite();
   result.status = failed    ? OptimizerStatus::kSolverFailure
                   : *inside ? OptimizerStatus::kCollision

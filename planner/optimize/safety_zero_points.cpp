@@ -84,6 +84,12 @@ std::vector<std::optional<CollisionWitness>> collisionWitnesses(const ControlPoi
   return w;
 }
 
+bool collides(const ControlPoints& q, const OccupiedFn& occupied, double step) {
+  for (const auto& w : collisionWitnesses(q, occupied, step))
+    if (w) return true;
+  return false;
+}
+
 int updateGuidePairs(const ControlPoints& q, const std::vector<Eigen::Vector3d>& guide_path,
                      const OccupiedFn& occupied, double step,
                      std::vector<std::vector<GuidePair>>& pairs, int first, int last) {

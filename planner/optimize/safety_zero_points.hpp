@@ -44,6 +44,9 @@ std::vector<std::optional<CollisionWitness>> collisionWitnesses(const ControlPoi
                                                                 const OccupiedFn& occupied,
                                                                 double step);
 
+/// Whether any control point of `q` has a collision witness (collisionWitnesses()).
+bool collides(const ControlPoints& q, const OccupiedFn& occupied, double step);
+
 /// Finds guide pairs (eq. 12) for the control points in [first, last) that have a collision
 /// witness W. The guide point G is where the plane through W normal to the local tangent
 /// (Q_{i+1} - Q_{i-1}) cuts the collision-free front-end path `guide_path` nearest to W, or the

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace quadsim::planner::optimize {
 
@@ -26,6 +27,25 @@ trajectory::UniformBspline reallocateTime(const trajectory::UniformBspline& s, d
   const int segments = static_cast<int>(s.controlPoints().size()) - 3;
   for (int k = 0; k <= segments; ++k) knots.push_back(s.position(k * s.knotSpan()));
   return trajectory::fitBspline(knots, s.knotSpan() * stretch, start, end);
+}
+
+trajectory::UniformBspline rescaleTime(const trajectory::UniformBspline& s, double stretch,
+                                       const trajectory::BoundaryState& start,
+                                       const trajectory::BoundaryState& end) {
+  if (!(stretch > 0)) throw std::invalid_argument("time reallocation: stretch must be positive");
+  std::vector<Eigen::Vector3d> q = s.controlPoints();
+  const size_t n = q.size();
+  if (n < 6) return reallocateTime(s, stretch, start, end);
+  const double ts = s.knotSpan() * stretch;
+  // as fitBspline(): the end's three are the start formula run backwards in time
+  const auto head = trajectory::startControlPoints(start, ts);
+  const auto tail =
+      trajectory::startControlPoints({end.position, -end.velocity, end.acceleration}, ts);
+  for (size_t k = 0; k < 3; ++k) {
+    q[k] = head[k];
+    q[n - 1 - k] = tail[k];
+  }
+  return trajectory::UniformBspline(std::move(q), ts);
 }
 
 trajectory::UniformBspline makeFeasible(const trajectory::UniformBspline& spline, double vmax,

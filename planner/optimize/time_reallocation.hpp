@@ -26,6 +26,19 @@ trajectory::UniformBspline reallocateTime(const trajectory::UniformBspline& spli
                                           const trajectory::BoundaryState& start,
                                           const trajectory::BoundaryState& end);
 
+/// Time reallocation that keeps the shape: the knot span stretched by `stretch` (> 0), the
+/// interior control points kept, and the first and last three control points solved again so
+/// that the start and end keep exactly the given states. The curve between them is the same
+/// curve flown slower: its interior velocity control points shrink by 1 / stretch and its
+/// acceleration control points by 1 / stretch², so checkFeasibility()'s stretch brings them
+/// within the limits (those near the ends follow the boundary states). Only the curve's first
+/// and last three knot spans change shape. A spline of fewer than 6 control points (its first
+/// and last three overlap) is refitted instead (reallocateTime()). Throws std::invalid_argument for
+/// a non-positive stretch.
+trajectory::UniformBspline rescaleTime(const trajectory::UniformBspline& spline, double stretch,
+                                       const trajectory::BoundaryState& start,
+                                       const trajectory::BoundaryState& end);
+
 /// Checks and reallocates until feasible, at most `max_rounds` times (each stretch is the
 /// check's, plus 2 %, as refitting moves the control points). Returns the last spline; its
 /// check tells whether it made it — if not, the caller raises λ and re-partitions (Alg. 1).

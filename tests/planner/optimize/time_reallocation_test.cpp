@@ -33,6 +33,45 @@ TEST(TimeReallocation, TooFastSplineBecomesFeasibleAndKeepsItsEnds) {
   EXPECT_GT(s.duration(), fast.duration() * before.stretch * 0.99);
 }
 
+TEST(TimeReallocation, RescaleKeepsTheInteriorAndTheEndsAndSlowsByTheStretch) {
+  // the slalom again, moving at both ends: the boundary control points depend on the span
+  std::vector<Eigen::Vector3d> pts;
+  for (int k = 0; k <= 25; ++k) pts.emplace_back(0.4 * k, 0.6 * std::sin(0.8 * k), 1.0);
+  const trajectory::BoundaryState start{pts.front(), Eigen::Vector3d(1.0, 0.5, 0),
+                                        Eigen::Vector3d(0.5, 0, -0.4)};
+  const trajectory::BoundaryState end{pts.back(), Eigen::Vector3d(0.8, 0, 0),
+                                      Eigen::Vector3d(0, 0.3, 0)};
+  const trajectory::UniformBspline fast = trajectory::fitBspline(pts, 0.1, start, end);
+  const double stretch = 2.5;
+  const trajectory::UniformBspline s = rescaleTime(fast, stretch, start, end);
+  ASSERT_EQ(s.controlPoints().size(), fast.controlPoints().size());
+  EXPECT_DOUBLE_EQ(s.knotSpan(), 0.1 * stretch);
+  // the interior control points are the same: the same curve between the first and last three
+  // knot spans, its velocity and acceleration control points there scaled by 1/s and 1/s²
+  const size_t n = s.controlPoints().size();
+  for (size_t i = 3; i + 3 < n; ++i) EXPECT_EQ(s.controlPoints()[i], fast.controlPoints()[i]) << i;
+  for (size_t i = 3; i + 4 < n; ++i)  // from Q_i and Q_i+1
+    EXPECT_NEAR((s.velocityControlPoints()[i] - fast.velocityControlPoints()[i] / stretch).norm(),
+                0, 1e-12);
+  for (size_t i = 3; i + 5 < n; ++i)  // from Q_i .. Q_i+2
+    EXPECT_NEAR((s.accelerationControlPoints()[i] -
+                 fast.accelerationControlPoints()[i] / (stretch * stretch))
+                    .norm(),
+                0, 1e-12);
+  EXPECT_NEAR((s.position(3 * s.knotSpan()) - fast.position(3 * fast.knotSpan())).norm(), 0, 1e-12);
+  // the boundary states are kept exactly
+  const double T = s.duration();
+  EXPECT_NEAR((s.position(0) - start.position).norm(), 0, 1e-9);
+  EXPECT_NEAR((s.velocity(0) - start.velocity).norm(), 0, 1e-9);
+  EXPECT_NEAR((s.acceleration(0) - start.acceleration).norm(), 0, 1e-9);
+  EXPECT_NEAR((s.position(T) - end.position).norm(), 0, 1e-9);
+  EXPECT_NEAR((s.velocity(T) - end.velocity).norm(), 0, 1e-9);
+  EXPECT_NEAR((s.acceleration(T) - end.acceleration).norm(), 0, 1e-9);
+  EXPECT_NEAR(T, fast.duration() * stretch, 1e-9);
+  EXPECT_THROW(rescaleTime(fast, 0.0, start, end), std::invalid_argument);
+  EXPECT_THROW(rescaleTime(fast, std::nan(""), start, end), std::invalid_argument);
+}
+
 TEST(TimeReallocation, FeasibleSplineIsLeftAlone) {
   std::vector<Eigen::Vector3d> pts;
   for (int k = 0; k <= 10; ++k) pts.emplace_back(0.1 * k, 0, 1);
