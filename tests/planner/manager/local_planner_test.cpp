@@ -42,11 +42,12 @@ LocalPlannerParams limits(double vmax, double amax) {
 }
 
 // on forest problems, the plans sampled every 0.01 s are collision-free on the inflated grid,
-// within 1.05x the limits, and keep both boundary states
+// within 1.05x the limits, and keep both boundary states; among them plans whose time
+// reallocation needed no re-optimization (optimize::rescaleTime())
 TEST(LocalPlanner, ForestPlansAreCollisionFreeWithinLimitsAndKeepTheirEnds) {
   const trajectory::BoundaryState start{{0, 0, 1}, {1.0, 0.2, 0}, {0.5, 0, 0}};
   const trajectory::BoundaryState end{Eigen::Vector3d(6, 0, 1.2), Z, Z};
-  int successes = 0;
+  int successes = 0, reallocated_only = 0;
   for (unsigned seed = 1; seed <= 10; ++seed) {
     const Grid3 grid = forest(12, seed);
     LocalPlanner planner(limits(2.0, 3.0));
@@ -60,6 +61,8 @@ TEST(LocalPlanner, ForestPlansAreCollisionFreeWithinLimitsAndKeepTheirEnds) {
     const trajectory::UniformBspline& s = *r.spline;
     EXPECT_GT(r.attempts, 0);
     EXPECT_GE(r.guide.size(), 2u);
+    EXPECT_LE(r.reoptimizations, r.reallocations);
+    reallocated_only += r.reallocations - r.reoptimizations;
     for (double t = 0; t <= s.duration(); t += 0.01) {
       ASSERT_FALSE(grid.blocked(kFrame.toIndex(s.position(t)))) << "seed " << seed << " t " << t;
       ASSERT_LE(s.velocity(t).cwiseAbs().maxCoeff(), 1.05 * 2.0) << "seed " << seed;
@@ -74,6 +77,7 @@ TEST(LocalPlanner, ForestPlansAreCollisionFreeWithinLimitsAndKeepTheirEnds) {
     EXPECT_NEAR((s.acceleration(T) - end.acceleration).norm(), 0, 1e-6);
   }
   EXPECT_EQ(successes, 10);
+  EXPECT_GT(reallocated_only, 0);
 }
 
 // dense patches, one attempt from the straight line: raising λ2 when a round ends in a
