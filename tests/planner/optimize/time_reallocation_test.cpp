@@ -5,6 +5,18 @@
 namespace quadsim::planner::optimize {
 namespace {
 
+// the spline starts and ends in exactly the given states
+void expectEnds(const trajectory::UniformBspline& s, const trajectory::BoundaryState& start,
+                const trajectory::BoundaryState& end) {
+  const double T = s.duration();
+  EXPECT_NEAR((s.position(0) - start.position).norm(), 0, 1e-9);
+  EXPECT_NEAR((s.velocity(0) - start.velocity).norm(), 0, 1e-9);
+  EXPECT_NEAR((s.acceleration(0) - start.acceleration).norm(), 0, 1e-9);
+  EXPECT_NEAR((s.position(T) - end.position).norm(), 0, 1e-9);
+  EXPECT_NEAR((s.velocity(T) - end.velocity).norm(), 0, 1e-9);
+  EXPECT_NEAR((s.acceleration(T) - end.acceleration).norm(), 0, 1e-9);
+}
+
 TEST(TimeReallocation, TooFastSplineBecomesFeasibleAndKeepsItsEnds) {
   // a slalom flown far too fast: 0.1 s knots over points 0.4 m apart
   std::vector<Eigen::Vector3d> pts;
@@ -25,11 +37,7 @@ TEST(TimeReallocation, TooFastSplineBecomesFeasibleAndKeepsItsEnds) {
     EXPECT_LE(s.acceleration(t).cwiseAbs().maxCoeff(), 3.0 * 1.05) << t;
   }
   // the boundary states are kept exactly, and the spline takes longer
-  EXPECT_NEAR((s.position(0) - start.position).norm(), 0, 1e-9);
-  EXPECT_NEAR((s.velocity(0) - start.velocity).norm(), 0, 1e-9);
-  EXPECT_NEAR((s.acceleration(0) - start.acceleration).norm(), 0, 1e-9);
-  EXPECT_NEAR((s.position(s.duration()) - end.position).norm(), 0, 1e-9);
-  EXPECT_NEAR((s.velocity(s.duration()) - end.velocity).norm(), 0, 1e-9);
+  expectEnds(s, start, end);
   EXPECT_GT(s.duration(), fast.duration() * before.stretch * 0.99);
 }
 
@@ -60,14 +68,8 @@ TEST(TimeReallocation, RescaleKeepsTheInteriorAndTheEndsAndSlowsByTheStretch) {
                 0, 1e-12);
   EXPECT_NEAR((s.position(3 * s.knotSpan()) - fast.position(3 * fast.knotSpan())).norm(), 0, 1e-12);
   // the boundary states are kept exactly
-  const double T = s.duration();
-  EXPECT_NEAR((s.position(0) - start.position).norm(), 0, 1e-9);
-  EXPECT_NEAR((s.velocity(0) - start.velocity).norm(), 0, 1e-9);
-  EXPECT_NEAR((s.acceleration(0) - start.acceleration).norm(), 0, 1e-9);
-  EXPECT_NEAR((s.position(T) - end.position).norm(), 0, 1e-9);
-  EXPECT_NEAR((s.velocity(T) - end.velocity).norm(), 0, 1e-9);
-  EXPECT_NEAR((s.acceleration(T) - end.acceleration).norm(), 0, 1e-9);
-  EXPECT_NEAR(T, fast.duration() * stretch, 1e-9);
+  expectEnds(s, start, end);
+  EXPECT_NEAR(s.duration(), fast.duration() * stretch, 1e-9);
   EXPECT_THROW(rescaleTime(fast, 0.0, start, end), std::invalid_argument);
   EXPECT_THROW(rescaleTime(fast, std::nan(""), start, end), std::invalid_argument);
 }
