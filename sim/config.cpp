@@ -239,6 +239,8 @@ std::vector<Field> fields(Config& c) {
                       "back-end attempts per plan (λ raised after each failure)"));
   f.push_back(integer("planner.max_reallocations", &lp.max_reallocations, 0, 20,
                       "time reallocations per attempt"));
+  f.push_back(number("planner.reallocation_tolerance_m", &lp.reallocation_tolerance, 0, 1,
+                     "m a reallocation may move the trajectory without a re-optimization"));
   f.push_back(number("planner.frontend.lambda", &lp.frontend.lambda, 0, 100,
                      "initial density weight λ of eq. 10"));
   f.push_back(number("planner.frontend.lambda_heur", &lp.frontend.lambda_heur, 0.1, 100,

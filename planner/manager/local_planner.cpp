@@ -61,6 +61,8 @@ LocalPlanner::LocalPlanner(const LocalPlannerParams& p) : params_(p), mjps_(p.fr
   if (p.max_attempts < 1) throw std::invalid_argument("local planner: max_attempts must be >= 1");
   if (p.max_reallocations < 0)
     throw std::invalid_argument("local planner: max_reallocations must be >= 0");
+  if (!(p.reallocation_tolerance >= 0))
+    throw std::invalid_argument("local planner: reallocation_tolerance must be >= 0");
   if (!(p.optimizer.max_velocity > 0 && p.optimizer.max_acceleration > 0))
     throw std::invalid_argument("local planner: velocity and acceleration limits must be > 0");
   if (p.optimizer.lbfgs_memory < 1)
@@ -159,15 +161,24 @@ LocalPlanResult LocalPlanner::plan(const search::Grid3& grid, const GridFrame& f
                     o.status == optimize::OptimizerStatus::kSuccess && !check.feasible;
          ++k) {
       // time reallocation: the optimized curve flown slower (its interior kept, its ends solved
-      // again for the boundary states); optimized again only when the new ends collide or
-      // leave it beyond the limits
+      // again for the boundary states), taken as it is when its shape moved by at most the
+      // tolerance and it is collision-free and within the limits; otherwise refitted through
+      // its knots and optimized again
       ++r.reallocations;
-      result = optimize::rescaleTime(result, check.stretch * kStretchMargin, start, end);
-      check = optimize::checkFeasibility(result, vmax, amax);
-      if (check.feasible && !optimize::collides(result.controlPoints(), occupied, op.guide_step))
+      const trajectory::UniformBspline slower =
+          optimize::rescaleTime(result, check.stretch * kStretchMargin, start, end);
+      const optimize::FeasibilityCheck slower_check =
+          optimize::checkFeasibility(slower, vmax, amax);
+      if (slower_check.feasible &&
+          optimize::shapeChange(result, slower) <= params_.reallocation_tolerance &&
+          !optimize::collides(slower.controlPoints(), occupied, op.guide_step)) {
+        result = slower;
+        check = slower_check;
         break;
+      }
       ++r.reoptimizations;
-      o = optimize::optimizeBspline(result, r.guide, occupied, op);
+      spline = optimize::reallocateTime(result, check.stretch * 1.02, start, end);
+      o = optimize::optimizeBspline(spline, r.guide, occupied, op);
       r.iterations += o.iterations;
       r.escalations += o.escalations;
       result = o.spline;

@@ -33,9 +33,17 @@ struct LocalPlannerParams {
   double reference_speed = 0.75;  ///< fraction of max_velocity for fitted guesses, (0, 1];
                                   ///< each attempt after the second 0.7 times slower
   int max_attempts = 4;           ///< back-end attempts, each after the first with λ raised
-  /// time reallocations per attempt (optimize::rescaleTime()), each followed by a
-  /// re-optimization when the slower trajectory collides or is still beyond the limits
+  /// time reallocations per attempt. Each first tries optimize::rescaleTime(): the optimized
+  /// trajectory flown slower, its interior control points kept. That is the result when it is
+  /// collision-free, within the limits, and its shape moved by at most reallocation_tolerance
+  /// (optimize::shapeChange(); only the first and last three knot spans can move, not at all
+  /// between states at rest). Otherwise the spline is refitted through its knots
+  /// (optimize::reallocateTime()) and optimized again
   int max_reallocations = 3;
+  /// m, >= 0. The shape change a reallocation may make without a re-optimization. Small: a
+  /// re-optimization also adds guide pairs, and in forest flights a larger tolerance (any
+  /// change, session 11) let more trajectories pass close to pillars (README.md)
+  double reallocation_tolerance = 0.02;
 };
 
 enum class LocalPlanStatus {

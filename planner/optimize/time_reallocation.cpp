@@ -48,6 +48,19 @@ trajectory::UniformBspline rescaleTime(const trajectory::UniformBspline& s, doub
   return trajectory::UniformBspline(std::move(q), ts);
 }
 
+double shapeChange(const trajectory::UniformBspline& a, const trajectory::UniformBspline& b,
+                   int samples_per_span) {
+  const int spans = static_cast<int>(a.controlPoints().size()) - 3;
+  const int samples = std::max(1, spans * std::max(1, samples_per_span));
+  double largest = 0;
+  for (int k = 0; k <= samples; ++k) {
+    const double f = static_cast<double>(k) / samples;
+    largest =
+        std::max(largest, (a.position(f * a.duration()) - b.position(f * b.duration())).norm());
+  }
+  return largest;
+}
+
 trajectory::UniformBspline makeFeasible(const trajectory::UniformBspline& spline, double vmax,
                                         double amax, const trajectory::BoundaryState& start,
                                         const trajectory::BoundaryState& end, int max_rounds,

@@ -39,6 +39,13 @@ trajectory::UniformBspline rescaleTime(const trajectory::UniformBspline& spline,
                                        const trajectory::BoundaryState& start,
                                        const trajectory::BoundaryState& end);
 
+/// The largest distance between `a` and `b` at the same fractions of their durations, sampled
+/// `samples_per_span` times per knot span of `a` and at both ends: how far a retimed spline
+/// moved from the one it was made from (0 for rescaleTime() between states at rest, whose
+/// control points do not depend on the knot span).
+double shapeChange(const trajectory::UniformBspline& a, const trajectory::UniformBspline& b,
+                   int samples_per_span = 8);
+
 /// Checks and reallocates until feasible, at most `max_rounds` times (each stretch is the
 /// check's, plus 2 %, as refitting moves the control points). Returns the last spline; its
 /// check tells whether it made it — if not, the caller raises λ and re-partitions (Alg. 1).

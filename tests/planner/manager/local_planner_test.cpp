@@ -181,6 +181,11 @@ TEST(LocalPlanner, RejectsBadParameters) {
     p.optimizer.objective_tolerance = bad;
     EXPECT_THROW(LocalPlanner{p}, std::invalid_argument) << bad;
   }
+  for (double bad : {-0.01, std::nan("")}) {
+    p = {};
+    p.reallocation_tolerance = bad;
+    EXPECT_THROW(LocalPlanner{p}, std::invalid_argument) << bad;
+  }
 }
 
 TEST(LocalPlanner, SplineAlongPathFollowsThePathAtTheGivenSpeed) {

@@ -74,6 +74,29 @@ TEST(TimeReallocation, RescaleKeepsTheInteriorAndTheEndsAndSlowsByTheStretch) {
   EXPECT_THROW(rescaleTime(fast, std::nan(""), start, end), std::invalid_argument);
 }
 
+// the shape change of a retimed spline: none for the same control points at another knot span,
+// |d| for a shift by d, and none for rescaleTime() between states at rest
+TEST(TimeReallocation, ShapeChangeComparesTheCurvesAtTheSameFractionOfTheirDurations) {
+  std::vector<Eigen::Vector3d> pts;
+  for (int k = 0; k <= 12; ++k) pts.emplace_back(0.3 * k, 0.5 * std::sin(0.9 * k), 1.0);
+  const trajectory::BoundaryState rest0{pts.front(), Eigen::Vector3d::Zero(),
+                                        Eigen::Vector3d::Zero()};
+  const trajectory::BoundaryState rest1{pts.back(), Eigen::Vector3d::Zero(),
+                                        Eigen::Vector3d::Zero()};
+  const trajectory::UniformBspline s = trajectory::fitBspline(pts, 0.2, rest0, rest1);
+  EXPECT_NEAR(shapeChange(s, s.withKnotSpan(0.5)), 0, 1e-12);
+  std::vector<Eigen::Vector3d> shifted = s.controlPoints();
+  for (auto& q : shifted) q += Eigen::Vector3d(0.03, -0.04, 0);
+  EXPECT_NEAR(shapeChange(s, trajectory::UniformBspline(shifted, 0.2)), 0.05, 1e-12);
+  EXPECT_NEAR(shapeChange(s, rescaleTime(s, 1.7, rest0, rest1)), 0, 1e-12);
+  // moving ends: the first and last spans bend
+  trajectory::BoundaryState moving0 = rest0, moving1 = rest1;
+  moving0.velocity = Eigen::Vector3d(1.5, 0, 0);
+  moving1.velocity = Eigen::Vector3d(1.5, 0, 0);
+  const trajectory::UniformBspline m = trajectory::fitBspline(pts, 0.2, moving0, moving1);
+  EXPECT_GT(shapeChange(m, rescaleTime(m, 1.7, moving0, moving1)), 0.05);
+}
+
 TEST(TimeReallocation, FeasibleSplineIsLeftAlone) {
   std::vector<Eigen::Vector3d> pts;
   for (int k = 0; k <= 10; ++k) pts.emplace_back(0.1 * k, 0, 1);
