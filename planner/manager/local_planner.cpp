@@ -17,6 +17,9 @@ namespace {
 // the interior velocity control points by exactly 1 / stretch, so this only keeps rounding from
 // leaving one a hair above the limit
 constexpr double kStretchMargin = 1.001;
+// m: a rescale between states at rest keeps the shape exactly; evaluating the two curves at the
+// same fractions of different durations differs by rounding only
+constexpr double kShapeRounding = 1e-9;
 
 // std::floor then the cast, without the library's handling of values beyond the int range
 // (which the cast leaves undefined anyway): the same result for every finite value in range
@@ -170,7 +173,8 @@ LocalPlanResult LocalPlanner::plan(const search::Grid3& grid, const GridFrame& f
       const optimize::FeasibilityCheck slower_check =
           optimize::checkFeasibility(slower, vmax, amax);
       if (slower_check.feasible &&
-          optimize::shapeChange(result, slower) <= params_.reallocation_tolerance &&
+          optimize::shapeChange(result, slower) <=
+              params_.reallocation_tolerance + kShapeRounding &&
           !optimize::collides(slower.controlPoints(), occupied, op.guide_step)) {
         result = slower;
         check = slower_check;

@@ -40,10 +40,12 @@ struct LocalPlannerParams {
   /// between states at rest). Otherwise the spline is refitted through its knots
   /// (optimize::reallocateTime()) and optimized again
   int max_reallocations = 3;
-  /// m, >= 0. The shape change a reallocation may make without a re-optimization. Small: a
-  /// re-optimization also adds guide pairs, and in forest flights a larger tolerance (any
-  /// change, session 11) let more trajectories pass close to pillars (README.md)
-  double reallocation_tolerance = 0.02;
+  /// m, >= 0. The shape change a reallocation may make without a re-optimization (plus 1 nm
+  /// for rounding). 0: only rescales that keep the shape exactly, between states at rest (a
+  /// plan from hover to hover); flights, whose ends move, re-optimize as before session 11. In
+  /// forest sweeps 0.02 m, or any change, let more trajectories pass close to pillars
+  /// (README.md)
+  double reallocation_tolerance = 0.0;
 };
 
 enum class LocalPlanStatus {

@@ -42,12 +42,12 @@ LocalPlannerParams limits(double vmax, double amax) {
 }
 
 // on forest problems, the plans sampled every 0.01 s are collision-free on the inflated grid,
-// within 1.05x the limits, and keep both boundary states; among them plans whose time
-// reallocation needed no re-optimization (optimize::rescaleTime())
+// within 1.05x the limits, and keep both boundary states. The start moves: a rescale would
+// change the shape, so every time reallocation is optimized again (reallocation_tolerance 0)
 TEST(LocalPlanner, ForestPlansAreCollisionFreeWithinLimitsAndKeepTheirEnds) {
   const trajectory::BoundaryState start{{0, 0, 1}, {1.0, 0.2, 0}, {0.5, 0, 0}};
   const trajectory::BoundaryState end{Eigen::Vector3d(6, 0, 1.2), Z, Z};
-  int successes = 0, reallocated_only = 0;
+  int successes = 0;
   for (unsigned seed = 1; seed <= 10; ++seed) {
     const Grid3 grid = forest(12, seed);
     LocalPlanner planner(limits(2.0, 3.0));
@@ -61,8 +61,7 @@ TEST(LocalPlanner, ForestPlansAreCollisionFreeWithinLimitsAndKeepTheirEnds) {
     const trajectory::UniformBspline& s = *r.spline;
     EXPECT_GT(r.attempts, 0);
     EXPECT_GE(r.guide.size(), 2u);
-    EXPECT_LE(r.reoptimizations, r.reallocations);
-    reallocated_only += r.reallocations - r.reoptimizations;
+    EXPECT_EQ(r.reoptimizations, r.reallocations);
     for (double t = 0; t <= s.duration(); t += 0.01) {
       ASSERT_FALSE(grid.blocked(kFrame.toIndex(s.position(t)))) << "seed " << seed << " t " << t;
       ASSERT_LE(s.velocity(t).cwiseAbs().maxCoeff(), 1.05 * 2.0) << "seed " << seed;
@@ -77,7 +76,33 @@ TEST(LocalPlanner, ForestPlansAreCollisionFreeWithinLimitsAndKeepTheirEnds) {
     EXPECT_NEAR((s.acceleration(T) - end.acceleration).norm(), 0, 1e-6);
   }
   EXPECT_EQ(successes, 10);
-  EXPECT_GT(reallocated_only, 0);
+}
+
+// from rest to rest a time reallocation keeps the optimized shape exactly: some plans take it
+// without a re-optimization, and they are collision-free and within the limits
+TEST(LocalPlanner, RestToRestReallocationsKeepTheOptimizedShape) {
+  const trajectory::BoundaryState start{{0, 0, 1}, Z, Z}, end{Eigen::Vector3d(6, 0, 1), Z, Z};
+  std::vector<Eigen::Vector3d> line;
+  for (int k = 0; k <= 20; ++k)
+    line.push_back(start.position + (end.position - start.position) * k / 20.0);
+  const trajectory::UniformBspline straight = trajectory::fitBspline(line, 0.2, start, end);
+  int kept = 0;
+  LocalPlanner planner(limits(2.0, 3.0));
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    const Grid3 grid = forest(20, seed);
+    const LocalPlanResult r = planner.plan(grid, kFrame, start, end, straight);
+    EXPECT_LE(r.reoptimizations, r.reallocations);
+    if (r.status != LocalPlanStatus::kSuccess || r.reoptimizations == r.reallocations) continue;
+    ++kept;
+    const trajectory::UniformBspline& s = *r.spline;
+    for (double t = 0; t <= s.duration(); t += 0.01) {
+      ASSERT_FALSE(grid.blocked(kFrame.toIndex(s.position(t)))) << "seed " << seed << " t " << t;
+      ASSERT_LE(s.velocity(t).cwiseAbs().maxCoeff(), 1.05 * 2.0) << "seed " << seed;
+      ASSERT_LE(s.acceleration(t).cwiseAbs().maxCoeff(), 1.05 * 3.0) << "seed " << seed;
+    }
+    EXPECT_NEAR((s.position(s.duration()) - end.position).norm(), 0, 1e-6);
+  }
+  EXPECT_GT(kept, 0);
 }
 
 // dense patches, one attempt from the straight line: raising λ2 when a round ends in a
