@@ -41,6 +41,25 @@ LocalPlannerParams limits(double vmax, double amax) {
   return p;
 }
 
+// the straight line between two states, 20 knot spans of 0.2 s
+trajectory::UniformBspline straightSpline(const trajectory::BoundaryState& start,
+                                          const trajectory::BoundaryState& end) {
+  std::vector<Eigen::Vector3d> line;
+  for (int k = 0; k <= 20; ++k)
+    line.push_back(start.position + (end.position - start.position) * k / 20.0);
+  return trajectory::fitBspline(line, 0.2, start, end);
+}
+
+// sampled every 0.01 s: collision-free on the inflated grid and within 1.05x the limits of
+// limits(2.0, 3.0)
+void expectSampledSafe(const Grid3& grid, const trajectory::UniformBspline& s, unsigned seed) {
+  for (double t = 0; t <= s.duration(); t += 0.01) {
+    ASSERT_FALSE(grid.blocked(kFrame.toIndex(s.position(t)))) << "seed " << seed << " t " << t;
+    ASSERT_LE(s.velocity(t).cwiseAbs().maxCoeff(), 1.05 * 2.0) << "seed " << seed;
+    ASSERT_LE(s.acceleration(t).cwiseAbs().maxCoeff(), 1.05 * 3.0) << "seed " << seed;
+  }
+}
+
 // on forest problems, the plans sampled every 0.01 s are collision-free on the inflated grid,
 // within 1.05x the limits, and keep both boundary states. The start moves: a rescale would
 // change the shape, so every time reallocation is optimized again (reallocation_tolerance 0)
@@ -62,11 +81,7 @@ TEST(LocalPlanner, ForestPlansAreCollisionFreeWithinLimitsAndKeepTheirEnds) {
     EXPECT_GT(r.attempts, 0);
     EXPECT_GE(r.guide.size(), 2u);
     EXPECT_EQ(r.reoptimizations, r.reallocations);
-    for (double t = 0; t <= s.duration(); t += 0.01) {
-      ASSERT_FALSE(grid.blocked(kFrame.toIndex(s.position(t)))) << "seed " << seed << " t " << t;
-      ASSERT_LE(s.velocity(t).cwiseAbs().maxCoeff(), 1.05 * 2.0) << "seed " << seed;
-      ASSERT_LE(s.acceleration(t).cwiseAbs().maxCoeff(), 1.05 * 3.0) << "seed " << seed;
-    }
+    expectSampledSafe(grid, s, seed);
     const double T = s.duration();
     EXPECT_NEAR((s.position(0) - start.position).norm(), 0, 1e-6);
     EXPECT_NEAR((s.velocity(0) - start.velocity).norm(), 0, 1e-6);
@@ -82,10 +97,7 @@ TEST(LocalPlanner, ForestPlansAreCollisionFreeWithinLimitsAndKeepTheirEnds) {
 // without a re-optimization, and they are collision-free and within the limits
 TEST(LocalPlanner, RestToRestReallocationsKeepTheOptimizedShape) {
   const trajectory::BoundaryState start{{0, 0, 1}, Z, Z}, end{Eigen::Vector3d(6, 0, 1), Z, Z};
-  std::vector<Eigen::Vector3d> line;
-  for (int k = 0; k <= 20; ++k)
-    line.push_back(start.position + (end.position - start.position) * k / 20.0);
-  const trajectory::UniformBspline straight = trajectory::fitBspline(line, 0.2, start, end);
+  const trajectory::UniformBspline straight = straightSpline(start, end);
   int kept = 0;
   LocalPlanner planner(limits(2.0, 3.0));
   for (unsigned seed = 1; seed <= 10; ++seed) {
@@ -95,11 +107,7 @@ TEST(LocalPlanner, RestToRestReallocationsKeepTheOptimizedShape) {
     if (r.status != LocalPlanStatus::kSuccess || r.reoptimizations == r.reallocations) continue;
     ++kept;
     const trajectory::UniformBspline& s = *r.spline;
-    for (double t = 0; t <= s.duration(); t += 0.01) {
-      ASSERT_FALSE(grid.blocked(kFrame.toIndex(s.position(t)))) << "seed " << seed << " t " << t;
-      ASSERT_LE(s.velocity(t).cwiseAbs().maxCoeff(), 1.05 * 2.0) << "seed " << seed;
-      ASSERT_LE(s.acceleration(t).cwiseAbs().maxCoeff(), 1.05 * 3.0) << "seed " << seed;
-    }
+    expectSampledSafe(grid, s, seed);
     EXPECT_NEAR((s.position(s.duration()) - end.position).norm(), 0, 1e-6);
   }
   EXPECT_GT(kept, 0);
@@ -110,10 +118,7 @@ TEST(LocalPlanner, RestToRestReallocationsKeepTheOptimizedShape) {
 // ones (OptimizerParams::collision_escalation)
 TEST(LocalPlanner, RaisingTheCollisionWeightSavesFirstAttemptsInDensePatches) {
   const trajectory::BoundaryState start{{0, 0, 1}, Z, Z}, end{Eigen::Vector3d(6, 0, 1), Z, Z};
-  std::vector<Eigen::Vector3d> line;
-  for (int k = 0; k <= 20; ++k)
-    line.push_back(start.position + (end.position - start.position) * k / 20.0);
-  const trajectory::UniformBspline straight = trajectory::fitBspline(line, 0.2, start, end);
+  const trajectory::UniformBspline straight = straightSpline(start, end);
   int without = 0, with = 0, escalated = 0;
   for (unsigned seed = 1; seed <= 30; ++seed) {
     const Grid3 grid = forest(20, seed);
