@@ -62,7 +62,7 @@ nlohmann::json runDensity(int cylinders, int trials, planner::optimize::Solver s
   std::mt19937_64 rng(1000 + cylinders);  // the same worlds for both solvers
   std::vector<double> frontend_ms, optimizer_ms, plan_ms, iterations;
   std::map<std::string, int> failures;
-  int successes = 0, fed_back = 0;
+  int successes = 0, fed_back = 0, reallocated = 0, reoptimized = 0;
   // one planner for all trials, as in flight (the trajectory manager keeps one): its memory
   // is reused, but every trial's map is a new grid, so its tables start empty (cold start)
   planner::manager::LocalPlannerParams params;
@@ -91,6 +91,8 @@ nlohmann::json runDensity(int cylinders, int trials, planner::optimize::Solver s
     plan_ms.push_back(r.total_ms);
     iterations.push_back(r.iterations);
     if (r.attempts > 1) ++fed_back;  // the back end failed at least once: λ (and λ_Heur) raised
+    if (r.reallocations > 0) ++reallocated;    // time reallocated at least once
+    if (r.reoptimizations > 0) ++reoptimized;  // ... and optimized again after one
     std::string failure = r.status == planner::manager::LocalPlanStatus::kSuccess
                               ? ""
                               : planner::manager::toString(r.status);
@@ -114,6 +116,8 @@ nlohmann::json runDensity(int cylinders, int trials, planner::optimize::Solver s
           {"failures", failures},
           {"iterations_median", sim::median(iterations)},
           {"feedback_rate", double(fed_back) / trials},
+          {"reallocation_rate", double(reallocated) / trials},
+          {"reoptimization_rate", double(reoptimized) / trials},
           {"frontend_ms_median", sim::median(frontend_ms)},
           {"frontend_ms_p90", p90(frontend_ms)},
           {"optimizer_ms_median", sim::median(optimizer_ms)},
