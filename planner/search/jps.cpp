@@ -505,10 +505,11 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
       const DirectionTable& t = directionTable(d);
       successors.insert(successors.end(), t.natural.begin(), t.natural.begin() + t.natural_count);
       const std::uint32_t mask = forcedLaterals(grid, x - d, d);
-      for (int k = 0; k < t.lateral_count; ++k)
-        if ((mask >> k) & 1)
-          successors.insert(successors.end(), t.forced[k].begin(),
-                            t.forced[k].begin() + t.forced_count);
+      for (std::uint32_t m = mask; m; m &= m - 1) {  // the forced sides, in order
+        const int k = __builtin_ctz(m);
+        successors.insert(successors.end(), t.forced[k].begin(),
+                          t.forced[k].begin() + t.forced_count);
+      }
     }
     // the jumps first, their arena nodes fetched meanwhile (touched at random: cache misses),
     // then the nodes in the same order as the jumps
