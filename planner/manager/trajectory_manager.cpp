@@ -328,18 +328,14 @@ UpdateReport TrajectoryManager::update(double now, const MapView& raw) {
         params_.unknown_radius_m > 0
             ? static_cast<int>(std::ceil(params_.unknown_radius_m / raw.resolution - 1e-9))
             : 0;
-    const auto unknown_near = [&raw, reach](const Eigen::Vector3d& p) {
+    const GridFrame voxels{raw.origin, raw.resolution};
+    const auto unknown_near = [&raw, voxels, reach](const Eigen::Vector3d& p) {
       if (reach == 0) return raw.unknown(p);
-      const Eigen::Vector3d voxel =
-          ((p - raw.origin) / raw.resolution).array().floor().matrix();  // p's voxel
+      const search::Index voxel = voxels.toIndex(p);
       for (int dz = -reach; dz <= reach; ++dz)
         for (int dy = -reach; dy <= reach; ++dy)
-          for (int dx = -reach; dx <= reach; ++dx) {
-            const Eigen::Vector3d c =
-                raw.origin +
-                (voxel + Eigen::Vector3d(dx + 0.5, dy + 0.5, dz + 0.5)) * raw.resolution;
-            if (raw.unknown(c)) return true;
-          }
+          for (int dx = -reach; dx <= reach; ++dx)
+            if (raw.unknown(voxels.centre(voxel + search::Index(dx, dy, dz)))) return true;
       return false;
     };
     map.blocked = [&raw, in_shell, unknown_near](const Eigen::Vector3d& p) {

@@ -120,12 +120,6 @@ int lbfgs(Objective& f, Eigen::VectorXd& x, const OptimizerParams& p, bool& fail
   return it;
 }
 
-bool anyOf(const std::vector<std::optional<CollisionWitness>>& witnesses) {
-  for (const auto& w : witnesses)
-    if (w) return true;
-  return false;
-}
-
 }  // namespace
 
 OptimizerResult optimizeBspline(const trajectory::UniformBspline& initial,
@@ -157,7 +151,7 @@ OptimizerResult optimizeBspline(const trajectory::UniformBspline& initial,
   std::optional<bool> inside;  // whether the current control points collide, once scanned
   for (int round = 0; round < p.max_rounds; ++round) {
     const auto witnesses = collisionWitnesses(f.q, occupied, p.guide_step);
-    inside = anyOf(witnesses);
+    inside = anyWitness(witnesses);
     const int added = updateGuidePairs(f.q, witnesses, guide_path, occupied, p.guide_step, pairs,
                                        f.freeBegin(), f.freeEnd());
     if (round > 0 && added == 0) {

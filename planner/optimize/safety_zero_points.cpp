@@ -84,10 +84,14 @@ std::vector<std::optional<CollisionWitness>> collisionWitnesses(const ControlPoi
   return w;
 }
 
-bool collides(const ControlPoints& q, const OccupiedFn& occupied, double step) {
-  for (const auto& w : collisionWitnesses(q, occupied, step))
+bool anyWitness(const std::vector<std::optional<CollisionWitness>>& witnesses) {
+  for (const auto& w : witnesses)
     if (w) return true;
   return false;
+}
+
+bool collides(const ControlPoints& q, const OccupiedFn& occupied, double step) {
+  return anyWitness(collisionWitnesses(q, occupied, step));
 }
 
 int updateGuidePairs(const ControlPoints& q, const std::vector<Eigen::Vector3d>& guide_path,

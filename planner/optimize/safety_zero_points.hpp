@@ -44,6 +44,8 @@ std::vector<std::optional<CollisionWitness>> collisionWitnesses(const ControlPoi
                                                                 const OccupiedFn& occupied,
                                                                 double step);
 
+/// Whether any of `witnesses` is set.
+bool anyWitness(const std::vector<std::optional<CollisionWitness>>& witnesses);
 /// Whether any control point of `q` has a collision witness (collisionWitnesses()).
 bool collides(const ControlPoints& q, const OccupiedFn& occupied, double step);
 

@@ -34,17 +34,9 @@ trajectory::UniformBspline rescaleTime(const trajectory::UniformBspline& s, doub
                                        const trajectory::BoundaryState& end) {
   if (!(stretch > 0)) throw std::invalid_argument("time reallocation: stretch must be positive");
   std::vector<Eigen::Vector3d> q = s.controlPoints();
-  const size_t n = q.size();
-  if (n < 6) return reallocateTime(s, stretch, start, end);
+  if (q.size() < 6) return reallocateTime(s, stretch, start, end);
   const double ts = s.knotSpan() * stretch;
-  // as fitBspline(): the end's three are the start formula run backwards in time
-  const auto head = trajectory::startControlPoints(start, ts);
-  const auto tail =
-      trajectory::startControlPoints({end.position, -end.velocity, end.acceleration}, ts);
-  for (size_t k = 0; k < 3; ++k) {
-    q[k] = head[k];
-    q[n - 1 - k] = tail[k];
-  }
+  trajectory::setBoundaryControlPoints(q, start, end, ts);
   return trajectory::UniformBspline(std::move(q), ts);
 }
 

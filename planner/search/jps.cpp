@@ -218,6 +218,15 @@ int axisSlot(const Index& d) {  // 0..5 for +x, -x, +y, -y, +z, -z
   if (d.y()) return d.y() > 0 ? 2 : 3;
   return d.z() > 0 ? 4 : 5;
 }
+
+// steps from coordinate c (>= 0) in direction sign (+-1) to the next coordinate on the lattice
+// of period `lattice` (a power of two): a run's last step
+int stepsToLattice(int c, int sign, int lattice) {
+  const int r = c & (lattice - 1);
+  return sign > 0 ? lattice - r : (r ? r : lattice);
+}
+// steps from coordinate c in direction sign that stay inside [0, n)
+int stepsToBorder(int c, int sign, int n) { return sign > 0 ? n - 1 - c : c; }
 }  // namespace
 
 int Jps::straightRun(const Grid3& grid, const Index& start, const Index& d) {
@@ -228,10 +237,10 @@ int Jps::straightRun(const Grid3& grid, const Index& start, const Index& d) {
   // Walk until blocked, forced or on the lattice, then store every voxel of the run at once.
   // The walk steps by the axis' linear stride: the lattice and the grid's border are a known
   // number of steps away along the axis, and the other coordinates do not change
-  const int axis = slot / 2, sign = d[axis], c = start[axis], mask = lattice_ - 1;
+  const int axis = slot / 2, sign = d[axis];
   const long stride = sign * axis_stride_[static_cast<size_t>(axis)];
-  const int to_lattice = sign > 0 ? lattice_ - (c & mask) : ((c & mask) ? (c & mask) : lattice_);
-  const int to_border = sign > 0 ? grid.size()[axis] - 1 - c : c;  // steps that stay inside
+  const int to_lattice = stepsToLattice(start[axis], sign, lattice_);
+  const int to_border = stepsToBorder(start[axis], sign, grid.size()[axis]);
   const std::uint8_t* cells = grid.data();
   long x = first;
   int steps = 0;  // voxels stepped onto
@@ -282,10 +291,8 @@ int Jps::planarRun(const Grid3& grid, const Index& start, const Index& d) {
              s2 = d[axis[1]] * axis_stride_[static_cast<size_t>(axis[1])], stride = s1 + s2;
   int to_lattice = lattice_, to_border = std::numeric_limits<int>::max();
   for (const int i : axis) {
-    const int c = start[i], mask = lattice_ - 1;
-    to_lattice = std::min(to_lattice,
-                          d[i] > 0 ? lattice_ - (c & mask) : ((c & mask) ? (c & mask) : lattice_));
-    to_border = std::min(to_border, d[i] > 0 ? grid.size()[i] - 1 - c : c);
+    to_lattice = std::min(to_lattice, stepsToLattice(start[i], d[i], lattice_));
+    to_border = std::min(to_border, stepsToBorder(start[i], d[i], grid.size()[i]));
   }
   const std::uint8_t* cells = grid.data();
   long x = first;

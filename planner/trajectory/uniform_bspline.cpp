@@ -78,6 +78,18 @@ std::array<Eigen::Vector3d, 3> startControlPoints(const BoundaryState& s, double
           q1 + s.velocity * ts + s.acceleration * ts * ts / 2.0};
 }
 
+void setBoundaryControlPoints(std::vector<Eigen::Vector3d>& q, const BoundaryState& start,
+                              const BoundaryState& end, double ts) {
+  const size_t n = q.size();
+  const auto head = startControlPoints(start, ts);
+  const BoundaryState reversed{end.position, -end.velocity, end.acceleration};
+  const auto tail = startControlPoints(reversed, ts);
+  for (size_t k = 0; k < 3; ++k) {
+    q[k] = head[k];
+    q[n - 1 - k] = tail[k];
+  }
+}
+
 UniformBspline fitBspline(const std::vector<Eigen::Vector3d>& points, double ts,
                           const BoundaryState& start, const BoundaryState& end) {
   if (points.size() < 4) throw std::invalid_argument("B-spline fit: needs at least 4 points");
@@ -87,13 +99,7 @@ UniformBspline fitBspline(const std::vector<Eigen::Vector3d>& points, double ts,
   const int K = static_cast<int>(points.size()) - 1;
   const int n = K + 3;
   std::vector<Eigen::Vector3d> q(n, Eigen::Vector3d::Zero());
-  const auto head = startControlPoints(start, ts);
-  const BoundaryState reversed{end.position, -end.velocity, end.acceleration};
-  const auto tail = startControlPoints(reversed, ts);
-  for (int k = 0; k < 3; ++k) {
-    q[k] = head[k];
-    q[n - 1 - k] = tail[k];
-  }
+  setBoundaryControlPoints(q, start, end, ts);
   const int free_count = n - 6;
   if (free_count > 0) {
     // least squares on the interior knots: (Q_k + 4 Q_{k+1} + Q_{k+2}) / 6 = P_k, k = 1..K-1

@@ -57,6 +57,11 @@ struct BoundaryState {
 /// Q_0..Q_2): Q_1 = p - a t_s²/6, Q_0 = Q_1 - v t_s + a t_s²/2, Q_2 = Q_1 + v t_s + a t_s²/2.
 std::array<Eigen::Vector3d, 3> startControlPoints(const BoundaryState& s, double knot_span);
 
+/// Sets the first three control points of `q` for the start state and the last three for the
+/// end state (the start formula run backwards in time). `q` holds at least 6 points.
+void setBoundaryControlPoints(std::vector<Eigen::Vector3d>& q, const BoundaryState& start,
+                              const BoundaryState& end, double knot_span);
+
 /// Fits a spline through `points` (passed at times 0, t_s, 2 t_s, ...; at least 4) whose start
 /// and end have exactly the given states; the interior control points minimise the squared
 /// distance of the spline at the interior knots to the points (the first and last point are
