@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace quadsim::bench {
 
@@ -29,7 +30,10 @@ int runMapBenchmark(const std::string& json_path);
 int runSearchBenchmark(const std::string& scen_path, const std::string& json_path, int limit);
 
 /// `quadsim bench optimizer`: `trials` seeded plans at each of three cylinder densities (10, 20,
-/// 30 on a 6 m x 6 m patch): success rate and median / p90 times of front end, optimizer, plan.
-int runOptimizerBenchmark(const std::string& json_path, int trials);
+/// 30 on a 6 m x 6 m patch) by each of `planners` (registry names) on the same worlds: success
+/// rate and median / p90 times of front end, optimizer, ESDF, plan, and M-JPS's ratios to the
+/// others.
+int runOptimizerBenchmark(const std::string& json_path, int trials,
+                          const std::vector<std::string>& planners);
 
 }  // namespace quadsim::bench

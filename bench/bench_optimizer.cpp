@@ -1,5 +1,6 @@
 // quadsim bench optimizer: cold-start plans from (0, 0, 1) to (7.5, 0, 1) through random
-// cylinder patches, front end (M-JPS) + back end (B-spline optimizer + time reallocation).
+// cylinder patches, by each of the chosen local planners (front end + back end) on the same
+// worlds.
 
 #include <cmath>
 #include <cstdio>
@@ -9,7 +10,7 @@
 #include <vector>
 
 #include "bench/bench.hpp"
-#include "planner/manager/local_planner.hpp"
+#include "planner/manager/planner.hpp"
 #include "sim/outputs.hpp"
 
 namespace quadsim::bench {
@@ -55,12 +56,12 @@ double p90(std::vector<double> v) {
 namespace {
 
 // one solver over the trials of one density: the JSON entry of the density
-nlohmann::json runDensity(int cylinders, int trials, planner::optimize::Solver solver,
-                          double lambda_heur) {
+nlohmann::json runDensity(int cylinders, int trials, const std::string& planner_name,
+                          planner::optimize::Solver solver, double lambda_heur) {
   const Eigen::Vector3d start(0, 0, 1), goal(7.5, 0, 1);
   const double vmax = 2.0, amax = 3.0, ts = 0.2;
   std::mt19937_64 rng(1000 + cylinders);  // the same worlds for both solvers
-  std::vector<double> frontend_ms, optimizer_ms, plan_ms, iterations;
+  std::vector<double> frontend_ms, optimizer_ms, esdf_ms, plan_ms, iterations;
   std::map<std::string, int> failures;
   int successes = 0, fed_back = 0, reallocated = 0, reoptimized = 0;
   // one planner for all trials, as in flight (the trajectory manager keeps one): its memory
@@ -71,12 +72,13 @@ nlohmann::json runDensity(int cylinders, int trials, planner::optimize::Solver s
   params.optimizer.solver = solver;
   params.knot_span = ts;
   params.frontend.lambda_heur = lambda_heur;
-  planner::manager::LocalPlanner planner(params);
+  const std::unique_ptr<planner::manager::Planner> planner =
+      planner::manager::makePlanner(planner_name, params);
   for (int trial = 0; trial < trials; ++trial) {
     const Grid3 grid = patch(cylinders, rng);
-    // a straight-line initial spline at 1.5 m/s from rest to rest; the local planner runs
-    // M-JPS, optimizes along its path, reallocates time, and feeds failures back (raised λ,
-    // guesses fitted to the new path)
+    // a straight-line initial spline at 1.5 m/s from rest to rest (mjps: M-JPS, optimization
+    // along its path, time reallocation, failures fed back; ego: rebound around the colliding
+    // segments; eni: A* path then ESDF; ei: the straight line itself on the ESDF)
     std::vector<Eigen::Vector3d> line;
     const int n = static_cast<int>(std::ceil((goal - start).norm() / (1.5 * ts)));
     for (int k = 0; k <= n; ++k) line.push_back(start + (goal - start) * double(k) / n);
@@ -84,13 +86,14 @@ nlohmann::json runDensity(int cylinders, int trials, planner::optimize::Solver s
                                                    Eigen::Vector3d::Zero()};
     const planner::trajectory::BoundaryState rest1{goal, Eigen::Vector3d::Zero(),
                                                    Eigen::Vector3d::Zero()};
-    const auto r = planner.plan(grid, kFrame, rest0, rest1,
-                                planner::trajectory::fitBspline(line, ts, rest0, rest1));
+    const auto r = planner->plan(grid, kFrame, rest0, rest1,
+                                 planner::trajectory::fitBspline(line, ts, rest0, rest1));
     frontend_ms.push_back(r.frontend_ms);
     optimizer_ms.push_back(r.optimizer_ms);
+    esdf_ms.push_back(r.esdf_ms);
     plan_ms.push_back(r.total_ms);
     iterations.push_back(r.iterations);
-    if (r.attempts > 1) ++fed_back;  // the back end failed at least once: λ (and λ_Heur) raised
+    if (r.attempts > 1) ++fed_back;            // mjps: the back end failed at least once, λ raised
     if (r.reallocations > 0) ++reallocated;    // time reallocated at least once
     if (r.reoptimizations > 0) ++reoptimized;  // ... and optimized again after one
     std::string failure = r.status == planner::manager::LocalPlanStatus::kSuccess
@@ -109,7 +112,8 @@ nlohmann::json runDensity(int cylinders, int trials, planner::optimize::Solver s
     else
       ++failures[failure];
   }
-  return {{"density", cylinders / 36.0},
+  return {{"planner", planner_name},
+          {"density", cylinders / 36.0},
           {"cylinders", cylinders},
           {"trials", trials},
           {"success_rate", double(successes) / trials},
@@ -122,45 +126,74 @@ nlohmann::json runDensity(int cylinders, int trials, planner::optimize::Solver s
           {"frontend_ms_p90", p90(frontend_ms)},
           {"optimizer_ms_median", sim::median(optimizer_ms)},
           {"optimizer_ms_p90", p90(optimizer_ms)},
+          {"esdf_ms_median", sim::median(esdf_ms)},
           {"plan_ms_median", sim::median(plan_ms)},
           {"plan_ms_p90", p90(plan_ms)}};
 }
 
+// the medians of `a` over those of `b`, per density
+nlohmann::json ratios(const nlohmann::json& a, const nlohmann::json& b) {
+  nlohmann::json out = nlohmann::json::array();
+  for (size_t k = 0; k < a.size() && k < b.size(); ++k) {
+    nlohmann::json r{{"cylinders", a[k]["cylinders"]}};
+    for (const char* key : {"frontend_ms_median", "optimizer_ms_median", "plan_ms_median"}) {
+      const double den = b[k][key].get<double>();
+      r[key] = den > 0 ? a[k][key].get<double>() / den : 0.0;
+    }
+    r["success_rate_difference"] =
+        a[k]["success_rate"].get<double>() - b[k]["success_rate"].get<double>();
+    out.push_back(r);
+  }
+  return out;
+}
+
 }  // namespace
 
-int runOptimizerBenchmark(const std::string& json_path, int trials) {
+int runOptimizerBenchmark(const std::string& json_path, int trials,
+                          const std::vector<std::string>& planners) {
   using planner::optimize::Solver;
-  nlohmann::json densities = nlohmann::json::array(), gd = nlohmann::json::array(),
-                 admissible = nlohmann::json::array();
   const double lambda_heur = planner::search::MJpsParams{}.lambda_heur;
-  for (int cylinders : {10, 20, 30}) {
-    // the defaults (L-BFGS, λ_Heur 1.5) give `densities`; gradient descent, and the front end
-    // at λ_Heur 2 (admissible at λ = 0, the default until session 8), run the same worlds
-    densities.push_back(runDensity(cylinders, trials, Solver::kLbfgs, lambda_heur));
-    gd.push_back(runDensity(cylinders, trials, Solver::kGradientDescent, lambda_heur));
-    admissible.push_back(runDensity(cylinders, trials, Solver::kLbfgs, 2.0));
-    std::fprintf(stderr,
-                 "[bench optimizer] %d cylinders: success L-BFGS %.2f, gradient descent %.2f, "
-                 "L-BFGS with lambda_heur 2 %.2f\n",
-                 cylinders, densities.back()["success_rate"].get<double>(),
-                 gd.back()["success_rate"].get<double>(),
-                 admissible.back()["success_rate"].get<double>());
+  nlohmann::json by_planner = nlohmann::json::object(), gd = nlohmann::json::array(),
+                 admissible = nlohmann::json::array();
+  for (const std::string& name : planners) {
+    nlohmann::json densities = nlohmann::json::array();
+    for (int cylinders : {10, 20, 30}) {
+      densities.push_back(runDensity(cylinders, trials, name, Solver::kLbfgs, lambda_heur));
+      std::fprintf(stderr,
+                   "[bench optimizer] %s, %d cylinders: success %.2f, plan median %.2f ms\n",
+                   name.c_str(), cylinders, densities.back()["success_rate"].get<double>(),
+                   densities.back()["plan_ms_median"].get<double>());
+      if (name == "mjps") {
+        // M-JPS with gradient descent, and with the front end at λ_Heur 2 (admissible at
+        // λ = 0), on the same worlds
+        gd.push_back(runDensity(cylinders, trials, name, Solver::kGradientDescent, lambda_heur));
+        admissible.push_back(runDensity(cylinders, trials, name, Solver::kLbfgs, 2.0));
+      }
+    }
+    by_planner[name] = densities;
   }
   nlohmann::json j = preamble("optimizer");
   j["solver"] = planner::optimize::toString(Solver::kLbfgs);
-  j["densities"] = densities;
-  j["gradient_descent"] = gd;
-  j["lambda_heur_2"] = admissible;
+  j["planners"] = by_planner;
+  if (by_planner.contains("mjps")) {
+    j["densities"] = by_planner["mjps"];
+    j["gradient_descent"] = gd;
+    j["lambda_heur_2"] = admissible;
+    for (const std::string& name : planners)
+      if (name != "mjps") j["mjps_over_" + name] = ratios(by_planner["mjps"], by_planner[name]);
+  }
   j["setup"] =
       "0.1 m grid, cylinders r 0.25-0.55 m as seen (0.15-0.45 + 0.1 inflation) in x 1..7, y -3..3, "
       "ceiling 2.5 m; start (0,0,1), goal (7.5,0,1), from rest to rest; vmax 2 m/s, amax 3 m/s2; "
-      "cold start: one planner for all trials as in flight (memory reused), each trial's map a "
-      "new grid, so the M-JPS tables start empty; straight-line initial spline at 1.5 m/s, 0.2 s "
-      "knots; planner::manager::LocalPlanner: M-JPS + shortcuts, optimizer (`densities`: L-BFGS, "
-      "`gradient_descent`: Barzilai-Borwein gradient descent on the same worlds; `lambda_heur_2`: "
-      "L-BFGS behind M-JPS with lambda_heur 2 from the first search), time "
-      "reallocation, up to 4 attempts with λ fed back (slower guesses after the second); success = "
-      "sampled every 0.01 s "
+      "cold start: one planner per planner and density for all trials as in flight (memory "
+      "reused), each trial's map a new grid, so the M-JPS tables start empty; the same worlds "
+      "for every planner; straight-line initial spline at 1.5 m/s, 0.2 s knots; `planners`: "
+      "each planner with its defaults (mjps: M-JPS + shortcuts, L-BFGS, time reallocation, up to "
+      "4 attempts with λ fed back; ego: A* rebound pairs, EGO's terms and weights, restarts, time "
+      "stretching; eni / ei: ESDF over the grid, Fast-Planner's terms, A* path / the straight "
+      "line as initialization); `densities`: mjps; `gradient_descent`: mjps with Barzilai-"
+      "Borwein gradient descent; `lambda_heur_2`: mjps with lambda_heur 2 from the first search; "
+      "`mjps_over_X`: mjps medians / X's, success difference; success = sampled every 0.01 s "
       "collision-free on the inflated grid and within 1.05x the limits";
   return writeReport(json_path, j);
 }

@@ -207,6 +207,11 @@ std::vector<Field> fields(Config& c) {
                      "m, window moves beyond this"));
 
   planner::manager::ManagerParams& mp = c.planner;
+  std::vector<std::string> planner_names;
+  for (const auto& info : planner::manager::registeredPlanners())
+    planner_names.push_back(info.name);
+  f.push_back(choice("planner.name", &mp.planner, planner_names,
+                     "local planner of the autonomous mission (see `quadsim fly --planner`)"));
   f.push_back(number("planner.horizon_s", &mp.horizon_s, 0.5, 30,
                      "s of trajectory ahead checked against the map"));
   f.push_back(

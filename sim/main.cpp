@@ -31,6 +31,7 @@ constexpr int kExitOk = 0, kExitInternal = 1, kExitBadInput = 2, kExitMissionFai
 
 struct FlyOptions {
   std::string world, reference = "waypoints", video, out = "out/fly", config, model, planner;
+  bool planner_given = false;  // --planner was given (possibly empty)
   std::vector<std::string> sets;
   double duration = 0;
   std::uint64_t seed = 1;
@@ -50,6 +51,23 @@ void makeDirectory(const std::string& dir) {
   if (ec) throw worlds::InputError(dir + ": cannot create directory: " + ec.message());
 }
 
+// "mjps,ego": registered planner names, each once; throws InputError naming the registered ones
+std::vector<std::string> parsePlannerList(const std::string& text) {
+  const std::string choices = " (registered planners: " + planner::manager::plannerNameList() + ")";
+  std::vector<std::string> names;
+  std::stringstream in(text);
+  for (std::string name; std::getline(in, name, ',');) {
+    if (!planner::manager::isRegisteredPlanner(name))
+      throw worlds::InputError("--planner: unknown planner '" + name + "'" + choices);
+    if (std::find(names.begin(), names.end(), name) != names.end())
+      throw worlds::InputError("--planner: '" + name + "' named twice");
+    names.push_back(name);
+  }
+  if (names.empty() || text.empty() || text.back() == ',')
+    throw worlds::InputError("--planner: expected one or more comma-separated names" + choices);
+  return names;
+}
+
 int runFly(const FlyOptions& o, bool evaluate_map = false) {
   sim::FlightSetup setup;
   setup.world = worlds::loadWorld(o.world);
@@ -61,8 +79,10 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
     setup.record_depth_returns = true;
   }
   setup.reference = sim::parseReferenceKind(o.reference);
-  if (!o.planner.empty()) {
-    if (o.planner != "mjps") throw worlds::InputError("--planner: only 'mjps' is available");
+  if (o.planner_given) {
+    const std::vector<std::string> names = parsePlannerList(o.planner);
+    if (names.size() != 1) throw worlds::InputError("--planner: fly takes one planner");
+    setup.config.planner.planner = names.front();
     setup.reference = sim::ReferenceKind::kPlanner;
   }
   if (o.duration < 0) throw worlds::InputError("--duration: must be >= 0");
@@ -98,7 +118,9 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
   if (video) video->finish();
   if (!o.quiet) std::fprintf(stderr, "\n");
 
-  const sim::RunInfo info{o.world, o.reference, o.seed};
+  const bool autonomous = setup.reference == sim::ReferenceKind::kPlanner;
+  const sim::RunInfo info{o.world, autonomous ? "planner" : o.reference, o.seed,
+                          autonomous ? setup.config.planner.planner : ""};
   sim::writeJson(o.out + "/summary.json", sim::summaryJson(result, info));
   nlohmann::json timing = sim::timingJson(result);
   if (video) {
@@ -167,86 +189,117 @@ std::pair<double, double> wilson(int k, int n) {
   return {std::max(0.0, c - h), std::min(1.0, c + h)};
 }
 
+// the statistics of one planner's runs (the block of sweep.json)
+struct SweepTally {
+  int runs = 0, successes = 0;
+  std::map<std::string, int> failures;
+  std::map<std::string, std::vector<double>> values;
+};
+
 int runSweep(const SweepOptions& o) {
   if (o.type != "forest") throw worlds::InputError("--type: only 'forest' is available");
-  if (o.planner != "mjps") throw worlds::InputError("--planner: only 'mjps' is available");
+  const std::vector<std::string> planners = parsePlannerList(o.planner);
   long first = 0, last = 0;
   char dash = 0;
   std::istringstream in(o.seeds);
   if (!(in >> first >> dash >> last) || dash != '-' || first < 0 || last < first ||
       last - first > 100000)
     throw worlds::InputError("--seeds: expected A-B with 0 <= A <= B (got '" + o.seeds + "')");
-  makeDirectory(o.out);
+  worlds::ForestParams check;
+  check.density = o.density;
+  worlds::validate(check);
   const sim::Config config = loadConfig(o.config, o.sets);
+  makeDirectory(o.out);
   std::ofstream runs(o.out + "/runs.jsonl");
   if (!runs) throw worlds::InputError(o.out + "/runs.jsonl: cannot write");
   const char* columns[] = {
       "path_length_m",      "avg_speed_mps",     "max_speed_mps",   "optimize_ms_median",
       "frontend_ms_median", "mapping_ms_median", "esdf_ms_median",  "replans",
       "min_clearance_m",    "tracking_rms_m",    "replan_ms_median"};
-  std::map<std::string, std::vector<double>> values;
-  std::map<std::string, int> failures;
-  int successes = 0, done = 0;
-  const long total = last - first + 1;
+  std::map<std::string, SweepTally> tallies;
+  int done = 0;
+  const long total = (last - first + 1) * static_cast<long>(planners.size());
+  // seeds outside, planners inside: a sweep stopped early has compared them on the same seeds
   for (long seed = first; seed <= last; ++seed) {
     worlds::ForestParams forest;
     forest.seed = static_cast<std::uint64_t>(seed);
     forest.density = o.density;
-    worlds::validate(forest);
-    sim::FlightSetup setup;
-    setup.world = worlds::randomForest(forest);
-    setup.config = config;
-    setup.reference = sim::ReferenceKind::kPlanner;
-    setup.seed = static_cast<std::uint64_t>(seed);
-    render::Image topview;
-    setup.on_finish = [&](const sim::FrameContext& f) {
-      topview = sim::renderTopView(setup.world, f, 1600, 900);
-    };
-    const sim::FlightResult r = sim::fly(setup);
-    const std::string world_name = "forest_seed" + std::to_string(seed);
-    nlohmann::json j = sim::summaryJson(r, sim::RunInfo{world_name, "planner", setup.seed});
-    j["density"] = o.density;
-    runs << j.dump() << "\n";
-    runs.flush();
-    ++done;
-    if (r.success) {
-      ++successes;
-    } else {
-      ++failures[r.failure_reason];
-      // keep what is needed to replay it: quadsim fly --world DIR/seed_N/world.yaml --planner mjps
-      const std::string dir = o.out + "/seed_" + std::to_string(seed);
-      makeDirectory(dir);
-      std::ofstream(dir + "/world.yaml") << worlds::toYaml(setup.world);
-      sim::writeJson(dir + "/summary.json", j);
-      sim::writeTimeline(dir + "/timeline.csv", r);
-      sim::writeEvents(dir + "/events.jsonl", r);
-      render::writePng(dir + "/topview.png", topview);
-    }
-    for (const char* c : columns)
-      if (j[c].is_number()) values[c].push_back(j[c].get<double>());
-    if (!o.quiet) {
-      std::fprintf(stderr, "\r[sweep] %d/%ld runs, %d successes  (seed %ld: %s)      ", done, total,
-                   successes, seed, r.success ? "success" : r.failure_reason.c_str());
-      std::fflush(stderr);
+    const worlds::World world = worlds::randomForest(forest);
+    for (const std::string& name : planners) {
+      sim::FlightSetup setup;
+      setup.world = world;
+      setup.config = config;
+      setup.config.planner.planner = name;
+      setup.reference = sim::ReferenceKind::kPlanner;
+      setup.seed = static_cast<std::uint64_t>(seed);
+      render::Image topview;
+      setup.on_finish = [&](const sim::FrameContext& f) {
+        topview = sim::renderTopView(setup.world, f, 1600, 900);
+      };
+      const sim::FlightResult r = sim::fly(setup);
+      const std::string world_name = "forest_seed" + std::to_string(seed);
+      nlohmann::json j = sim::summaryJson(r, sim::RunInfo{world_name, "planner", setup.seed, name});
+      j["density"] = o.density;
+      runs << j.dump() << "\n";
+      runs.flush();
+      ++done;
+      SweepTally& t = tallies[name];
+      ++t.runs;
+      if (r.success) {
+        ++t.successes;
+      } else {
+        ++t.failures[r.failure_reason];
+        // keep what is needed to replay it:
+        //   quadsim fly --world DIR/PLANNER/seed_N/world.yaml --planner PLANNER
+        const std::string dir = o.out + "/" + name + "/seed_" + std::to_string(seed);
+        makeDirectory(dir);
+        std::ofstream(dir + "/world.yaml") << worlds::toYaml(setup.world);
+        sim::writeJson(dir + "/summary.json", j);
+        sim::writeTimeline(dir + "/timeline.csv", r);
+        sim::writeEvents(dir + "/events.jsonl", r);
+        render::writePng(dir + "/topview.png", topview);
+      }
+      for (const char* c : columns)
+        if (j[c].is_number()) t.values[c].push_back(j[c].get<double>());
+      for (double ms : r.optimizer_ms) t.values["optimize_ms_per_replan"].push_back(ms);
+      if (!o.quiet) {
+        std::fprintf(stderr, "\r[sweep] %d/%ld runs  (seed %ld, %s: %s)            ", done, total,
+                     seed, name.c_str(), r.success ? "success" : r.failure_reason.c_str());
+        std::fflush(stderr);
+      }
     }
   }
   if (!o.quiet) std::fprintf(stderr, "\n");
-  const auto [lo, hi] = wilson(successes, done);
-  nlohmann::json sweep{{"type", o.type},
-                       {"planner", o.planner},
-                       {"seeds", o.seeds},
-                       {"density", o.density},
-                       {"runs", done},
-                       {"successes", successes},
-                       {"success_rate", done ? double(successes) / done : 0.0},
-                       {"success_rate_ci95", {lo, hi}},
-                       {"ci_method", "Wilson score interval"},
-                       {"failures", failures}};
-  for (const char* c : columns) sweep[std::string(c) + "_median_of_runs"] = sim::median(values[c]);
+  nlohmann::json results = nlohmann::json::object();
+  for (const std::string& name : planners) {
+    const SweepTally& t = tallies[name];
+    const auto [lo, hi] = wilson(t.successes, t.runs);
+    nlohmann::json block{{"runs", t.runs},
+                         {"successes", t.successes},
+                         {"success_rate", t.runs ? double(t.successes) / t.runs : 0.0},
+                         {"success_rate_ci95", {lo, hi}},
+                         {"failures", t.failures}};
+    for (const char* c : columns) {
+      const auto v = t.values.find(c);
+      block[std::string(c) + "_median_of_runs"] =
+          sim::median(v == t.values.end() ? std::vector<double>{} : v->second);
+    }
+    const auto per_replan = t.values.find("optimize_ms_per_replan");
+    block["optimize_ms_per_replan"] =
+        per_replan == t.values.end() ? std::vector<double>{} : per_replan->second;
+    results[name] = block;
+    std::printf("sweep %s: %d/%d successes (%.1f %%, 95%% CI %.1f-%.1f %%)\n", name.c_str(),
+                t.successes, t.runs, t.runs ? 100.0 * t.successes / t.runs : 0.0, 100 * lo,
+                100 * hi);
+  }
+  const nlohmann::json sweep{{"type", o.type},
+                             {"planners", planners},
+                             {"seeds", o.seeds},
+                             {"density", o.density},
+                             {"ci_method", "Wilson score interval"},
+                             {"results", results}};
   sim::writeJson(o.out + "/sweep.json", sweep);
-  std::printf("sweep: %d/%d successes (%.1f %%, 95%% CI %.1f-%.1f %%); runs in %s/runs.jsonl\n",
-              successes, done, done ? 100.0 * successes / done : 0.0, 100 * lo, 100 * hi,
-              o.out.c_str());
+  std::printf("runs in %s/runs.jsonl, statistics in %s/sweep.json\n", o.out.c_str(), o.out.c_str());
   return kExitOk;
 }
 
@@ -271,7 +324,9 @@ int main(int argc, char** argv) {
   fly_cmd->add_option("--model", fly.model, "vehicle MJCF (default: models/quadrotor.xml)");
   fly_cmd->add_flag("--quiet", fly.quiet, "no progress line");
   fly_cmd->add_option("--planner", fly.planner,
-                      "mjps: fly the autonomous mission (same as --reference planner)");
+                      "fly the autonomous mission with this local planner (" +
+                          planner::manager::plannerNameList() +
+                          "; --reference planner uses planner.name)");
 
   // quadsim sweep
   SweepOptions sweep;
@@ -280,7 +335,11 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--type", sweep.type, "world type (forest)")->capture_default_str();
   sweep_cmd->add_option("--seeds", sweep.seeds, "seed range A-B")->capture_default_str();
   sweep_cmd->add_option("--density", sweep.density, "pillars per m²")->capture_default_str();
-  sweep_cmd->add_option("--planner", sweep.planner, "planner (mjps)")->capture_default_str();
+  sweep_cmd
+      ->add_option("--planner", sweep.planner,
+                   "comma-separated planners, each flown on every seed (" +
+                       planner::manager::plannerNameList() + ")")
+      ->capture_default_str();
   sweep_cmd->add_option("--out", sweep.out, "output directory")->capture_default_str();
   sweep_cmd->add_option("--config", sweep.config, "YAML config file");
   sweep_cmd->add_option("--set", sweep.sets, "override a config key: key.path=value");
@@ -352,6 +411,12 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
   bench_opt->add_option("--json", bench_json, "write results to this JSON file")->required();
+  std::string bench_planners = "mjps";
+  bench_opt
+      ->add_option("--planner", bench_planners,
+                   "comma-separated planners, each on the same worlds (" +
+                       planner::manager::plannerNameList() + ")")
+      ->capture_default_str();
 
   try {
     app.parse(argc, argv);
@@ -361,6 +426,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    fly.planner_given = fly_cmd->count("--planner") > 0;
     if (fly_cmd->parsed()) return runFly(fly);
     if (sweep_cmd->parsed()) {
       try {
@@ -406,7 +472,9 @@ int main(int argc, char** argv) {
     }
     if (bench_sim->parsed()) return bench::runSimBenchmark(bench_json);
     if (bench_map->parsed()) return bench::runMapBenchmark(bench_json);
-    if (bench_opt->parsed()) return bench::runOptimizerBenchmark(bench_json, bench_trials);
+    if (bench_opt->parsed())
+      return bench::runOptimizerBenchmark(bench_json, bench_trials,
+                                          parsePlannerList(bench_planners));
     if (bench_search->parsed())
       return bench::runSearchBenchmark(bench_scen, bench_json, bench_limit);
   } catch (const worlds::InputError& e) {

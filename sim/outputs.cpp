@@ -31,6 +31,7 @@ nlohmann::json summaryJson(const FlightResult& r, const RunInfo& info) {
   j["failure_reason"] = r.failure_reason;
   j["world"] = info.world_file;
   j["reference"] = info.reference;
+  if (!info.planner.empty()) j["planner"] = info.planner;
   j["seed"] = info.seed;
   j["sim_time_s"] = r.sim_time_s;
   j["flight_time_s"] = r.flight_time_s;
@@ -54,7 +55,9 @@ nlohmann::json summaryJson(const FlightResult& r, const RunInfo& info) {
   j["optimize_ms_median"] = median(r.optimizer_ms);
   j["replan_ms_median"] = median(r.replan_ms);
   j["mapping_ms_median"] = median(r.map_integrate_ms);
-  j["esdf_ms_median"] = 0.0;  // no ESDF is built by this planner
+  // the distance field's time per plan (ESDF planners only, 0 for the others): the mapping time
+  // of the paper's Table I
+  j["esdf_ms_median"] = median(r.esdf_ms);
   return j;
 }
 

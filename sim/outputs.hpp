@@ -14,6 +14,7 @@ struct RunInfo {
   std::string world_file;
   std::string reference;
   std::uint64_t seed = 0;
+  std::string planner;  ///< autonomous missions: the local planner's registry name ("" otherwise)
 };
 
 /// The deterministic summary of a flight (no wall-clock figures: same seed, same file).

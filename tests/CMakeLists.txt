@@ -14,7 +14,7 @@ quadsim_test(controllers_tests
   SOURCES controllers/pid_test.cpp controllers/mixer_test.cpp controllers/flight_state_machine_test.cpp
   LIBS quadsim_controllers)
 quadsim_test(planner_map_tests
-  SOURCES planner/map/raycast_test.cpp planner/map/voxel_map_test.cpp
+  SOURCES planner/map/raycast_test.cpp planner/map/voxel_map_test.cpp planner/map/esdf_test.cpp
   LIBS quadsim_planner_map)
 quadsim_test(planner_search_tests
   SOURCES planner/search/astar_test.cpp planner/search/jps_test.cpp planner/search/mjps_test.cpp
@@ -28,7 +28,7 @@ quadsim_test(planner_optimize_tests
           planner/optimize/bspline_optimizer_test.cpp planner/optimize/time_reallocation_test.cpp
   LIBS quadsim_planner_optimize)
 quadsim_test(planner_manager_tests
-  SOURCES planner/manager/local_planner_test.cpp planner/manager/trajectory_manager_test.cpp
+  SOURCES planner/manager/mjps_planner_test.cpp planner/manager/baseline_planners_test.cpp planner/manager/trajectory_manager_test.cpp
   LIBS quadsim_planner_manager)
 quadsim_test(worlds_tests
   SOURCES worlds/loader_test.cpp worlds/forest_test.cpp worlds/clearance_test.cpp worlds/mjcf_test.cpp

@@ -259,7 +259,8 @@ PieceKind Timeline::kindAt(double t) const {
 
 // ---- TrajectoryManager ----------------------------------------------------------------------
 
-TrajectoryManager::TrajectoryManager(const ManagerParams& p) : params_(p), local_(p.local) {
+TrajectoryManager::TrajectoryManager(const ManagerParams& p, std::unique_ptr<Planner> planner)
+    : params_(p), local_(planner ? std::move(planner) : makePlanner(p.planner, p.local)) {
   if (!(p.horizon_s > 0 && p.check_step_s > 0 && p.lead_s >= 0 && p.margin_before_s >= 0 &&
         p.margin_after_s >= 0 && p.emergency_time_s >= 0 && p.box_margin_m > 0 &&
         p.z_max > p.z_min))
@@ -515,7 +516,7 @@ LocalPlanResult TrajectoryManager::planInBox(const trajectory::BoundaryState& a,
     }
     initial = trajectory::fitBspline(points, through_duration / K, a, b);
   }
-  LocalPlanResult r = local_.plan(grid, frame, a, b, initial);
+  LocalPlanResult r = local_->plan(grid, frame, a, b, initial);
   last_problem_ = LocalProblem{std::move(grid), frame, a, b, initial, r};
   return r;
 }

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "planner/manager/local_planner.hpp"
+#include "planner/manager/planner.hpp"
 #include "planner/trajectory/min_snap.hpp"
 
 namespace quadsim::planner::manager {
@@ -108,6 +108,8 @@ struct MapView {
 };
 
 struct ManagerParams {
+  /// the local planner, by registry name (makePlanner(); "mjps", "ego", "eni", "ei" or one's own)
+  std::string planner = "mjps";
   LocalPlannerParams local;
   double horizon_s = 3.0;           ///< s of trajectory ahead of t_cur checked at each replan
   double check_step_s = 0.02;       ///< s between collision-check samples
@@ -182,7 +184,10 @@ struct LocalProblem {
 /// Not thread-safe; the caller owns time (manager time = the caller's clock).
 class TrajectoryManager {
  public:
-  explicit TrajectoryManager(const ManagerParams& params = {});
+  /// Plans with `planner`, or without one with makePlanner(params.planner, params.local).
+  /// Throws std::invalid_argument for out-of-range parameters or an unknown planner name.
+  explicit TrajectoryManager(const ManagerParams& params = {},
+                             std::unique_ptr<Planner> planner = nullptr);
 
   /// Starts flying `global` at time t0.
   void setGlobal(const trajectory::PiecewisePolynomial& global, double t0);
@@ -194,6 +199,8 @@ class TrajectoryManager {
   double endTime() const { return timeline_.endTime(); }
   bool braking() const { return stopped_; }
   const std::shared_ptr<const TrajectoryPiece>& global() const { return global_; }
+  /// The local planner.
+  const Planner& planner() const { return *local_; }
   /// Local parts spliced in so far (each report with a plan carries its guide path and times).
   int replans() const { return replans_; }
 
@@ -226,7 +233,7 @@ class TrajectoryManager {
   void readGrid(const MapView& m, const GridFrame& frame, search::Grid3& grid);
 
   ManagerParams params_;
-  LocalPlanner local_;
+  std::unique_ptr<Planner> local_;
   Timeline timeline_;
   std::shared_ptr<const TrajectoryPiece> global_;
   double global_z_min_ = 0, global_z_max_ = 0;  // altitudes the global trajectory spans

@@ -4,6 +4,10 @@
 
 namespace quadsim::planner::optimize {
 
+double controlJerkCost(const ControlPoints& q, ControlPoints* gradient) {
+  return smoothnessCost(q, 1.0, gradient);
+}
+
 double smoothnessCost(const ControlPoints& q, double ts, ControlPoints* gradient) {
   const double s = 1.0 / (ts * ts * ts);
   double cost = 0;

@@ -13,6 +13,11 @@ using ControlPoints = std::vector<Eigen::Vector3d>;
 /// jerk control points (m²/s⁶). Adds dJs/dQ to `gradient` (sized like q) when not null.
 double smoothnessCost(const ControlPoints& q, double knot_span, ControlPoints* gradient);
 
+/// Smoothness as EGO-Planner and Fast-Planner write it: Σ ||Q_{i+3} - 3 Q_{i+2} + 3 Q_{i+1} -
+/// Q_i||², the jerk of the raw control points (m², without smoothnessCost()'s 1 / t_s³; their
+/// published weights are for this form). Adds the gradient to `gradient` when not null.
+double controlJerkCost(const ControlPoints& q, ControlPoints* gradient);
+
 /// The piecewise penalty f of eq. (20) on one axis component p of a velocity or acceleration
 /// control point, twice continuously differentiable:
 ///   0                      for |p| <= λ p_m,

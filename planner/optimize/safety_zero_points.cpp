@@ -94,6 +94,18 @@ bool collides(const ControlPoints& q, const OccupiedFn& occupied, double step) {
   return anyWitness(collisionWitnesses(q, occupied, step));
 }
 
+bool curveBlocked(const ControlPoints& q, const OccupiedFn& occupied, double step) {
+  if (q.size() < 4 || !(step > 0)) return false;
+  for (size_t s = 0; s + 3 < q.size(); ++s) {
+    double leg = 0;
+    for (size_t k = s; k < s + 3; ++k) leg = std::max(leg, (q[k + 1] - q[k]).norm());
+    const int n = std::max(1, static_cast<int>(std::ceil(leg / step)));
+    for (int k = 0; k <= n; ++k)
+      if (occupied(curvePoint(q, s, double(k) / n))) return true;
+  }
+  return false;
+}
+
 int updateGuidePairs(const ControlPoints& q, const std::vector<Eigen::Vector3d>& guide_path,
                      const OccupiedFn& occupied, double step,
                      std::vector<std::vector<GuidePair>>& pairs, int first, int last) {

@@ -49,6 +49,16 @@ bool anyWitness(const std::vector<std::optional<CollisionWitness>>& witnesses);
 /// Whether any control point of `q` has a collision witness (collisionWitnesses()).
 bool collides(const ControlPoints& q, const OccupiedFn& occupied, double step);
 
+/// Whether the curve of `q` passes through an occupied point, sampled so densely that
+/// consecutive samples lie at most `step` m apart (each segment at a parameter step of `step`
+/// over its longest control-polygon leg, which bounds the curve's speed in the parameter). The
+/// baselines' success test, with collides(); stricter than collides() alone, which samples
+/// each control point's stretch by its adjacent legs.
+bool curveBlocked(const ControlPoints& q, const OccupiedFn& occupied, double step);
+/// The baselines sample curveBlocked() at this fraction of the guide step (0.02 m: 5 mm), so
+/// that a curve grazing a voxel's face between samples is rare.
+inline constexpr double kCurveStep = 0.25;
+
 /// Finds guide pairs (eq. 12) for the control points in [first, last) that have a collision
 /// witness W. The guide point G is where the plane through W normal to the local tangent
 /// (Q_{i+1} - Q_{i-1}) cuts the collision-free front-end path `guide_path` nearest to W, or the

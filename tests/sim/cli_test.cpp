@@ -148,7 +148,15 @@ TEST_F(Cli, AutonomousMissionThroughTheDefaultWorld) {
   for (const char* key : {"\"replans\"", "\"frontend_ms_median\"", "\"optimize_ms_median\"",
                           "\"mapping_ms_median\"", "\"esdf_ms_median\""})
     EXPECT_NE(summary.find(key), std::string::npos) << key;
-  EXPECT_EQ(quadsim("fly --world " + world("default.yaml") + " --planner ego --quiet").code, 2);
+  EXPECT_NE(summary.find("\"planner\": \"mjps\""), std::string::npos) << summary;
+  // an unknown planner, or a list where one is expected: one line naming the planners, exit 2
+  for (const char* bad : {"nope", "mjps,ego", "''", "mjps,"}) {
+    const CliRun b =
+        quadsim("fly --world " + world("default.yaml") + " --planner " + bad + " --quiet");
+    EXPECT_EQ(b.code, 2) << bad << ": " << b.output;
+  }
+  const CliRun nope = quadsim("fly --world " + world("default.yaml") + " --planner nope --quiet");
+  EXPECT_NE(nope.output.find("mjps, ego, eni, ei"), std::string::npos) << nope.output;
 }
 
 TEST_F(Cli, SweepRejectsBadInputAndWritesItsOutputs) {
@@ -157,13 +165,27 @@ TEST_F(Cli, SweepRejectsBadInputAndWritesItsOutputs) {
   EXPECT_EQ(quadsim("sweep --type maze --quiet --out " + (dir_ / "s0").string()).code, 2);
   EXPECT_EQ(quadsim("sweep --density -1 --seeds 1-1 --quiet --out " + (dir_ / "s0").string()).code,
             2);
+  // bad planner lists: exit 2 before any file is written
+  for (const char* bad : {"nope", "mjps,nope", "mjps,mjps", "''"}) {
+    const fs::path none = dir_ / "s_bad";
+    const CliRun b = quadsim("sweep --seeds 1-1 --quiet --planner " + std::string(bad) + " --out " +
+                             none.string());
+    EXPECT_EQ(b.code, 2) << bad << ": " << b.output;
+    EXPECT_FALSE(fs::exists(none)) << bad;
+  }
+  // two planners on the same seed: one block each in sweep.json, one line each in runs.jsonl
   const fs::path out = dir_ / "sweep";
-  const CliRun r = quadsim("sweep --seeds 1-1 --quiet --out " + out.string());
+  const CliRun r = quadsim("sweep --seeds 1-1 --planner mjps,ego --quiet --out " + out.string());
   EXPECT_EQ(r.code, 0) << r.output;
   const std::string sweep = readFile(out / "sweep.json");
+  EXPECT_NE(sweep.find("\"mjps\": {"), std::string::npos) << sweep;
+  EXPECT_NE(sweep.find("\"ego\": {"), std::string::npos) << sweep;
   EXPECT_NE(sweep.find("\"runs\": 1"), std::string::npos) << sweep;
   EXPECT_NE(sweep.find("\"success_rate_ci95\""), std::string::npos) << sweep;
-  EXPECT_NE(readFile(out / "runs.jsonl").find("\"seed\":1"), std::string::npos);
+  const std::string runs = readFile(out / "runs.jsonl");
+  EXPECT_NE(runs.find("\"planner\":\"mjps\""), std::string::npos) << runs;
+  EXPECT_NE(runs.find("\"planner\":\"ego\""), std::string::npos) << runs;
+  EXPECT_NE(runs.find("\"seed\":1"), std::string::npos);
 }
 
 }  // namespace

@@ -101,7 +101,7 @@ TEST(Flight, SameSeedSameSummaryDifferentSeedDifferent) {
   s.reference = ReferenceKind::kHover;
   s.duration_s = 3.0;
   s.config.loop.disturbance_force_std_n = 0.5;
-  const RunInfo info{"empty", "hover", 7};
+  const RunInfo info{"empty", "hover", 7, ""};
   s.seed = 7;
   const std::string a = summaryJson(fly(s), info).dump();
   const std::string b = summaryJson(fly(s), info).dump();

@@ -1,4 +1,6 @@
-#include "planner/manager/local_planner.hpp"
+#include "planner/manager/mjps_planner.hpp"
+#include "planner/manager/planner_tools.hpp"
+#include "tests/planner/manager/planner_test_util.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,69 +10,26 @@
 namespace quadsim::planner::manager {
 namespace {
 
-// BoundaryState{p, {}, {}} would leave Eigen vectors uninitialized: spell out zeros
-const Eigen::Vector3d Z = Eigen::Vector3d::Zero();
-
 using search::Grid3;
 using search::Index;
-
-const GridFrame kFrame{Eigen::Vector3d(-1.0, -3.0, 0.0), 0.1};  // x -1..7, y -3..3, z 0..2.5
-
-// full-height cylinders (inflated radius 0.25-0.5 m) between x = 1 and 5, clear of the ends
-Grid3 forest(int cylinders, unsigned seed) {
-  Grid3 g(Index(80, 60, 25));
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> ux(1.0, 5.0), uy(-2.0, 2.0), ur(0.25, 0.5);
-  for (int placed = 0; placed < cylinders;) {
-    const Eigen::Vector2d c(ux(rng), uy(rng));
-    const double r = ur(rng);
-    if (c.norm() < r + 0.6 || (c - Eigen::Vector2d(6, 0)).norm() < r + 0.6) continue;
-    ++placed;
-    for (int x = 0; x < 80; ++x)
-      for (int y = 0; y < 60; ++y)
-        if ((kFrame.centre(Index(x, y, 0)).head<2>() - c).norm() <= r)
-          for (int z = 0; z < 25; ++z) g.setBlocked(Index(x, y, z), true);
-  }
-  return g;
-}
-
-LocalPlannerParams limits(double vmax, double amax) {
-  LocalPlannerParams p;
-  p.optimizer.max_velocity = vmax;
-  p.optimizer.max_acceleration = amax;
-  return p;
-}
-
-// the straight line between two states, 20 knot spans of 0.2 s
-trajectory::UniformBspline straightSpline(const trajectory::BoundaryState& start,
-                                          const trajectory::BoundaryState& end) {
-  std::vector<Eigen::Vector3d> line;
-  for (int k = 0; k <= 20; ++k)
-    line.push_back(start.position + (end.position - start.position) * k / 20.0);
-  return trajectory::fitBspline(line, 0.2, start, end);
-}
-
-// sampled every 0.01 s: collision-free on the inflated grid and within 1.05x the limits of
-// limits(2.0, 3.0)
-void expectSampledSafe(const Grid3& grid, const trajectory::UniformBspline& s, unsigned seed) {
-  for (double t = 0; t <= s.duration(); t += 0.01) {
-    ASSERT_FALSE(grid.blocked(kFrame.toIndex(s.position(t)))) << "seed " << seed << " t " << t;
-    ASSERT_LE(s.velocity(t).cwiseAbs().maxCoeff(), 1.05 * 2.0) << "seed " << seed;
-    ASSERT_LE(s.acceleration(t).cwiseAbs().maxCoeff(), 1.05 * 3.0) << "seed " << seed;
-  }
-}
+using test::expectSampledSafe;
+using test::forest;
+using test::kFrame;
+using test::limits;
+using test::straightSpline;
+using test::Z;
 
 // on forest problems, the plans sampled every 0.01 s are collision-free on the inflated grid,
 // within 1.05x the limits, and keep both boundary states. The start moves: a rescale would
 // change the shape, so every time reallocation is optimized again (reallocation_tolerance 0)
-TEST(LocalPlanner, ForestPlansAreCollisionFreeWithinLimitsAndKeepTheirEnds) {
+TEST(MJpsPlanner, ForestPlansAreCollisionFreeWithinLimitsAndKeepTheirEnds) {
   const trajectory::BoundaryState start{{0, 0, 1}, {1.0, 0.2, 0}, {0.5, 0, 0}};
   const trajectory::BoundaryState end{Eigen::Vector3d(6, 0, 1.2), Z, Z};
   int successes = 0;
   for (unsigned seed = 1; seed <= 10; ++seed) {
     const Grid3 grid = forest(12, seed);
-    LocalPlanner planner(limits(2.0, 3.0));
-    const LocalPlanResult r = planner.plan(grid, kFrame, start, end);
+    MJpsPlanner planner(limits(2.0, 3.0));
+    const LocalPlanResult r = planner.plan(grid, kFrame, start, end, std::nullopt);
     if (r.status != LocalPlanStatus::kSuccess) {
       ADD_FAILURE() << "seed " << seed << ": " << toString(r.status);
       continue;
@@ -95,11 +54,11 @@ TEST(LocalPlanner, ForestPlansAreCollisionFreeWithinLimitsAndKeepTheirEnds) {
 
 // from rest to rest a time reallocation keeps the optimized shape exactly: some plans take it
 // without a re-optimization, and they are collision-free and within the limits
-TEST(LocalPlanner, RestToRestReallocationsKeepTheOptimizedShape) {
+TEST(MJpsPlanner, RestToRestReallocationsKeepTheOptimizedShape) {
   const trajectory::BoundaryState start{{0, 0, 1}, Z, Z}, end{Eigen::Vector3d(6, 0, 1), Z, Z};
   const trajectory::UniformBspline straight = straightSpline(start, end);
   int kept = 0;
-  LocalPlanner planner(limits(2.0, 3.0));
+  MJpsPlanner planner(limits(2.0, 3.0));
   for (unsigned seed = 1; seed <= 10; ++seed) {
     const Grid3 grid = forest(20, seed);
     const LocalPlanResult r = planner.plan(grid, kFrame, start, end, straight);
@@ -116,7 +75,7 @@ TEST(LocalPlanner, RestToRestReallocationsKeepTheOptimizedShape) {
 // dense patches, one attempt from the straight line: raising λ2 when a round ends in a
 // collision that no new guide pair addresses turns failed first attempts into collision-free
 // ones (OptimizerParams::collision_escalation)
-TEST(LocalPlanner, RaisingTheCollisionWeightSavesFirstAttemptsInDensePatches) {
+TEST(MJpsPlanner, RaisingTheCollisionWeightSavesFirstAttemptsInDensePatches) {
   const trajectory::BoundaryState start{{0, 0, 1}, Z, Z}, end{Eigen::Vector3d(6, 0, 1), Z, Z};
   const trajectory::UniformBspline straight = straightSpline(start, end);
   int without = 0, with = 0, escalated = 0;
@@ -126,7 +85,7 @@ TEST(LocalPlanner, RaisingTheCollisionWeightSavesFirstAttemptsInDensePatches) {
       LocalPlannerParams p = limits(2.0, 3.0);
       p.max_attempts = 1;
       p.optimizer.max_escalations = escalations;
-      LocalPlanner planner(p);
+      MJpsPlanner planner(p);
       const LocalPlanResult r = planner.plan(grid, kFrame, start, end, straight);
       ASSERT_TRUE(r.last);
       if (!escalations) {
@@ -162,7 +121,7 @@ TEST(GridFrame, ToIndexIsTheFloorOfTheGridCoordinates) {
   EXPECT_EQ(kFrame.toIndex(Eigen::Vector3d(-1.05, -3.05, -0.05)), Index(-1, -1, -1));
 }
 
-TEST(LocalPlanner, OccupiedEndsAndUnreachableGoalsAreReported) {
+TEST(MJpsPlanner, OccupiedEndsAndUnreachableGoalsAreReported) {
   Grid3 grid(Index(80, 60, 25));
   const trajectory::BoundaryState a{Eigen::Vector3d(0, 0, 1), Z, Z},
       b{Eigen::Vector3d(6, 0, 1), Z, Z};
@@ -170,55 +129,55 @@ TEST(LocalPlanner, OccupiedEndsAndUnreachableGoalsAreReported) {
   for (int x = 62; x <= 74; ++x)
     for (int y = 24; y <= 36; ++y)
       for (int z = 0; z < 25; ++z) grid.setBlocked(Index(x, y, z), true);
-  LocalPlanner planner(limits(2.0, 3.0));
-  EXPECT_EQ(planner.plan(grid, kFrame, a, b).status, LocalPlanStatus::kGoalOccupied);
-  EXPECT_EQ(planner.plan(grid, kFrame, b, a).status, LocalPlanStatus::kStartOccupied);
+  MJpsPlanner planner(limits(2.0, 3.0));
+  EXPECT_EQ(planner.plan(grid, kFrame, a, b, std::nullopt).status, LocalPlanStatus::kGoalOccupied);
+  EXPECT_EQ(planner.plan(grid, kFrame, b, a, std::nullopt).status, LocalPlanStatus::kStartOccupied);
   // hollow the block: the goal is free but walled in
   for (int x = 63; x <= 73; ++x)
     for (int y = 25; y <= 35; ++y)
       for (int z = 1; z < 24; ++z) grid.setBlocked(Index(x, y, z), false);
-  const LocalPlanResult r = planner.plan(grid, kFrame, a, b);
+  const LocalPlanResult r = planner.plan(grid, kFrame, a, b, std::nullopt);
   EXPECT_EQ(r.status, LocalPlanStatus::kNoPath);
   EXPECT_FALSE(r.spline);
 }
 
-TEST(LocalPlanner, RejectsBadParameters) {
+TEST(MJpsPlanner, RejectsBadParameters) {
   LocalPlannerParams p;
   p.knot_span = 0;
-  EXPECT_THROW(LocalPlanner{p}, std::invalid_argument);
+  EXPECT_THROW(MJpsPlanner{p}, std::invalid_argument);
   p = {};
   p.max_attempts = 0;
-  EXPECT_THROW(LocalPlanner{p}, std::invalid_argument);
+  EXPECT_THROW(MJpsPlanner{p}, std::invalid_argument);
   p = {};
   p.optimizer.max_velocity = -1;
-  EXPECT_THROW(LocalPlanner{p}, std::invalid_argument);
+  EXPECT_THROW(MJpsPlanner{p}, std::invalid_argument);
   p = {};
   p.optimizer.collision_escalation = 0.5;
-  EXPECT_THROW(LocalPlanner{p}, std::invalid_argument);
+  EXPECT_THROW(MJpsPlanner{p}, std::invalid_argument);
   p = {};
   p.optimizer.max_escalations = -1;
-  EXPECT_THROW(LocalPlanner{p}, std::invalid_argument);
+  EXPECT_THROW(MJpsPlanner{p}, std::invalid_argument);
   p = {};
   p.optimizer.lbfgs_memory = 0;
-  EXPECT_THROW(LocalPlanner{p}, std::invalid_argument);
+  EXPECT_THROW(MJpsPlanner{p}, std::invalid_argument);
   for (double bad : {0.0, -1.0, std::nan("")}) {
     p = {};
     p.optimizer.gradient_tolerance = bad;
-    EXPECT_THROW(LocalPlanner{p}, std::invalid_argument) << bad;
+    EXPECT_THROW(MJpsPlanner{p}, std::invalid_argument) << bad;
   }
   for (double bad : {-0.01, 1.0, std::nan("")}) {
     p = {};
     p.optimizer.objective_tolerance = bad;
-    EXPECT_THROW(LocalPlanner{p}, std::invalid_argument) << bad;
+    EXPECT_THROW(MJpsPlanner{p}, std::invalid_argument) << bad;
   }
   for (double bad : {-0.01, std::nan("")}) {
     p = {};
     p.reallocation_tolerance = bad;
-    EXPECT_THROW(LocalPlanner{p}, std::invalid_argument) << bad;
+    EXPECT_THROW(MJpsPlanner{p}, std::invalid_argument) << bad;
   }
 }
 
-TEST(LocalPlanner, SplineAlongPathFollowsThePathAtTheGivenSpeed) {
+TEST(PlannerTools, SplineAlongPathFollowsThePathAtTheGivenSpeed) {
   const std::vector<Eigen::Vector3d> path{{0, 0, 1}, {2, 0, 1}, {2, 2, 1}};
   const trajectory::BoundaryState a{path.front(), Z, Z}, b{path.back(), Z, Z};
   const auto s = splineAlongPath(path, 1.0, 0.2, a, b);

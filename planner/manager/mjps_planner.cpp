@@ -1,10 +1,11 @@
-#include "planner/manager/local_planner.hpp"
+#include "planner/manager/mjps_planner.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
+#include "planner/manager/planner_tools.hpp"
 #include "planner/optimize/time_reallocation.hpp"
 #include "planner/search/path_postprocess.hpp"
 
@@ -21,43 +22,9 @@ constexpr double kStretchMargin = 1.001;
 // same fractions of different durations differs by rounding only
 constexpr double kShapeRounding = 1e-9;
 
-// std::floor then the cast, without the library's handling of values beyond the int range
-// (which the cast leaves undefined anyway): the same result for every finite value in range
-inline int floorToInt(double x) {
-  int i = static_cast<int>(x);
-  if (x < i && i > std::numeric_limits<int>::min()) --i;
-  return i;
-}
 }  // namespace
 
-search::Index GridFrame::toIndex(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d v = (p - origin) / resolution;
-  return Index(floorToInt(v.x()), floorToInt(v.y()), floorToInt(v.z()));
-}
-
-Eigen::Vector3d GridFrame::centre(const search::Index& i) const {
-  return origin + (i.cast<double>() + Eigen::Vector3d::Constant(0.5)) * resolution;
-}
-
-const char* toString(LocalPlanStatus s) {
-  switch (s) {
-    case LocalPlanStatus::kSuccess:
-      return "success";
-    case LocalPlanStatus::kStartOccupied:
-      return "start_occupied";
-    case LocalPlanStatus::kGoalOccupied:
-      return "goal_occupied";
-    case LocalPlanStatus::kNoPath:
-      return "no_path";
-    case LocalPlanStatus::kCollision:
-      return "collision";
-    case LocalPlanStatus::kInfeasible:
-      return "infeasible";
-  }
-  return "unknown";
-}
-
-LocalPlanner::LocalPlanner(const LocalPlannerParams& p) : params_(p), mjps_(p.frontend) {
+MJpsPlanner::MJpsPlanner(const LocalPlannerParams& p) : params_(p), mjps_(p.frontend) {
   if (!(p.knot_span > 0)) throw std::invalid_argument("local planner: knot_span must be > 0");
   if (!(p.reference_speed > 0 && p.reference_speed <= 1))
     throw std::invalid_argument("local planner: reference_speed must be in (0, 1]");
@@ -79,41 +46,16 @@ LocalPlanner::LocalPlanner(const LocalPlannerParams& p) : params_(p), mjps_(p.fr
         "local planner: need collision_escalation >= 1 and max_escalations >= 0");
 }
 
-trajectory::UniformBspline splineAlongPath(const std::vector<Eigen::Vector3d>& path, double speed,
-                                           double ts, const trajectory::BoundaryState& start,
-                                           const trajectory::BoundaryState& end) {
-  double length = 0;
-  for (size_t k = 0; k + 1 < path.size(); ++k) length += (path[k + 1] - path[k]).norm();
-  const int segments = std::max(3, static_cast<int>(std::ceil(length / (speed * ts))));
-  std::vector<Eigen::Vector3d> points;
-  size_t k = 0;
-  double before = 0;  // arc length at path[k]
-  for (int s = 0; s <= segments; ++s) {
-    const double at = length * s / segments;
-    while (k + 2 < path.size() && before + (path[k + 1] - path[k]).norm() < at) {
-      before += (path[k + 1] - path[k]).norm();
-      ++k;
-    }
-    const double leg = path.size() > 1 ? (path[k + 1] - path[k]).norm() : 0.0;
-    const double u = leg > 0 ? std::clamp((at - before) / leg, 0.0, 1.0) : 0.0;
-    points.push_back(path.size() > 1 ? Eigen::Vector3d(path[k] + u * (path[k + 1] - path[k]))
-                                     : path.front());
-  }
-  points.front() = start.position;
-  points.back() = end.position;
-  return trajectory::fitBspline(points, ts, start, end);
-}
-
-double LocalPlanner::guessSpeed(int attempt) const {
+double MJpsPlanner::guessSpeed(int attempt) const {
   // later attempts slow down: more time to get round what the faster guess could not
   const int slower = std::max(0, attempt - 1);
   return std::max(0.25, params_.reference_speed * std::pow(0.7, slower));
 }
 
-LocalPlanResult LocalPlanner::plan(const search::Grid3& grid, const GridFrame& frame,
-                                   const trajectory::BoundaryState& start,
-                                   const trajectory::BoundaryState& end,
-                                   const std::optional<trajectory::UniformBspline>& initial) {
+LocalPlanResult MJpsPlanner::plan(const search::Grid3& grid, const GridFrame& frame,
+                                  const trajectory::BoundaryState& start,
+                                  const trajectory::BoundaryState& end,
+                                  const std::optional<trajectory::UniformBspline>& initial) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const auto ms = [](Clock::time_point a) {

@@ -1,0 +1,76 @@
+#include "planner/manager/ego_planner.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+#include "planner/manager/planner_tools.hpp"
+
+namespace quadsim::planner::manager {
+
+EgoPlanner::EgoPlanner(const LocalPlannerParams& p) : params_(p) {
+  optimize::validate(p.ego);
+  if (!(p.knot_span > 0 && p.reference_speed > 0 && p.reference_speed <= 1))
+    throw std::invalid_argument("ego: need knot_span > 0 and reference_speed in (0, 1]");
+  if (!(p.optimizer.max_velocity > 0 && p.optimizer.max_acceleration > 0))
+    throw std::invalid_argument("ego: velocity and acceleration limits must be > 0");
+  if (p.max_reallocations < 0) throw std::invalid_argument("ego: max_reallocations must be >= 0");
+}
+
+LocalPlanResult EgoPlanner::plan(const search::Grid3& grid, const GridFrame& frame,
+                                 const trajectory::BoundaryState& start,
+                                 const trajectory::BoundaryState& end,
+                                 const std::optional<trajectory::UniformBspline>& initial) {
+  const auto t0 = std::chrono::steady_clock::now();
+  LocalPlanResult r;
+  const auto finish = [&] {
+    r.total_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    r.optimizer_ms = r.total_ms - r.frontend_ms;
+    return r;
+  };
+  if (const auto blocked = endsBlocked(grid, frame, start, end)) {
+    r.status = *blocked;
+    return finish();
+  }
+  const double vmax = params_.optimizer.max_velocity, amax = params_.optimizer.max_acceleration;
+  const double step = params_.optimizer.guide_step;
+  const optimize::OccupiedFn occupied = [&](const Eigen::Vector3d& p) {
+    return grid.blocked(frame.toIndex(p));
+  };
+  // the front end: A* between the free control points around each colliding segment
+  const optimize::PathFinder find_path = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return gridPath(astar_, grid, frame, a, b, params_.search, &r.frontend_ms);
+  };
+  trajectory::UniformBspline spline =
+      initial ? *initial
+              : splineAlongPath({start.position, end.position}, params_.reference_speed * vmax,
+                                params_.knot_span, start, end);
+  // one optimization (rebounds and restarts inside), then time stretching
+  const auto optimize = [&](trajectory::UniformBspline& s) {
+    ++r.attempts;
+    const optimize::EgoResult e =
+        optimize::optimizeEgo(s, occupied, find_path, params_.ego, vmax, amax, step);
+    r.iterations += e.iterations;
+    r.escalations += e.restarts;
+    if (!e.paths.empty()) {
+      r.guide.clear();
+      for (const auto& path : e.paths) r.guide.insert(r.guide.end(), path.begin(), path.end());
+    }
+    s = e.spline;
+    return e.status == optimize::OptimizerStatus::kSuccess;
+  };
+  bool clear = optimize(spline);
+  bool feasible = false;
+  if (clear)
+    feasible = stretchUntilFeasible(
+        spline, start, end, params_,
+        [&](const trajectory::UniformBspline& s) { return splineClear(s, grid, frame, step); },
+        [&](trajectory::UniformBspline& s) { return clear = optimize(s); }, r);
+  r.spline = spline;
+  r.status = !clear     ? LocalPlanStatus::kCollision
+             : feasible ? LocalPlanStatus::kSuccess
+                        : LocalPlanStatus::kInfeasible;
+  return finish();
+}
+
+}  // namespace quadsim::planner::manager

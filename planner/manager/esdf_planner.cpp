@@ -1,0 +1,93 @@
+#include "planner/manager/esdf_planner.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+#include "planner/manager/planner_tools.hpp"
+
+namespace quadsim::planner::manager {
+
+EsdfPlanner::EsdfPlanner(EsdfInit init, const LocalPlannerParams& p) : init_(init), params_(p) {
+  optimize::validate(p.esdf);
+  if (!(p.knot_span > 0 && p.reference_speed > 0 && p.reference_speed <= 1))
+    throw std::invalid_argument("esdf: need knot_span > 0 and reference_speed in (0, 1]");
+  if (!(p.optimizer.max_velocity > 0 && p.optimizer.max_acceleration > 0))
+    throw std::invalid_argument("esdf: velocity and acceleration limits must be > 0");
+  if (p.max_reallocations < 0) throw std::invalid_argument("esdf: max_reallocations must be >= 0");
+}
+
+LocalPlanResult EsdfPlanner::plan(const search::Grid3& grid, const GridFrame& frame,
+                                  const trajectory::BoundaryState& start,
+                                  const trajectory::BoundaryState& end,
+                                  const std::optional<trajectory::UniformBspline>& initial) {
+  using Clock = std::chrono::steady_clock;
+  const auto ms = [](Clock::time_point a) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - a).count();
+  };
+  const auto t0 = Clock::now();
+  LocalPlanResult r;
+  const auto finish = [&] {
+    r.total_ms = ms(t0);
+    r.optimizer_ms = r.total_ms - r.frontend_ms - r.esdf_ms;
+    return r;
+  };
+  if (const auto blocked = endsBlocked(grid, frame, start, end)) {
+    r.status = *blocked;
+    return finish();
+  }
+  const double vmax = params_.optimizer.max_velocity, amax = params_.optimizer.max_acceleration;
+  const double step = params_.optimizer.guide_step;
+  const double speed = params_.reference_speed * vmax;
+
+  // the distance field over the plan's grid
+  const auto te = Clock::now();
+  esdf_.build(grid.data(), grid.size(), frame.origin, frame.resolution);
+  r.esdf_ms = ms(te);
+
+  // the initial trajectory
+  std::optional<trajectory::UniformBspline> spline;
+  if (init_ == EsdfInit::kCollisionFree) {
+    r.guide =
+        gridPath(astar_, grid, frame, start.position, end.position, params_.search, &r.frontend_ms);
+    if (r.guide.empty()) {
+      r.status = LocalPlanStatus::kNoPath;
+      return finish();
+    }
+    spline = splineAlongPath(r.guide, speed, params_.knot_span, start, end);
+  } else {
+    spline = initial ? *initial
+                     : splineAlongPath({start.position, end.position}, speed, params_.knot_span,
+                                       start, end);
+  }
+
+  // optimization on the field, then time stretching
+  const optimize::DistanceFn distance = [this](const Eigen::Vector3d& p, Eigen::Vector3d* g) {
+    return esdf_.distance(p, g);
+  };
+  const optimize::OccupiedFn occupied = [&](const Eigen::Vector3d& p) {
+    return grid.blocked(frame.toIndex(p));
+  };
+  const auto optimize = [&](trajectory::UniformBspline& s) {
+    ++r.attempts;
+    const optimize::OptimizerResult o =
+        optimize::optimizeEsdf(s, distance, occupied, params_.esdf, vmax, amax, step);
+    r.iterations += o.iterations;
+    r.escalations += o.escalations;
+    s = o.spline;
+    return o.status == optimize::OptimizerStatus::kSuccess;
+  };
+  bool clear = optimize(*spline);
+  bool feasible = false;
+  if (clear)
+    feasible = stretchUntilFeasible(
+        *spline, start, end, params_,
+        [&](const trajectory::UniformBspline& s) { return splineClear(s, grid, frame, step); },
+        [&](trajectory::UniformBspline& s) { return clear = optimize(s); }, r);
+  r.spline = spline;
+  r.status = !clear     ? LocalPlanStatus::kCollision
+             : feasible ? LocalPlanStatus::kSuccess
+                        : LocalPlanStatus::kInfeasible;
+  return finish();
+}
+
+}  // namespace quadsim::planner::manager
