@@ -13,11 +13,13 @@
 
 #include "bench/bench.hpp"
 #include "render/video_encoder.hpp"
+#include "sim/cli_args.hpp"
 #include "sim/config.hpp"
 #include "sim/flight.hpp"
 #include "sim/flight_video.hpp"
 #include "sim/map_evaluation.hpp"
 #include "sim/outputs.hpp"
+#include "sim/tables.hpp"
 #include "worlds/clearance.hpp"
 #include "worlds/forest.hpp"
 #include "worlds/loader.hpp"
@@ -51,23 +53,6 @@ void makeDirectory(const std::string& dir) {
   if (ec) throw worlds::InputError(dir + ": cannot create directory: " + ec.message());
 }
 
-// "mjps,ego": registered planner names, each once; throws InputError naming the registered ones
-std::vector<std::string> parsePlannerList(const std::string& text) {
-  const std::string choices = " (registered planners: " + planner::manager::plannerNameList() + ")";
-  std::vector<std::string> names;
-  std::stringstream in(text);
-  for (std::string name; std::getline(in, name, ',');) {
-    if (!planner::manager::isRegisteredPlanner(name))
-      throw worlds::InputError("--planner: unknown planner '" + name + "'" + choices);
-    if (std::find(names.begin(), names.end(), name) != names.end())
-      throw worlds::InputError("--planner: '" + name + "' named twice");
-    names.push_back(name);
-  }
-  if (names.empty() || text.empty() || text.back() == ',')
-    throw worlds::InputError("--planner: expected one or more comma-separated names" + choices);
-  return names;
-}
-
 int runFly(const FlyOptions& o, bool evaluate_map = false) {
   sim::FlightSetup setup;
   setup.world = worlds::loadWorld(o.world);
@@ -80,7 +65,7 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
   }
   setup.reference = sim::parseReferenceKind(o.reference);
   if (o.planner_given) {
-    const std::vector<std::string> names = parsePlannerList(o.planner);
+    const std::vector<std::string> names = sim::parsePlannerList(o.planner);
     if (names.size() != 1) throw worlds::InputError("--planner: fly takes one planner");
     setup.config.planner.planner = names.front();
     setup.reference = sim::ReferenceKind::kPlanner;
@@ -180,15 +165,6 @@ struct SweepOptions {
   bool quiet = false;
 };
 
-// Wilson score interval for k successes of n at 95 %
-std::pair<double, double> wilson(int k, int n) {
-  if (n == 0) return {0, 1};
-  const double z = 1.96, p = double(k) / n, d = 1 + z * z / n;
-  const double c = (p + z * z / (2 * n)) / d;
-  const double h = z * std::sqrt(p * (1 - p) / n + z * z / (4.0 * n * n)) / d;
-  return {std::max(0.0, c - h), std::min(1.0, c + h)};
-}
-
 // the statistics of one planner's runs (the block of sweep.json)
 struct SweepTally {
   int runs = 0, successes = 0;
@@ -198,13 +174,8 @@ struct SweepTally {
 
 int runSweep(const SweepOptions& o) {
   if (o.type != "forest") throw worlds::InputError("--type: only 'forest' is available");
-  const std::vector<std::string> planners = parsePlannerList(o.planner);
-  long first = 0, last = 0;
-  char dash = 0;
-  std::istringstream in(o.seeds);
-  if (!(in >> first >> dash >> last) || dash != '-' || first < 0 || last < first ||
-      last - first > 100000)
-    throw worlds::InputError("--seeds: expected A-B with 0 <= A <= B (got '" + o.seeds + "')");
+  const std::vector<std::string> planners = sim::parsePlannerList(o.planner);
+  const auto [first, last] = sim::parseSeedRange(o.seeds);
   worlds::ForestParams check;
   check.density = o.density;
   worlds::validate(check);
@@ -273,7 +244,7 @@ int runSweep(const SweepOptions& o) {
   nlohmann::json results = nlohmann::json::object();
   for (const std::string& name : planners) {
     const SweepTally& t = tallies[name];
-    const auto [lo, hi] = wilson(t.successes, t.runs);
+    const auto [lo, hi] = sim::wilsonInterval(t.successes, t.runs);
     nlohmann::json block{{"runs", t.runs},
                          {"successes", t.successes},
                          {"success_rate", t.runs ? double(t.successes) / t.runs : 0.0},
@@ -385,6 +356,25 @@ int main(int argc, char** argv) {
   config_cmd->add_option("--config", config_file, "YAML config file to apply first");
   config_cmd->add_option("--set", config_sets, "override: key.path=value");
 
+  // quadsim tables
+  sim::TablesOptions tables;
+  CLI::App* tables_cmd = app.add_subcommand(
+      "tables", "the paper's Tables I and II for each planner (table1.md, table2.md, tables.png)");
+  tables_cmd->add_option("--out", tables.out, "output directory")->capture_default_str();
+  tables_cmd->add_option("--seeds", tables.seeds, "Table II forest seeds A-B")
+      ->capture_default_str();
+  tables_cmd->add_option("--density", tables.density, "Table II forests, pillars per m²")
+      ->capture_default_str();
+  tables_cmd->add_option("--planner", tables.planners, "comma-separated planners")
+      ->capture_default_str();
+  tables_cmd->add_option("--world", tables.world,
+                         "Table I mission world (default: worlds/table1_forest.yaml)");
+  tables_cmd->add_option("--jobs", tables.jobs, "flights at once (processes)")
+      ->capture_default_str();
+  tables_cmd->add_option("--config", tables.config, "YAML config file for every flight");
+  tables_cmd->add_option("--set", tables.sets, "override a config key for every flight");
+  tables_cmd->add_flag("--quiet", tables.quiet, "no progress lines");
+
   // quadsim bench
   CLI::App* bench_cmd = app.add_subcommand("bench", "benchmarks (JSON output)");
   bench_cmd->require_subcommand(1);
@@ -435,6 +425,12 @@ int main(int argc, char** argv) {
         throw worlds::InputError(e.what());
       }
     }
+    if (tables_cmd->parsed()) {
+      std::error_code ec;
+      const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+      if (ec) throw std::runtime_error("cannot find this program's path: " + ec.message());
+      return sim::runTables(tables, self.string());
+    }
     if (eval_cmd->parsed()) {
       return runFly(eval, true);  // the map is evaluated even when the scan flight fails
     }
@@ -474,7 +470,7 @@ int main(int argc, char** argv) {
     if (bench_map->parsed()) return bench::runMapBenchmark(bench_json);
     if (bench_opt->parsed())
       return bench::runOptimizerBenchmark(bench_json, bench_trials,
-                                          parsePlannerList(bench_planners));
+                                          sim::parsePlannerList(bench_planners));
     if (bench_search->parsed())
       return bench::runSearchBenchmark(bench_scen, bench_json, bench_limit);
   } catch (const worlds::InputError& e) {

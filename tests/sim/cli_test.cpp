@@ -252,3 +252,38 @@ TEST_F(Cli, TwentySeededForestsSucceedAtLeastNinetyPercent) {
 }
 
 }  // namespace
+
+namespace {
+
+// quadsim tables at its smallest: Table I's mission and two forests per planner; well-formed
+// files, and bad input refused before anything is written
+TEST_F(Cli, TablesWritesBothTablesTheirJsonAndTheFigure) {
+  for (const char* bad : {"--planner nope", "--planner ''", "--planner mjps,", "--seeds 3-1",
+                          "--jobs 0", "--density -1", "--world missing.yaml"}) {
+    const fs::path none = dir_ / "tables_bad";
+    const CliRun b = quadsim("tables --quiet " + std::string(bad) + " --out " + none.string());
+    EXPECT_EQ(b.code, 2) << bad << ": " << b.output;
+    EXPECT_FALSE(fs::exists(none)) << bad;
+  }
+  const fs::path out = dir_ / "tables";
+  const CliRun r = quadsim("tables --seeds 1-2 --quiet --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string t1 = readFile(out / "table1.md"), t2 = readFile(out / "table2.md");
+  for (const char* row :
+       {"| Proposed (`mjps`) |", "| EGO (`ego`) |", "| ENI (`eni`) |", "| EI (`ei`) |"}) {
+    EXPECT_NE(t1.find(row), std::string::npos) << row << "\n" << t1;
+    EXPECT_NE(t2.find(row), std::string::npos) << row << "\n" << t2;
+  }
+  EXPECT_NE(t1.find("The paper's Table I"), std::string::npos);
+  EXPECT_NE(t2.find("| Proposed | 0.9201 |"), std::string::npos) << t2;
+  const std::string json = readFile(out / "tables.json");
+  for (const char* key :
+       {"\"table1\"", "\"table2\"", "\"paper\"", "\"success_rate_ci95\"", "\"mapping_ms_median\""})
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  EXPECT_NE(json.find("\"runs\": 2"), std::string::npos) << json;
+  const std::string png = readFile(out / "tables.png");
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+}
+
+}  // namespace

@@ -1,0 +1,392 @@
+#include "sim/tables.hpp"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "sim/cli_args.hpp"
+#include "sim/config.hpp"
+#include "sim/outputs.hpp"
+#include "worlds/clearance.hpp"
+#include "worlds/forest.hpp"
+#include "worlds/loader.hpp"
+
+namespace quadsim::sim {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// the paper's figures (Tables I and II), by the names it gives the planners
+struct PaperRow {
+  const char* planner;  // registry name
+  const char* label;    // the paper's name
+  double path_m, avg_speed, max_speed, optimize_ms, mapping_ms, success;
+};
+constexpr PaperRow kPaper[] = {
+    {"mjps", "Proposed", 58.487, 2.109, 2.276, 0.386, 0, 0.9201},
+    {"ego", "EGO", 56.410, 2.115, 2.251, 0.426, 0, 0.8802},
+    {"eni", "ENI", 43.727, 2.086, 2.237, 0.496, 5.61, 0.6807},
+    {"ei", "EI", 52.203, 2.103, 2.354, 0.531, 5.70, 0.8911},
+};
+
+std::string label(const std::string& planner) {
+  for (const PaperRow& r : kPaper)
+    if (planner == r.planner) return std::string(r.label) + " (`" + planner + "`)";
+  return "`" + planner + "`";
+}
+
+// one child process: `self` with `args`, its output into `log`
+struct Job {
+  std::string name;
+  std::vector<std::string> args;
+  std::string log;
+  bool mission_failure_ok = false;  // fly: exit 3 (the mission failed) is a result, not an error
+  int status = -1;
+};
+
+pid_t start(const Job& job, const std::string& self) {
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  // child: output to the log, then this program with the job's arguments
+  const int fd = open(job.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd >= 0) {
+    dup2(fd, 1);
+    dup2(fd, 2);
+    close(fd);
+  }
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(self.c_str()));
+  for (const std::string& a : job.args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  execv(self.c_str(), argv.data());
+  _exit(127);
+}
+
+// runs the jobs, `jobs` at a time; returns the names of those that failed
+std::vector<std::string> runJobs(std::vector<Job>& queue, int jobs, const std::string& self,
+                                 bool quiet) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::map<pid_t, size_t> running;
+  size_t next = 0, done = 0;
+  std::vector<std::string> failed;
+  while (done < queue.size()) {
+    while (static_cast<int>(running.size()) < jobs && next < queue.size()) {
+      const pid_t pid = start(queue[next], self);
+      if (pid < 0) throw std::runtime_error("tables: fork failed");
+      running[pid] = next++;
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) throw std::runtime_error("tables: waitpid failed");
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    Job& job = queue[it->second];
+    running.erase(it);
+    ++done;
+    job.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const bool ok = job.status == 0 || (job.mission_failure_ok && job.status == 3);
+    if (!ok)
+      failed.push_back(job.name + " (exit " + std::to_string(job.status) + ", " + job.log + ")");
+    if (!quiet) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::fprintf(stderr, "[tables] %zu/%zu done after %.0f s: %s%s\n", done, queue.size(), s,
+                   job.name.c_str(), ok ? "" : " FAILED");
+    }
+  }
+  return failed;
+}
+
+json readJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": missing");
+  return json::parse(in);
+}
+
+double num(const json& j, const char* key) {
+  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : 0.0;
+}
+
+std::string fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+// Table II's statistics of one planner over every shard's runs
+struct Tally {
+  int runs = 0, successes = 0, collisions = 0;
+  std::map<std::string, int> failures;
+  std::vector<double> avg_speed, optimize_ms, replans, min_clearance, per_replan;
+};
+
+}  // namespace
+
+int runTables(const TablesOptions& options, const std::string& self) {
+  TablesOptions o = options;
+  if (o.world.empty()) o.world = std::string(QUADSIM_SOURCE_DIR) + "/worlds/table1_forest.yaml";
+  // every input checked before anything is written
+  const std::vector<std::string> planners = parsePlannerList(o.planners);
+  const auto [first, last] = parseSeedRange(o.seeds);
+  worlds::ForestParams forest;
+  forest.density = o.density;
+  try {
+    worlds::validate(forest);
+  } catch (const std::invalid_argument& e) {
+    throw worlds::InputError(std::string("--density: ") + e.what());
+  }
+  const worlds::World table1_world = worlds::loadWorld(o.world);
+  if (const std::string problem = worlds::startGoalProblem(table1_world); !problem.empty())
+    throw worlds::InputError(o.world + ": " + problem);
+  if (o.jobs < 1 || o.jobs > 64) throw worlds::InputError("--jobs: must be in [1, 64]");
+  {
+    Config config;
+    if (!o.config.empty()) applyConfigFile(config, o.config);
+    for (const std::string& s : o.sets) applySet(config, s);
+    validate(config);
+  }
+  if (std::system("gnuplot --version > /dev/null 2>&1") != 0)
+    throw worlds::InputError(
+        "tables: gnuplot not found (tables.png needs it; scripts/setup-deps.sh installs "
+        "gnuplot-nox)");
+
+  std::error_code ec;
+  for (const char* sub : {"logs", "table1", "table2", "plot"}) {
+    fs::create_directories(fs::path(o.out) / sub, ec);
+    if (ec) throw worlds::InputError(o.out + ": cannot create directory: " + ec.message());
+  }
+  std::vector<std::string> common;
+  if (!o.config.empty()) common.insert(common.end(), {"--config", o.config});
+  for (const std::string& s : o.sets) common.insert(common.end(), {"--set", s});
+
+  // the jobs: Table I's missions, then Table II's sweep in shards of consecutive seeds
+  std::vector<Job> queue;
+  for (const std::string& p : planners) {
+    Job j{"table1 " + p,
+          {"fly", "--world", o.world, "--planner", p, "--out", o.out + "/table1/" + p, "--quiet"},
+          o.out + "/logs/table1_" + p + ".log",
+          true};
+    j.args.insert(j.args.end(), common.begin(), common.end());
+    queue.push_back(j);
+  }
+  const long seeds = last - first + 1;
+  const long shards = std::min<long>(seeds, 2L * o.jobs);
+  std::string planner_list;
+  for (const std::string& p : planners) planner_list += (planner_list.empty() ? "" : ",") + p;
+  std::vector<std::string> shard_dirs;
+  for (long k = 0; k < shards; ++k) {
+    const long a = first + seeds * k / shards, b = first + seeds * (k + 1) / shards - 1;
+    const std::string dir = o.out + "/table2/shard_" + std::to_string(k);
+    shard_dirs.push_back(dir);
+    std::ostringstream density;
+    density << o.density;
+    Job j{"table2 seeds " + std::to_string(a) + "-" + std::to_string(b),
+          {"sweep", "--seeds", std::to_string(a) + "-" + std::to_string(b), "--density",
+           density.str(), "--planner", planner_list, "--out", dir, "--quiet"},
+          o.out + "/logs/table2_shard_" + std::to_string(k) + ".log"};
+    j.args.insert(j.args.end(), common.begin(), common.end());
+    queue.push_back(j);
+  }
+  if (!o.quiet)
+    std::fprintf(stderr,
+                 "[tables] %zu planners: Table I (%s) and Table II (seeds %ld-%ld, density "
+                 "%.2f): %zu jobs, %d at a time\n",
+                 planners.size(), o.world.c_str(), first, last, o.density, queue.size(), o.jobs);
+  const std::vector<std::string> failed = runJobs(queue, o.jobs, self, o.quiet);
+  if (!failed.empty()) {
+    for (const std::string& f : failed) std::fprintf(stderr, "quadsim: error: %s\n", f.c_str());
+    return 1;
+  }
+
+  // Table I: one mission per planner
+  json table1 = json::array();
+  for (const std::string& p : planners) {
+    const json s = readJson(o.out + "/table1/" + p + "/summary.json");
+    table1.push_back({{"planner", p},
+                      {"success", s["success"]},
+                      {"failure_reason", s["failure_reason"]},
+                      {"path_length_m", num(s, "path_length_m")},
+                      {"avg_speed_mps", num(s, "avg_speed_mps")},
+                      {"max_speed_mps", num(s, "max_speed_mps")},
+                      {"optimize_ms_median", num(s, "optimize_ms_median")},
+                      {"mapping_ms_median", num(s, "esdf_ms_median")},
+                      {"map_integration_ms_median", num(s, "mapping_ms_median")},
+                      {"replans", num(s, "replans")},
+                      {"min_clearance_m", num(s, "min_clearance_m")}});
+  }
+
+  // Table II: every shard's runs, by planner
+  std::map<std::string, Tally> tallies;
+  for (const std::string& dir : shard_dirs) {
+    std::ifstream runs(dir + "/runs.jsonl");
+    for (std::string line; std::getline(runs, line);) {
+      const json r = json::parse(line);
+      Tally& t = tallies[r["planner"].get<std::string>()];
+      ++t.runs;
+      if (r["success"].get<bool>())
+        ++t.successes;
+      else
+        ++t.failures[r["failure_reason"].get<std::string>()];
+      if (r["collided"].get<bool>()) ++t.collisions;
+      t.avg_speed.push_back(num(r, "avg_speed_mps"));
+      t.optimize_ms.push_back(num(r, "optimize_ms_median"));
+      t.replans.push_back(num(r, "replans"));
+      if (r["min_clearance_m"].is_number()) t.min_clearance.push_back(num(r, "min_clearance_m"));
+    }
+    const json sweep = readJson(dir + "/sweep.json");
+    for (const std::string& p : planners)
+      for (const json& v : sweep["results"][p]["optimize_ms_per_replan"])
+        tallies[p].per_replan.push_back(v.get<double>());
+  }
+  json table2 = json::array();
+  for (const std::string& p : planners) {
+    const Tally& t = tallies[p];
+    const auto [lo, hi] = wilsonInterval(t.successes, t.runs);
+    table2.push_back({{"planner", p},
+                      {"runs", t.runs},
+                      {"successes", t.successes},
+                      {"success_rate", t.runs ? double(t.successes) / t.runs : 0.0},
+                      {"success_rate_ci95", {lo, hi}},
+                      {"collisions", t.collisions},
+                      {"failures", t.failures},
+                      {"avg_speed_mps_median", median(t.avg_speed)},
+                      {"optimize_ms_median_of_runs", median(t.optimize_ms)},
+                      {"optimize_ms_per_replan_median", median(t.per_replan)},
+                      {"replans_median", median(t.replans)},
+                      {"min_clearance_m_median", median(t.min_clearance)}});
+  }
+
+  // the files
+  std::string cmd = "quadsim tables --out " + o.out + " --seeds " + o.seeds + " --density " +
+                    fixed(o.density, 2) + " --planner " + planner_list;
+  json paper = json::array();
+  for (const PaperRow& r : kPaper)
+    paper.push_back({{"planner", r.planner},
+                     {"path_length_m", r.path_m},
+                     {"avg_speed_mps", r.avg_speed},
+                     {"max_speed_mps", r.max_speed},
+                     {"optimize_ms", r.optimize_ms},
+                     {"mapping_ms", r.mapping_ms},
+                     {"success_rate", r.success}});
+  writeJson(o.out + "/tables.json", {{"command", cmd},
+                                     {"table1_world", o.world},
+                                     {"table2_seeds", o.seeds},
+                                     {"table2_density", o.density},
+                                     {"table1", table1},
+                                     {"table2", table2},
+                                     {"paper", paper}});
+  {
+    std::ofstream md(o.out + "/table1.md");
+    md << "# Table I: one mission per planner\n\n"
+       << "`" << cmd << "`: the mission of `" << o.world << "` (" << table1_world.name
+       << "), flown by each planner with the same camera, map, controller and limits.\n\n"
+       << "| Motion planning algorithm | Path length (m) | Average speed (m/s) | Max speed (m/s) | "
+          "Optimize time (ms) | Mapping time (ms) | Mission |\n|---|---|---|---|---|---|---|\n";
+    for (const json& r : table1)
+      md << "| " << label(r["planner"]) << " | " << fixed(r["path_length_m"], 3) << " | "
+         << fixed(r["avg_speed_mps"], 3) << " | " << fixed(r["max_speed_mps"], 3) << " | "
+         << fixed(r["optimize_ms_median"], 3) << " | " << fixed(r["mapping_ms_median"], 2) << " | "
+         << (r["success"].get<bool>() ? std::string("success")
+                                      : "failed: " + r["failure_reason"].get<std::string>())
+         << " |\n";
+    md << "\nOptimize time: median wall time of the back end per local plan. Mapping time: median "
+          "time to build the ESDF per local plan (the paper's definition: the planners without an "
+          "ESDF have 0). Voxel-map integration, the same for every planner, is not in it (median "
+          "per depth frame: "
+       << fixed(table1.empty() ? 0.0 : table1[0]["map_integration_ms_median"].get<double>(), 2)
+       << " ms in the first mission). Speeds are those of the flown vehicle.\n\n"
+       << "## The paper's Table I, for reference\n\n"
+       << "| Motion planning algorithm | Path length (m) | Average speed (m/s) | Max speed (m/s) | "
+          "Optimize time (ms) | Mapping time (ms) |\n|---|---|---|---|---|---|\n";
+    for (const PaperRow& r : kPaper)
+      md << "| " << r.label << " | " << fixed(r.path_m, 3) << " | " << fixed(r.avg_speed, 3)
+         << " | " << fixed(r.max_speed, 3) << " | " << fixed(r.optimize_ms, 3) << " | "
+         << fixed(r.mapping_ms, 2) << " |\n";
+  }
+  {
+    std::ofstream md(o.out + "/table2.md");
+    md << "# Table II: success over random forests\n\n"
+       << "`" << cmd << "`: forests of seeds " << o.seeds << " at " << fixed(o.density, 2)
+       << " pillars/m², each flown by every planner.\n\n"
+       << "| Motion planning algorithm | Success rate | 95 % CI (Wilson) | Runs | Collisions | "
+          "Median average speed (m/s) | Median optimize time per replan (ms) | Failures |\n"
+          "|---|---|---|---|---|---|---|---|\n";
+    for (const json& r : table2) {
+      std::string failures;
+      for (const auto& [reason, n] : r["failures"].items())
+        failures += (failures.empty() ? "" : ", ") + reason + " " + std::to_string(n.get<int>());
+      md << "| " << label(r["planner"]) << " | " << fixed(r["success_rate"], 4) << " | "
+         << fixed(r["success_rate_ci95"][0], 3) << "-" << fixed(r["success_rate_ci95"][1], 3)
+         << " | " << r["runs"].get<int>() << " | " << r["collisions"].get<int>() << " | "
+         << fixed(r["avg_speed_mps_median"], 2) << " | "
+         << fixed(r["optimize_ms_per_replan_median"], 3) << " | "
+         << (failures.empty() ? "-" : failures) << " |\n";
+    }
+    md << "\n## The paper's Table II, for reference\n\n| Motion planning algorithm | Success rate "
+          "|\n|---|---|\n";
+    for (const PaperRow& r : kPaper)
+      md << "| " << r.label << " | " << fixed(r.success, 4) << " |\n";
+  }
+
+  // the figure: success rate with its interval, and optimize time per replan
+  const std::string plot = o.out + "/plot";
+  {
+    std::ofstream dat(plot + "/success.dat");
+    for (size_t k = 0; k < table2.size(); ++k)
+      dat << k << " " << table2[k]["planner"].get<std::string>() << " "
+          << table2[k]["success_rate"].get<double>() << " "
+          << table2[k]["success_rate_ci95"][0].get<double>() << " "
+          << table2[k]["success_rate_ci95"][1].get<double>() << "\n";
+    for (size_t k = 0; k < planners.size(); ++k) {
+      std::ofstream times(plot + "/optimize_ms_" + std::to_string(k) + ".dat");
+      for (double v : tallies[planners[k]].per_replan) times << v << "\n";
+    }
+    std::ofstream gp(plot + "/tables.gp");
+    gp << "set terminal pngcairo size 1400,560 font 'Sans,11'\n"
+       << "set output '" << o.out << "/tables.png'\n"
+       << "set multiplot layout 1,2\n"
+       << "set title 'Table II: success rate, seeds " << o.seeds << " at " << fixed(o.density, 2)
+       << " pillars/m² (Wilson 95 % interval)'\n"
+       << "set yrange [0:1.05]\nset xrange [-0.6:" << planners.size() - 0.4 << "]\n"
+       << "set style fill solid 0.6 border -1\nset boxwidth 0.6\nunset key\nset grid ytics\n"
+       << "plot '" << plot << "/success.dat' using 1:3:xtic(2) with boxes lc rgb '#4477aa', '' "
+       << "using 1:3:4:5 with yerrorbars lc rgb 'black' pt 0 lw 2\n"
+       << "set title 'Optimize time per local plan (ms, log scale)'\n"
+       << "set logscale y\nset yrange [*:*]\nset style data boxplot\n"
+       << "set style boxplot outliers pointtype 7\nset pointsize 0.3\n";
+    std::string xtics, boxes;
+    for (size_t k = 0; k < planners.size(); ++k) {
+      const std::string i = std::to_string(k);
+      xtics += (xtics.empty() ? "" : ", ") + ("'" + planners[k] + "' " + i);
+      if (!tallies[planners[k]].per_replan.empty())
+        boxes += (boxes.empty() ? "" : ", ") +
+                 ("'" + plot + "/optimize_ms_" + i + ".dat' using (" + i + "):1 lc rgb '#cc6677'");
+    }
+    gp << "set xtics (" << xtics << ")\n";
+    if (boxes.empty())  // no local plan in any sweep: an empty panel
+      gp << "unset logscale y\nset yrange [0:1]\nplot 2 notitle\n";
+    else
+      gp << "plot " << boxes << "\n";
+    gp << "unset multiplot\n";
+  }
+  const std::string gnuplot =
+      "gnuplot '" + plot + "/tables.gp' > '" + o.out + "/logs/gnuplot.log' 2>&1";
+  if (std::system(gnuplot.c_str()) != 0)
+    throw std::runtime_error("gnuplot failed: see " + o.out + "/logs/gnuplot.log");
+  std::printf("tables: %s/table1.md, %s/table2.md, %s/tables.json, %s/tables.png\n", o.out.c_str(),
+              o.out.c_str(), o.out.c_str(), o.out.c_str());
+  return 0;
+}
+
+}  // namespace quadsim::sim
