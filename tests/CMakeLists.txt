@@ -26,6 +26,7 @@ quadsim_test(planner_trajectory_tests
 quadsim_test(planner_optimize_tests
   SOURCES planner/optimize/cost_terms_test.cpp planner/optimize/safety_zero_points_test.cpp
           planner/optimize/bspline_optimizer_test.cpp planner/optimize/time_reallocation_test.cpp
+          planner/optimize/baseline_terms_test.cpp
   LIBS quadsim_planner_optimize)
 quadsim_test(planner_manager_tests
   SOURCES planner/manager/mjps_planner_test.cpp planner/manager/baseline_planners_test.cpp planner/manager/trajectory_manager_test.cpp

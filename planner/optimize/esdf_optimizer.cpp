@@ -59,12 +59,28 @@ double esdfFeasibilityCost(const ControlPoints& q, double ts, double vmax, doubl
 double esdfDistanceCost(const ControlPoints& q, const DistanceFn& distance, double dist0,
                         ControlPoints* gradient) {
   double cost = 0;
-  for (size_t i = 3; i + 3 < q.size(); ++i) {
+  // (d - dist0)² below the clearance at point p, its gradient spread by `weights` over the
+  // control points from `first`
+  const auto penalize = [&](const Eigen::Vector3d& p, size_t first, const double* weights,
+                            int count) {
     Eigen::Vector3d g;
-    const double d = distance(q[i], gradient ? &g : nullptr);
-    if (d >= dist0) continue;
+    const double d = distance(p, gradient ? &g : nullptr);
+    if (d >= dist0) return;
     cost += (d - dist0) * (d - dist0);
-    if (gradient) (*gradient)[i] += 2 * (d - dist0) * g;
+    if (!gradient) return;
+    for (int k = 0; k < count; ++k)
+      if (first + k >= 3 && first + k + 3 < q.size())
+        (*gradient)[first + k] += weights[k] * 2 * (d - dist0) * g;
+  };
+  const double one = 1.0;
+  for (size_t i = 3; i + 3 < q.size(); ++i) penalize(q[i], i, &one, 1);
+  // the middle of each knot span, where the curve is (Q_s + 23 Q_{s+1} + 23 Q_{s+2} + Q_{s+3}) /
+  // 48: control points on either side of an obstacle leave it unguarded otherwise
+  const double mid[4] = {1.0 / 48, 23.0 / 48, 23.0 / 48, 1.0 / 48};
+  for (size_t s = 0; s + 3 < q.size(); ++s) {
+    const Eigen::Vector3d p =
+        mid[0] * q[s] + mid[1] * q[s + 1] + mid[2] * q[s + 2] + mid[3] * q[s + 3];
+    penalize(p, s, mid, 4);
   }
   return cost;
 }

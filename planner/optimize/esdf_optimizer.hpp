@@ -4,8 +4,11 @@
 // Autonomous Flight", RA-L 2019), written from its description and published parameters: the
 // B-spline optimized by L-BFGS on J = λ1 Js + λ2 Jd + λ3 Jf with
 //   Js = Σ ||Q_{i+3} - 3 Q_{i+2} + 3 Q_{i+1} - Q_i||²  (controlJerkCost()),
-//   Jd = Σ_i (d(Q_i) - dist0)² over control points whose ESDF distance d is below dist0, its
-//        gradient from the ESDF's trilinear gradient,
+//   Jd = Σ (d(x) - dist0)² over the points x whose ESDF distance d is below dist0, its gradient
+//        from the ESDF's trilinear gradient: the free control points (as Fast-Planner) and the
+//        middle of each knot span (added here: control points on either side of a pillar leave
+//        the curve between them unguarded otherwise; the gradient reaches the span's four
+//        control points by their basis weights 1/48, 23/48, 23/48, 1/48),
 //   Jf = Σ_axes (v² - v_max²)² over velocity control points beyond the limit, plus the same for
 //        acceleration (Fast-Planner weighs it lightly and relies on time reallocation).
 // A solve that ends with the curve in collision restarts with λ2 doubled, at most max_restarts
@@ -47,7 +50,8 @@ using DistanceFn = std::function<double(const Eigen::Vector3d&, Eigen::Vector3d*
 /// comment); adds its gradient to `gradient` (sized like q) when not null.
 double esdfFeasibilityCost(const ControlPoints& q, double ts, double max_velocity,
                            double max_acceleration, ControlPoints* gradient);
-/// The distance term Jd (see the file comment) on the free control points [3, N - 3).
+/// The distance term Jd (see the file comment): the free control points [3, N - 3) and the
+/// middle of every knot span; only free control points receive gradient.
 double esdfDistanceCost(const ControlPoints& q, const DistanceFn& distance, double dist0,
                         ControlPoints* gradient);
 
