@@ -53,3 +53,8 @@ add_subdirectory(bench)
 # --- tests ---------------------------------------------------------------------------------
 enable_testing()
 add_subdirectory(tests)
+
+# --- examples (built and run by the tests) ------------------------------------------------
+add_executable(custom_planner examples/custom_planner.cpp)
+target_link_libraries(custom_planner PRIVATE quadsim_planner_manager)
+add_test(NAME Examples.CustomPlanner COMMAND custom_planner)

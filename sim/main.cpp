@@ -374,6 +374,7 @@ int main(int argc, char** argv) {
   tables_cmd->add_option("--config", tables.config, "YAML config file for every flight");
   tables_cmd->add_option("--set", tables.sets, "override a config key for every flight");
   tables_cmd->add_flag("--quiet", tables.quiet, "no progress lines");
+  tables_cmd->add_flag("--force", tables.force, "replace an earlier run in --out");
 
   // quadsim bench
   CLI::App* bench_cmd = app.add_subcommand("bench", "benchmarks (JSON output)");

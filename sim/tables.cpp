@@ -10,10 +10,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "sim/cli_args.hpp"
 #include "sim/config.hpp"
@@ -74,12 +76,14 @@ pid_t start(const Job& job, const std::string& self) {
   _exit(127);
 }
 
-// runs the jobs, `jobs` at a time; returns the names of those that failed
+// runs the jobs, `jobs` at a time, with a progress line from `progress` every 15 s; returns the
+// names of those that failed
 std::vector<std::string> runJobs(std::vector<Job>& queue, int jobs, const std::string& self,
-                                 bool quiet) {
+                                 bool quiet, const std::function<std::string()>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   std::map<pid_t, size_t> running;
   size_t next = 0, done = 0;
+  double next_progress = 15;
   std::vector<std::string> failed;
   while (done < queue.size()) {
     while (static_cast<int>(running.size()) < jobs && next < queue.size()) {
@@ -88,8 +92,18 @@ std::vector<std::string> runJobs(std::vector<Job>& queue, int jobs, const std::s
       running[pid] = next++;
     }
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
     if (pid < 0) throw std::runtime_error("tables: waitpid failed");
+    if (pid == 0) {
+      // all running: a progress line now and then
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (!quiet && s >= next_progress) {
+        std::fprintf(stderr, "[tables] %.0f s: %s\n", s, progress().c_str());
+        next_progress += 15;
+      }
+      continue;
+    }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
     Job& job = queue[it->second];
@@ -161,7 +175,17 @@ int runTables(const TablesOptions& options, const std::string& self) {
         "tables: gnuplot not found (tables.png needs it; scripts/setup-deps.sh installs "
         "gnuplot-nox)");
 
+  // an earlier run in the directory is kept unless --force
+  const char* kParts[] = {"logs",        "table1",    "table2",    "plot",
+                          "tables.json", "table1.md", "table2.md", "tables.png"};
+  bool earlier = false;
+  for (const char* part : kParts) earlier = earlier || fs::exists(fs::path(o.out) / part);
+  if (earlier && !o.force)
+    throw worlds::InputError(o.out +
+                             ": holds an earlier tables run (choose another --out, or --force "
+                             "to replace it)");
   std::error_code ec;
+  for (const char* part : kParts) fs::remove_all(fs::path(o.out) / part, ec);
   for (const char* sub : {"logs", "table1", "table2", "plot"}) {
     fs::create_directories(fs::path(o.out) / sub, ec);
     if (ec) throw worlds::InputError(o.out + ": cannot create directory: " + ec.message());
@@ -203,7 +227,20 @@ int runTables(const TablesOptions& options, const std::string& self) {
                  "[tables] %zu planners: Table I (%s) and Table II (seeds %ld-%ld, density "
                  "%.2f): %zu jobs, %d at a time\n",
                  planners.size(), o.world.c_str(), first, last, o.density, queue.size(), o.jobs);
-  const std::vector<std::string> failed = runJobs(queue, o.jobs, self, o.quiet);
+  // progress: the flights finished so far (Table I's summaries, the shards' runs)
+  const long flights = static_cast<long>(planners.size()) * (1 + seeds);
+  const auto progress = [&] {
+    long finished = 0;
+    for (const std::string& p : planners)
+      finished += fs::exists(o.out + "/table1/" + p + "/summary.json") ? 1 : 0;
+    for (const std::string& dir : shard_dirs) {
+      std::ifstream runs(dir + "/runs.jsonl");
+      finished +=
+          std::count(std::istreambuf_iterator<char>(runs), std::istreambuf_iterator<char>(), '\n');
+    }
+    return std::to_string(finished) + "/" + std::to_string(flights) + " flights done";
+  };
+  const std::vector<std::string> failed = runJobs(queue, o.jobs, self, o.quiet, progress);
   if (!failed.empty()) {
     for (const std::string& f : failed) std::fprintf(stderr, "quadsim: error: %s\n", f.c_str());
     return 1;

@@ -19,6 +19,7 @@ struct TablesOptions {
   std::string config;             ///< YAML config for every flight ("": none)
   std::vector<std::string> sets;  ///< --set overrides for every flight
   bool quiet = false;             ///< no progress lines
+  bool force = false;  ///< replace an earlier run in `out` (else such a directory is refused)
 };
 
 /// Checks the options (throws worlds::InputError before anything is written), runs the

@@ -284,6 +284,11 @@ TEST_F(Cli, TablesWritesBothTablesTheirJsonAndTheFigure) {
   const std::string png = readFile(out / "tables.png");
   ASSERT_GT(png.size(), 8u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
+  // a second run into the same directory is refused, and the first run's files are kept
+  const CliRun again = quadsim("tables --seeds 1-1 --quiet --out " + out.string());
+  EXPECT_EQ(again.code, 2) << again.output;
+  EXPECT_NE(again.output.find("--force"), std::string::npos) << again.output;
+  EXPECT_EQ(readFile(out / "tables.json"), json);
 }
 
 }  // namespace
