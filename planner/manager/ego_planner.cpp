@@ -1,7 +1,6 @@
 #include "planner/manager/ego_planner.hpp"
 
 #include <chrono>
-#include <stdexcept>
 
 #include "planner/manager/planner_tools.hpp"
 
@@ -9,11 +8,7 @@ namespace quadsim::planner::manager {
 
 EgoPlanner::EgoPlanner(const LocalPlannerParams& p) : params_(p) {
   optimize::validate(p.ego);
-  if (!(p.knot_span > 0 && p.reference_speed > 0 && p.reference_speed <= 1))
-    throw std::invalid_argument("ego: need knot_span > 0 and reference_speed in (0, 1]");
-  if (!(p.optimizer.max_velocity > 0 && p.optimizer.max_acceleration > 0))
-    throw std::invalid_argument("ego: velocity and acceleration limits must be > 0");
-  if (p.max_reallocations < 0) throw std::invalid_argument("ego: max_reallocations must be >= 0");
+  validateShared(p, "ego");
 }
 
 LocalPlanResult EgoPlanner::plan(const search::Grid3& grid, const GridFrame& frame,
@@ -59,17 +54,7 @@ LocalPlanResult EgoPlanner::plan(const search::Grid3& grid, const GridFrame& fra
     s = e.spline;
     return e.status == optimize::OptimizerStatus::kSuccess;
   };
-  bool clear = optimize(spline);
-  bool feasible = false;
-  if (clear)
-    feasible = stretchUntilFeasible(
-        spline, start, end, params_,
-        [&](const trajectory::UniformBspline& s) { return splineClear(s, grid, frame, step); },
-        [&](trajectory::UniformBspline& s) { return clear = optimize(s); }, r);
-  r.spline = spline;
-  r.status = !clear     ? LocalPlanStatus::kCollision
-             : feasible ? LocalPlanStatus::kSuccess
-                        : LocalPlanStatus::kInfeasible;
+  r.status = optimizeAndStretch(spline, start, end, params_, grid, frame, optimize, r);
   return finish();
 }
 

@@ -1,7 +1,6 @@
 #include "planner/manager/esdf_planner.hpp"
 
 #include <chrono>
-#include <stdexcept>
 
 #include "planner/manager/planner_tools.hpp"
 
@@ -9,11 +8,7 @@ namespace quadsim::planner::manager {
 
 EsdfPlanner::EsdfPlanner(EsdfInit init, const LocalPlannerParams& p) : init_(init), params_(p) {
   optimize::validate(p.esdf);
-  if (!(p.knot_span > 0 && p.reference_speed > 0 && p.reference_speed <= 1))
-    throw std::invalid_argument("esdf: need knot_span > 0 and reference_speed in (0, 1]");
-  if (!(p.optimizer.max_velocity > 0 && p.optimizer.max_acceleration > 0))
-    throw std::invalid_argument("esdf: velocity and acceleration limits must be > 0");
-  if (p.max_reallocations < 0) throw std::invalid_argument("esdf: max_reallocations must be >= 0");
+  validateShared(p, "esdf");
 }
 
 LocalPlanResult EsdfPlanner::plan(const search::Grid3& grid, const GridFrame& frame,
@@ -76,17 +71,7 @@ LocalPlanResult EsdfPlanner::plan(const search::Grid3& grid, const GridFrame& fr
     s = o.spline;
     return o.status == optimize::OptimizerStatus::kSuccess;
   };
-  bool clear = optimize(*spline);
-  bool feasible = false;
-  if (clear)
-    feasible = stretchUntilFeasible(
-        *spline, start, end, params_,
-        [&](const trajectory::UniformBspline& s) { return splineClear(s, grid, frame, step); },
-        [&](trajectory::UniformBspline& s) { return clear = optimize(s); }, r);
-  r.spline = spline;
-  r.status = !clear     ? LocalPlanStatus::kCollision
-             : feasible ? LocalPlanStatus::kSuccess
-                        : LocalPlanStatus::kInfeasible;
+  r.status = optimizeAndStretch(*spline, start, end, params_, grid, frame, optimize, r);
   return finish();
 }
 

@@ -11,6 +11,7 @@
 #include "planner/manager/esdf_planner.hpp"
 #include "planner/manager/mjps_planner.hpp"
 #include "planner/manager/planner_tools.hpp"
+#include "planner/optimize/baseline_solver.hpp"
 #include "planner/optimize/time_reallocation.hpp"
 #include "planner/search/path_postprocess.hpp"
 
@@ -119,6 +120,15 @@ std::unique_ptr<Planner> makePlanner(const std::string& name, const LocalPlanner
 
 // ---- building blocks (planner_tools.hpp) ----------------------------------------------------
 
+void validateShared(const LocalPlannerParams& p, const std::string& who) {
+  if (!(p.knot_span > 0 && p.reference_speed > 0 && p.reference_speed <= 1))
+    throw std::invalid_argument(who + ": need knot_span > 0 and reference_speed in (0, 1]");
+  if (!(p.optimizer.max_velocity > 0 && p.optimizer.max_acceleration > 0))
+    throw std::invalid_argument(who + ": velocity and acceleration limits must be > 0");
+  if (p.max_reallocations < 0)
+    throw std::invalid_argument(who + ": max_reallocations must be >= 0");
+}
+
 trajectory::UniformBspline splineAlongPath(const std::vector<Eigen::Vector3d>& path, double speed,
                                            double ts, const trajectory::BoundaryState& start,
                                            const trajectory::BoundaryState& end) {
@@ -171,11 +181,9 @@ std::vector<Eigen::Vector3d> gridPath(search::AStar& astar, const search::Grid3&
 
 bool splineClear(const trajectory::UniformBspline& spline, const search::Grid3& grid,
                  const GridFrame& frame, double step) {
-  const optimize::OccupiedFn occupied = [&](const Eigen::Vector3d& p) {
-    return grid.blocked(frame.toIndex(p));
-  };
-  return !optimize::collides(spline.controlPoints(), occupied, step) &&
-         !optimize::curveBlocked(spline.controlPoints(), occupied, optimize::kCurveStep * step);
+  return !optimize::baselineCollides(
+      spline.controlPoints(),
+      [&](const Eigen::Vector3d& p) { return grid.blocked(frame.toIndex(p)); }, step);
 }
 
 bool stretchUntilFeasible(trajectory::UniformBspline& spline,
@@ -196,6 +204,27 @@ bool stretchUntilFeasible(trajectory::UniformBspline& spline,
     check = optimize::checkFeasibility(spline, vmax, amax);
   }
   return check.feasible;
+}
+
+LocalPlanStatus optimizeAndStretch(trajectory::UniformBspline& spline,
+                                   const trajectory::BoundaryState& start,
+                                   const trajectory::BoundaryState& end,
+                                   const LocalPlannerParams& params, const search::Grid3& grid,
+                                   const GridFrame& frame,
+                                   const std::function<bool(trajectory::UniformBspline&)>& optimize,
+                                   LocalPlanResult& r) {
+  const double step = params.optimizer.guide_step;
+  bool clear = optimize(spline);
+  bool feasible = false;
+  if (clear)
+    feasible = stretchUntilFeasible(
+        spline, start, end, params,
+        [&](const trajectory::UniformBspline& s) { return splineClear(s, grid, frame, step); },
+        [&](trajectory::UniformBspline& s) { return clear = optimize(s); }, r);
+  r.spline = spline;
+  return !clear     ? LocalPlanStatus::kCollision
+         : feasible ? LocalPlanStatus::kSuccess
+                    : LocalPlanStatus::kInfeasible;
 }
 
 }  // namespace quadsim::planner::manager

@@ -11,6 +11,11 @@
 
 namespace quadsim::planner::manager {
 
+/// Checks the parameters every planner shares (knot_span > 0, reference_speed in (0, 1],
+/// velocity and acceleration limits > 0, max_reallocations >= 0); throws std::invalid_argument
+/// naming `who` otherwise.
+void validateShared(const LocalPlannerParams& params, const std::string& who);
+
 /// A spline through `path` (polyline, m) at `speed` m/s with knot span `knot_span`, from state
 /// `start` to state `end`: the path resampled by arc length, then fitBspline().
 trajectory::UniformBspline splineAlongPath(const std::vector<Eigen::Vector3d>& path, double speed,
@@ -47,5 +52,17 @@ bool stretchUntilFeasible(trajectory::UniformBspline& spline,
                           const std::function<bool(const trajectory::UniformBspline&)>& clear,
                           const std::function<bool(trajectory::UniformBspline&)>& reoptimize,
                           LocalPlanResult& r);
+
+/// The baselines' back end after their initialization: `optimize` the spline in place (false:
+/// it still collides); when clear, stretchUntilFeasible() with `optimize` for the
+/// re-optimizations (splineClear() at params.optimizer.guide_step). Sets r.spline; returns
+/// kSuccess, kInfeasible or kCollision.
+LocalPlanStatus optimizeAndStretch(trajectory::UniformBspline& spline,
+                                   const trajectory::BoundaryState& start,
+                                   const trajectory::BoundaryState& end,
+                                   const LocalPlannerParams& params, const search::Grid3& grid,
+                                   const GridFrame& frame,
+                                   const std::function<bool(trajectory::UniformBspline&)>& optimize,
+                                   LocalPlanResult& r);
 
 }  // namespace quadsim::planner::manager

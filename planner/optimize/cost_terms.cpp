@@ -25,6 +25,36 @@ double smoothnessCost(const ControlPoints& q, double ts, ControlPoints* gradient
   return cost;
 }
 
+double axisLimitCost(const ControlPoints& q, double ts, const AxisPenalty& velocity,
+                     const AxisPenalty& acceleration, ControlPoints* gradient) {
+  double cost = 0;
+  for (size_t i = 0; i + 1 < q.size(); ++i) {
+    const Eigen::Vector3d v = (q[i + 1] - q[i]) / ts;
+    for (int k = 0; k < 3; ++k) {
+      double d = 0;
+      cost += velocity(v[k], &d);
+      if (gradient && d != 0) {
+        (*gradient)[i + 1][k] += d / ts;
+        (*gradient)[i][k] -= d / ts;
+      }
+    }
+  }
+  const double s = 1.0 / (ts * ts);
+  for (size_t i = 0; i + 2 < q.size(); ++i) {
+    const Eigen::Vector3d a = s * (q[i + 2] - 2 * q[i + 1] + q[i]);
+    for (int k = 0; k < 3; ++k) {
+      double d = 0;
+      cost += acceleration(a[k], &d);
+      if (gradient && d != 0) {
+        (*gradient)[i][k] += d * s;
+        (*gradient)[i + 1][k] -= 2 * d * s;
+        (*gradient)[i + 2][k] += d * s;
+      }
+    }
+  }
+  return cost;
+}
+
 double FeasibilityPenalty::value(double p, double* derivative) const {
   const double a = elastic * limit, pj = transition * limit;
   const double sign = p < 0 ? -1.0 : 1.0, x = std::abs(p);

@@ -3,6 +3,7 @@
 // analytic gradient with respect to the B-spline control points.
 
 #include <Eigen/Dense>
+#include <functional>
 #include <vector>
 
 namespace quadsim::planner::optimize {
@@ -17,6 +18,17 @@ double smoothnessCost(const ControlPoints& q, double knot_span, ControlPoints* g
 /// Q_i||², the jerk of the raw control points (m², without smoothnessCost()'s 1 / t_s³; their
 /// published weights are for this form). Adds the gradient to `gradient` when not null.
 double controlJerkCost(const ControlPoints& q, ControlPoints* gradient);
+
+/// A penalty on one axis component x of a velocity or acceleration control point: its value,
+/// and df/dx into `derivative`.
+using AxisPenalty = std::function<double(double x, double* derivative)>;
+
+/// Σ velocity(V_i[axis]) over the velocity control points V_i = (Q_{i+1} - Q_i) / t_s plus
+/// Σ acceleration(A_i[axis]) over the acceleration control points A_i = (Q_{i+2} - 2 Q_{i+1} +
+/// Q_i) / t_s²: the shape of the baselines' feasibility terms. Adds the gradient to `gradient`
+/// when not null.
+double axisLimitCost(const ControlPoints& q, double knot_span, const AxisPenalty& velocity,
+                     const AxisPenalty& acceleration, ControlPoints* gradient);
 
 /// The piecewise penalty f of eq. (20) on one axis component p of a velocity or acceleration
 /// control point, twice continuously differentiable:

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "planner/optimize/lbfgs_restarts.hpp"
+#include "planner/optimize/baseline_solver.hpp"
 
 namespace quadsim::planner::optimize {
 
@@ -22,38 +22,19 @@ void validate(const EgoParams& p) {
 
 double egoFeasibilityCost(const ControlPoints& q, double ts, double vmax, double amax,
                           ControlPoints* gradient) {
-  double cost = 0;
-  const double inv2 = 1.0 / (ts * ts);
-  // velocity control points: (|v| - vmax)² / t_s² beyond the limit
-  for (size_t i = 0; i + 1 < q.size(); ++i) {
-    const Eigen::Vector3d v = (q[i + 1] - q[i]) / ts;
-    for (int k = 0; k < 3; ++k) {
-      const double excess = std::abs(v[k]) - vmax;
-      if (excess <= 0) continue;
-      cost += excess * excess * inv2;
-      if (gradient) {
-        const double g = 2 * excess * (v[k] < 0 ? -1.0 : 1.0) * inv2 / ts;
-        (*gradient)[i + 1][k] += g;
-        (*gradient)[i][k] -= g;
+  // (|x| - limit)² beyond the limit, times 1 / t_s² for velocities (EGO's scaling)
+  const auto beyond = [](double limit, double scale) {
+    return [limit, scale](double x, double* derivative) {
+      const double excess = std::abs(x) - limit;
+      if (excess <= 0) {
+        *derivative = 0;
+        return 0.0;
       }
-    }
-  }
-  // acceleration control points: (|a| - amax)² beyond the limit
-  for (size_t i = 0; i + 2 < q.size(); ++i) {
-    const Eigen::Vector3d a = (q[i + 2] - 2 * q[i + 1] + q[i]) * inv2;
-    for (int k = 0; k < 3; ++k) {
-      const double excess = std::abs(a[k]) - amax;
-      if (excess <= 0) continue;
-      cost += excess * excess;
-      if (gradient) {
-        const double g = 2 * excess * (a[k] < 0 ? -1.0 : 1.0) * inv2;
-        (*gradient)[i][k] += g;
-        (*gradient)[i + 1][k] -= 2 * g;
-        (*gradient)[i + 2][k] += g;
-      }
-    }
-  }
-  return cost;
+      *derivative = 2 * excess * (x < 0 ? -1.0 : 1.0) * scale;
+      return excess * excess * scale;
+    };
+  };
+  return axisLimitCost(q, ts, beyond(vmax, 1.0 / (ts * ts)), beyond(amax, 1.0), gradient);
 }
 
 namespace {
@@ -72,41 +53,6 @@ std::vector<std::pair<int, int>> runsOf(const std::vector<std::optional<Collisio
   return runs;
 }
 
-// J over the free control points, packed as a vector
-struct EgoObjective {
-  const EgoParams& params;
-  ControlPoints q;
-  double ts, vmax, amax;
-  const std::vector<std::vector<GuidePair>>& pairs;
-  double lambda_collision;
-  double js = 0, jc = 0, jf = 0;
-  ControlPoints gs = {}, gc = {}, gf = {};
-
-  int dims() const { return 3 * (static_cast<int>(q.size()) - 6); }
-  void unpack(const Eigen::VectorXd& x) {
-    for (int i = 3; i + 3 < static_cast<int>(q.size()); ++i) q[i] = x.segment<3>(3 * (i - 3));
-  }
-  Eigen::VectorXd pack() const {
-    Eigen::VectorXd x(dims());
-    for (int i = 3; i + 3 < static_cast<int>(q.size()); ++i) x.segment<3>(3 * (i - 3)) = q[i];
-    return x;
-  }
-  double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& grad) {
-    unpack(x);
-    gs.assign(q.size(), Eigen::Vector3d::Zero());
-    gc.assign(q.size(), Eigen::Vector3d::Zero());
-    gf.assign(q.size(), Eigen::Vector3d::Zero());
-    js = controlJerkCost(q, &gs);
-    jc = collisionCost(q, pairs, params.dist0, &gc);
-    jf = egoFeasibilityCost(q, ts, vmax, amax, &gf);
-    grad.resize(x.size());
-    for (int i = 3; i + 3 < static_cast<int>(q.size()); ++i)
-      grad.segment<3>(3 * (i - 3)) = params.lambda_smoothness * gs[i] + lambda_collision * gc[i] +
-                                     params.lambda_feasibility * gf[i];
-    return params.lambda_smoothness * js + lambda_collision * jc + params.lambda_feasibility * jf;
-  }
-};
-
 }  // namespace
 
 EgoResult optimizeEgo(const trajectory::UniformBspline& initial, const OccupiedFn& occupied,
@@ -114,12 +60,19 @@ EgoResult optimizeEgo(const trajectory::UniformBspline& initial, const OccupiedF
                       double step) {
   EgoResult result{OptimizerStatus::kSolverFailure, initial, 0, 0, 0, {}, 0, 0, 0};
   std::vector<std::vector<GuidePair>> pairs(initial.controlPoints().size());
-  EgoObjective f{p,     initial.controlPoints(), initial.knotSpan(), vmax, amax,
-                 pairs, p.lambda_collision};
+  FreePointObjective f{
+      initial.controlPoints(),
+      {[](const ControlPoints& q, ControlPoints* g) { return controlJerkCost(q, g); },
+       [&](const ControlPoints& q, ControlPoints* g) {
+         return collisionCost(q, pairs, p.dist0, g);
+       },
+       [&](const ControlPoints& q, ControlPoints* g) {
+         return egoFeasibilityCost(q, initial.knotSpan(), vmax, amax, g);
+       }},
+      {p.lambda_smoothness, p.lambda_collision, p.lambda_feasibility}};
   if (f.dims() <= 0) {
-    result.status = collides(f.q, occupied, step) || curveBlocked(f.q, occupied, kCurveStep * step)
-                        ? OptimizerStatus::kCollision
-                        : OptimizerStatus::kSuccess;
+    result.status = baselineCollides(f.q, occupied, step) ? OptimizerStatus::kCollision
+                                                          : OptimizerStatus::kSuccess;
     return result;
   }
   // rebound: A* from the control point before each colliding segment to the one after it, and
@@ -140,11 +93,8 @@ EgoResult optimizeEgo(const trajectory::UniformBspline& initial, const OccupiedF
     return true;
   };
 
-  LBFGSpp::LBFGSParam<double> param;
-  param.m = p.lbfgs_memory;
-  param.epsilon = p.gradient_tolerance;
-  param.epsilon_rel = 0;
-  param.max_iterations = p.max_iterations;
+  const LBFGSpp::LBFGSParam<double> param =
+      lbfgsParam(p.lbfgs_memory, p.gradient_tolerance, p.max_iterations);
   bool failed = false, clear = false;
   int added = 0;
   if (!rebound(added)) {
@@ -165,16 +115,16 @@ EgoResult optimizeEgo(const trajectory::UniformBspline& initial, const OccupiedF
       ++result.rebounds;
       continue;
     }
-    clear = !collides(f.q, occupied, step) && !curveBlocked(f.q, occupied, kCurveStep * step);
+    clear = !baselineCollides(f.q, occupied, step);
     if (clear || result.restarts >= p.max_restarts) break;
     // still in collision with nothing new to guide: restart with the collision weight doubled
     ++result.restarts;
-    f.lambda_collision *= 2;
+    f.weights[1] *= 2;
   }
-  result.spline = trajectory::UniformBspline(f.q, f.ts);
-  result.smoothness = f.js;
-  result.collision = f.jc;
-  result.feasibility = f.jf;
+  result.spline = trajectory::UniformBspline(f.q, initial.knotSpan());
+  result.smoothness = f.values[0];
+  result.collision = f.values[1];
+  result.feasibility = f.values[2];
   result.status = failed  ? OptimizerStatus::kSolverFailure
                   : clear ? OptimizerStatus::kSuccess
                           : OptimizerStatus::kCollision;

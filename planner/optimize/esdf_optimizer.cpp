@@ -3,7 +3,7 @@
 #include <chrono>
 #include <stdexcept>
 
-#include "planner/optimize/lbfgs_restarts.hpp"
+#include "planner/optimize/baseline_solver.hpp"
 
 namespace quadsim::planner::optimize {
 
@@ -22,38 +22,19 @@ void validate(const EsdfOptimizerParams& p) {
 
 double esdfFeasibilityCost(const ControlPoints& q, double ts, double vmax, double amax,
                            ControlPoints* gradient) {
-  double cost = 0;
-  const double inv2 = 1.0 / (ts * ts);
-  // velocity control points: (v² - vmax²)² beyond the limit
-  for (size_t i = 0; i + 1 < q.size(); ++i) {
-    const Eigen::Vector3d v = (q[i + 1] - q[i]) / ts;
-    for (int k = 0; k < 3; ++k) {
-      const double excess = v[k] * v[k] - vmax * vmax;
-      if (excess <= 0) continue;
-      cost += excess * excess;
-      if (gradient) {
-        const double g = 4 * excess * v[k] / ts;
-        (*gradient)[i + 1][k] += g;
-        (*gradient)[i][k] -= g;
+  // (x² - limit²)² beyond the limit
+  const auto beyond = [](double limit) {
+    return [limit](double x, double* derivative) {
+      const double excess = x * x - limit * limit;
+      if (excess <= 0) {
+        *derivative = 0;
+        return 0.0;
       }
-    }
-  }
-  // acceleration control points: (a² - amax²)² beyond the limit
-  for (size_t i = 0; i + 2 < q.size(); ++i) {
-    const Eigen::Vector3d a = (q[i + 2] - 2 * q[i + 1] + q[i]) * inv2;
-    for (int k = 0; k < 3; ++k) {
-      const double excess = a[k] * a[k] - amax * amax;
-      if (excess <= 0) continue;
-      cost += excess * excess;
-      if (gradient) {
-        const double g = 4 * excess * a[k] * inv2;
-        (*gradient)[i][k] += g;
-        (*gradient)[i + 1][k] -= 2 * g;
-        (*gradient)[i + 2][k] += g;
-      }
-    }
-  }
-  return cost;
+      *derivative = 4 * excess * x;
+      return excess * excess;
+    };
+  };
+  return axisLimitCost(q, ts, beyond(vmax), beyond(amax), gradient);
 }
 
 double esdfDistanceCost(const ControlPoints& q, const DistanceFn& distance, double dist0,
@@ -85,64 +66,29 @@ double esdfDistanceCost(const ControlPoints& q, const DistanceFn& distance, doub
   return cost;
 }
 
-namespace {
-
-// J over the free control points, packed as a vector
-struct EsdfObjective {
-  const EsdfOptimizerParams& params;
-  const DistanceFn& distance;
-  ControlPoints q;
-  double ts, vmax, amax;
-  double lambda_distance;
-  double js = 0, jd = 0, jf = 0;
-  ControlPoints gs = {}, gd = {}, gf = {};
-
-  int dims() const { return 3 * (static_cast<int>(q.size()) - 6); }
-  void unpack(const Eigen::VectorXd& x) {
-    for (int i = 3; i + 3 < static_cast<int>(q.size()); ++i) q[i] = x.segment<3>(3 * (i - 3));
-  }
-  Eigen::VectorXd pack() const {
-    Eigen::VectorXd x(dims());
-    for (int i = 3; i + 3 < static_cast<int>(q.size()); ++i) x.segment<3>(3 * (i - 3)) = q[i];
-    return x;
-  }
-  double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& grad) {
-    unpack(x);
-    gs.assign(q.size(), Eigen::Vector3d::Zero());
-    gd.assign(q.size(), Eigen::Vector3d::Zero());
-    gf.assign(q.size(), Eigen::Vector3d::Zero());
-    js = controlJerkCost(q, &gs);
-    jd = esdfDistanceCost(q, distance, params.dist0, &gd);
-    jf = esdfFeasibilityCost(q, ts, vmax, amax, &gf);
-    grad.resize(x.size());
-    for (int i = 3; i + 3 < static_cast<int>(q.size()); ++i)
-      grad.segment<3>(3 * (i - 3)) = params.lambda_smoothness * gs[i] + lambda_distance * gd[i] +
-                                     params.lambda_feasibility * gf[i];
-    return params.lambda_smoothness * js + lambda_distance * jd + params.lambda_feasibility * jf;
-  }
-};
-
-}  // namespace
-
 OptimizerResult optimizeEsdf(const trajectory::UniformBspline& initial, const DistanceFn& distance,
                              const OccupiedFn& occupied, const EsdfOptimizerParams& p, double vmax,
                              double amax, double step) {
   const auto t0 = std::chrono::steady_clock::now();
   OptimizerResult result{OptimizerStatus::kSolverFailure, initial};
-  EsdfObjective f{p,    distance, initial.controlPoints(), initial.knotSpan(),
-                  vmax, amax,     p.lambda_distance};
-  bool failed = false, clear = f.dims() <= 0 && !collides(f.q, occupied, step) &&
-                               !curveBlocked(f.q, occupied, kCurveStep * step);
-  LBFGSpp::LBFGSParam<double> param;
-  param.m = p.lbfgs_memory;
-  param.epsilon = p.gradient_tolerance;
-  param.epsilon_rel = 0;
-  param.max_iterations = p.max_iterations;
+  FreePointObjective f{
+      initial.controlPoints(),
+      {[](const ControlPoints& q, ControlPoints* g) { return controlJerkCost(q, g); },
+       [&](const ControlPoints& q, ControlPoints* g) {
+         return esdfDistanceCost(q, distance, p.dist0, g);
+       },
+       [&](const ControlPoints& q, ControlPoints* g) {
+         return esdfFeasibilityCost(q, initial.knotSpan(), vmax, amax, g);
+       }},
+      {p.lambda_smoothness, p.lambda_distance, p.lambda_feasibility}};
+  bool failed = false, clear = f.dims() <= 0 && !baselineCollides(f.q, occupied, step);
+  const LBFGSpp::LBFGSParam<double> param =
+      lbfgsParam(p.lbfgs_memory, p.gradient_tolerance, p.max_iterations);
   // solve; restart with the distance weight doubled while the result collides
   for (int solve = 0; f.dims() > 0 && solve <= p.max_restarts; ++solve) {
     if (solve > 0) {
       ++result.escalations;
-      f.lambda_distance *= 2;
+      f.weights[1] *= 2;
     }
     Eigen::VectorXd x = f.pack();
     result.iterations += minimizeWithRestarts(f, x, param);
@@ -151,13 +97,13 @@ OptimizerResult optimizeEsdf(const trajectory::UniformBspline& initial, const Di
     result.rounds = solve + 1;
     for (const auto& c : f.q) failed = failed || !c.allFinite();
     if (failed) break;
-    clear = !collides(f.q, occupied, step) && !curveBlocked(f.q, occupied, kCurveStep * step);
+    clear = !baselineCollides(f.q, occupied, step);
     if (clear) break;
   }
-  result.spline = trajectory::UniformBspline(f.q, f.ts);
-  result.smoothness = f.js;
-  result.collision = f.jd;
-  result.feasibility = f.jf;
+  result.spline = trajectory::UniformBspline(f.q, initial.knotSpan());
+  result.smoothness = f.values[0];
+  result.collision = f.values[1];
+  result.feasibility = f.values[2];
   result.status = failed  ? OptimizerStatus::kSolverFailure
                   : clear ? OptimizerStatus::kSuccess
                           : OptimizerStatus::kCollision;
