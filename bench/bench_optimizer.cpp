@@ -131,14 +131,14 @@ nlohmann::json runDensity(int cylinders, int trials, const std::string& planner_
           {"plan_ms_p90", p90(plan_ms)}};
 }
 
-// the medians of `a` over those of `b`, per density
+// the medians of `a` over those of `b`, per density (null where b's is 0: ei has no front end)
 nlohmann::json ratios(const nlohmann::json& a, const nlohmann::json& b) {
   nlohmann::json out = nlohmann::json::array();
   for (size_t k = 0; k < a.size() && k < b.size(); ++k) {
     nlohmann::json r{{"cylinders", a[k]["cylinders"]}};
     for (const char* key : {"frontend_ms_median", "optimizer_ms_median", "plan_ms_median"}) {
       const double den = b[k][key].get<double>();
-      r[key] = den > 0 ? a[k][key].get<double>() / den : 0.0;
+      r[key] = den > 0 ? nlohmann::json(a[k][key].get<double>() / den) : nlohmann::json();
     }
     r["success_rate_difference"] =
         a[k]["success_rate"].get<double>() - b[k]["success_rate"].get<double>();

@@ -301,6 +301,35 @@ std::vector<Field> fields(Config& c) {
                      "factor on λ2 when a round ends in a collision no new pair addresses"));
   f.push_back(integer("planner.optimizer.max_escalations", &op.max_escalations, 0, 10,
                       "times λ2 may be raised per optimization"));
+  // the baselines (planner.name: ego, eni, ei)
+  planner::optimize::EgoParams& ego = lp.ego;
+  f.push_back(number("planner.ego.lambda_smoothness", &ego.lambda_smoothness, 0, 1e9,
+                     "ego: weight of the raw-jerk smoothness"));
+  f.push_back(number("planner.ego.lambda_collision", &ego.lambda_collision, 1e-9, 1e9,
+                     "ego: weight of the clearance penalty (doubled per restart)"));
+  f.push_back(number("planner.ego.lambda_feasibility", &ego.lambda_feasibility, 0, 1e9,
+                     "ego: weight of the feasibility penalty"));
+  f.push_back(number("planner.ego.dist0_m", &ego.dist0, 1e-3, 2,
+                     "ego: m of clearance beyond the inflated map"));
+  f.push_back(integer("planner.ego.max_restarts", &ego.max_restarts, 0, 20,
+                      "ego: restarts with the collision weight doubled"));
+  f.push_back(integer("planner.ego.max_rebounds", &ego.max_rebounds, 0, 200,
+                      "ego: solves again after new collisions"));
+  f.push_back(integer("planner.ego.max_iterations", &ego.max_iterations, 1, 100000,
+                      "ego: L-BFGS iterations per solve"));
+  planner::optimize::EsdfOptimizerParams& esdf = lp.esdf;
+  f.push_back(number("planner.esdf.lambda_smoothness", &esdf.lambda_smoothness, 0, 1e9,
+                     "eni/ei: weight of the raw-jerk smoothness"));
+  f.push_back(number("planner.esdf.lambda_distance", &esdf.lambda_distance, 1e-9, 1e9,
+                     "eni/ei: weight of the ESDF distance penalty (doubled per restart)"));
+  f.push_back(number("planner.esdf.lambda_feasibility", &esdf.lambda_feasibility, 0, 1e9,
+                     "eni/ei: weight of the feasibility penalty"));
+  f.push_back(number("planner.esdf.dist0_m", &esdf.dist0, 1e-3, 2,
+                     "eni/ei: m of clearance beyond the inflated map"));
+  f.push_back(integer("planner.esdf.max_restarts", &esdf.max_restarts, 0, 20,
+                      "eni/ei: restarts with the distance weight doubled"));
+  f.push_back(integer("planner.esdf.max_iterations", &esdf.max_iterations, 1, 100000,
+                      "eni/ei: L-BFGS iterations per solve"));
   return f;
 }
 

@@ -126,5 +126,19 @@ TEST(Config, PlannerSettings) {
   EXPECT_NE(setError("planner.max_attempts=0").find("must be in [1, 20]"), std::string::npos);
 }
 
+// the planner by name, and the baselines' own settings
+TEST(Config, PlannerNameAndBaselineSettings) {
+  Config c;
+  applySet(c, "planner.name=ego");
+  applySet(c, "planner.ego.dist0_m=0.3");
+  applySet(c, "planner.esdf.lambda_distance=7");
+  EXPECT_EQ(c.planner.planner, "ego");
+  EXPECT_DOUBLE_EQ(c.planner.local.ego.dist0, 0.3);
+  EXPECT_DOUBLE_EQ(c.planner.local.esdf.lambda_distance, 7);
+  const std::string unknown = setError("planner.name=nope");
+  EXPECT_NE(unknown.find("must be one of: mjps, ego, eni, ei"), std::string::npos) << unknown;
+  EXPECT_NE(setError("planner.esdf.dist0_m=0").find("must be in"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace quadsim::sim
