@@ -63,7 +63,7 @@ nlohmann::json runDensity(int cylinders, int trials, const std::string& planner_
   std::mt19937_64 rng(1000 + cylinders);  // the same worlds for both solvers
   std::vector<double> frontend_ms, optimizer_ms, esdf_ms, plan_ms, iterations;
   std::map<std::string, int> failures;
-  int successes = 0, fed_back = 0, reallocated = 0, reoptimized = 0;
+  int successes = 0, first_attempt = 0, fed_back = 0, reallocated = 0, reoptimized = 0;
   // one planner for all trials, as in flight (the trajectory manager keeps one): its memory
   // is reused, but every trial's map is a new grid, so its tables start empty (cold start)
   planner::manager::LocalPlannerParams params;
@@ -107,16 +107,19 @@ nlohmann::json runDensity(int cylinders, int trials, const std::string& planner_
                r.spline->acceleration(t).cwiseAbs().maxCoeff() > 1.05 * amax)
         failure = "sampled_limits";
     }
-    if (failure.empty())
+    if (failure.empty()) {
       ++successes;
-    else
+      if (r.attempts == 1) ++first_attempt;  // ego: one optimization, as one EGO-Planner call
+    } else {
       ++failures[failure];
+    }
   }
   return {{"planner", planner_name},
           {"density", cylinders / 36.0},
           {"cylinders", cylinders},
           {"trials", trials},
           {"success_rate", double(successes) / trials},
+          {"first_attempt_success_rate", double(first_attempt) / trials},
           {"failures", failures},
           {"iterations_median", sim::median(iterations)},
           {"feedback_rate", double(fed_back) / trials},
@@ -193,7 +196,10 @@ int runOptimizerBenchmark(const std::string& json_path, int trials,
       "stretching; eni / ei: ESDF over the grid, Fast-Planner's terms, A* path / the straight "
       "line as initialization); `densities`: mjps; `gradient_descent`: mjps with Barzilai-"
       "Borwein gradient descent; `lambda_heur_2`: mjps with lambda_heur 2 from the first search; "
-      "`mjps_over_X`: mjps medians / X's, success difference; success = sampled every 0.01 s "
+      "`mjps_over_X`: mjps medians / X's, success difference; first_attempt_success_rate: "
+      "successes with one back-end attempt (ego: one optimization from the straight line, as one "
+      "EGO-Planner call; its later attempts are its replanning's other initializations); "
+      "success = sampled every 0.01 s "
       "collision-free on the inflated grid and within 1.05x the limits";
   return writeReport(json_path, j);
 }

@@ -1,6 +1,7 @@
 #include "planner/manager/ego_planner.hpp"
 
 #include <chrono>
+#include <random>
 
 #include "planner/manager/planner_tools.hpp"
 
@@ -36,10 +37,6 @@ LocalPlanResult EgoPlanner::plan(const search::Grid3& grid, const GridFrame& fra
   const optimize::PathFinder find_path = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return gridPath(astar_, grid, frame, a, b, params_.search, &r.frontend_ms);
   };
-  trajectory::UniformBspline spline =
-      initial ? *initial
-              : splineAlongPath({start.position, end.position}, params_.reference_speed * vmax,
-                                params_.knot_span, start, end);
   // one optimization (rebounds and restarts inside), then time stretching
   const auto optimize = [&](trajectory::UniformBspline& s) {
     ++r.attempts;
@@ -54,7 +51,33 @@ LocalPlanResult EgoPlanner::plan(const search::Grid3& grid, const GridFrame& fra
     s = e.spline;
     return e.status == optimize::OptimizerStatus::kSuccess;
   };
-  r.status = optimizeAndStretch(spline, start, end, params_, grid, frame, optimize, r);
+  // the initial trajectories EGO-Planner's replanning tries in turn: the current trajectory,
+  // a straight one, then ones through a random point near the middle, farther out with each
+  // failure (its replan FSM: planFromCurrentTraj, then polynomial and random polynomial
+  // initializations)
+  const double speed = params_.reference_speed * vmax;
+  const Eigen::Vector3d along = end.position - start.position;
+  const double length = along.norm();
+  const Eigen::Vector3d horizontal = along.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d vertical = along.cross(horizontal).normalized();
+  std::uniform_real_distribution<double> unit(-0.5, 0.5);
+  int failures = 0;
+  for (int attempt = 0; attempt < params_.max_attempts; ++attempt) {
+    const bool from_initial = attempt == 0 && initial;
+    const bool straight = (attempt == 0 && !initial) || (attempt == 1 && initial);
+    std::vector<Eigen::Vector3d> poly{start.position, end.position};
+    if (!from_initial && !straight && length > 0 && horizontal.allFinite()) {
+      const double spread = -0.978 / (failures + 0.989) + 0.989;
+      poly.insert(poly.begin() + 1, 0.5 * (start.position + end.position) +
+                                        unit(rng_) * length * 0.8 * spread * horizontal +
+                                        unit(rng_) * length * 0.4 * spread * vertical);
+    }
+    trajectory::UniformBspline spline =
+        from_initial ? *initial : splineAlongPath(poly, speed, params_.knot_span, start, end);
+    r.status = optimizeAndStretch(spline, start, end, params_, grid, frame, optimize, r);
+    if (r.status == LocalPlanStatus::kSuccess) break;
+    ++failures;
+  }
   return finish();
 }
 
