@@ -157,6 +157,10 @@ TEST_F(Cli, AutonomousMissionThroughTheDefaultWorld) {
   }
   const CliRun nope = quadsim("fly --world " + world("default.yaml") + " --planner nope --quiet");
   EXPECT_NE(nope.output.find("mjps, ego, eni, ei"), std::string::npos) << nope.output;
+  // bench optimizer takes a list too, and writes nothing for a bad one
+  const fs::path json = dir_ / "optimizer.json";
+  EXPECT_EQ(quadsim("bench optimizer --planner mjps,nope --json " + json.string()).code, 2);
+  EXPECT_FALSE(fs::exists(json));
 }
 
 TEST_F(Cli, SweepRejectsBadInputAndWritesItsOutputs) {
