@@ -11,7 +11,7 @@ namespace quadsim::sim {
 
 struct TablesOptions {
   std::string out = "out/tables";  ///< output directory
-  std::string seeds = "1-40";      ///< Table II seed range A-B (1-40: about 20 min on 2 cores)
+  std::string seeds = "1-40";      ///< Table II seed range A-B (1-40: about 25 min on 2 cores)
   double density = 0.28;           ///< Table II forests, pillars per m²
   std::string planners = "mjps,ego,eni,ei";  ///< comma-separated registry names
   std::string world;              ///< Table I mission ("": the shipped worlds/table1_forest.yaml)
