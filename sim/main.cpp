@@ -93,8 +93,8 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
   }
 
   // autonomous missions: a top view of the whole flight (world, map, paths) at the end
-  const bool topview = setup.reference == sim::ReferenceKind::kPlanner;
-  if (topview) {
+  const bool autonomous = setup.reference == sim::ReferenceKind::kPlanner;
+  if (autonomous) {
     setup.on_finish = [&](const sim::FrameContext& f) {
       render::writePng(o.out + "/topview.png", sim::renderTopView(setup.world, f, 1600, 900));
     };
@@ -103,7 +103,6 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
   if (video) video->finish();
   if (!o.quiet) std::fprintf(stderr, "\n");
 
-  const bool autonomous = setup.reference == sim::ReferenceKind::kPlanner;
   const sim::RunInfo info{o.world, autonomous ? "planner" : o.reference, o.seed,
                           autonomous ? setup.config.planner.planner : ""};
   sim::writeJson(o.out + "/summary.json", sim::summaryJson(result, info));

@@ -30,9 +30,7 @@ LocalPlanResult EgoPlanner::plan(const search::Grid3& grid, const GridFrame& fra
   }
   const double vmax = params_.optimizer.max_velocity, amax = params_.optimizer.max_acceleration;
   const double step = params_.optimizer.guide_step;
-  const optimize::OccupiedFn occupied = [&](const Eigen::Vector3d& p) {
-    return grid.blocked(frame.toIndex(p));
-  };
+  const optimize::OccupiedFn occupied = occupiedOn(grid, frame);
   // the front end: A* between the free control points around each colliding segment
   const optimize::PathFinder find_path = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return gridPath(astar_, grid, frame, a, b, params_.search, &r.frontend_ms);

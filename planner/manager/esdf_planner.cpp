@@ -34,11 +34,6 @@ LocalPlanResult EsdfPlanner::plan(const search::Grid3& grid, const GridFrame& fr
   const double step = params_.optimizer.guide_step;
   const double speed = params_.reference_speed * vmax;
 
-  // the distance field over the plan's grid
-  const auto te = Clock::now();
-  esdf_.build(grid.data(), grid.size(), frame.origin, frame.resolution);
-  r.esdf_ms = ms(te);
-
   // the initial trajectory
   std::optional<trajectory::UniformBspline> spline;
   if (init_ == EsdfInit::kCollisionFree) {
@@ -55,13 +50,17 @@ LocalPlanResult EsdfPlanner::plan(const search::Grid3& grid, const GridFrame& fr
                                        start, end);
   }
 
+  // the distance field over the plan's grid (after the initialization: a plan without a path needs
+  // none)
+  const auto te = Clock::now();
+  esdf_.build(grid.data(), grid.size(), frame.origin, frame.resolution);
+  r.esdf_ms = ms(te);
+
   // optimization on the field, then time stretching
   const optimize::DistanceFn distance = [this](const Eigen::Vector3d& p, Eigen::Vector3d* g) {
     return esdf_.distance(p, g);
   };
-  const optimize::OccupiedFn occupied = [&](const Eigen::Vector3d& p) {
-    return grid.blocked(frame.toIndex(p));
-  };
+  const optimize::OccupiedFn occupied = occupiedOn(grid, frame);
   const auto optimize = [&](trajectory::UniformBspline& s) {
     ++r.attempts;
     const optimize::OptimizerResult o =

@@ -154,6 +154,10 @@ trajectory::UniformBspline splineAlongPath(const std::vector<Eigen::Vector3d>& p
   return trajectory::fitBspline(points, ts, start, end);
 }
 
+optimize::OccupiedFn occupiedOn(const search::Grid3& grid, const GridFrame& frame) {
+  return [&grid, frame](const Eigen::Vector3d& p) { return grid.blocked(frame.toIndex(p)); };
+}
+
 std::optional<LocalPlanStatus> endsBlocked(const search::Grid3& grid, const GridFrame& frame,
                                            const trajectory::BoundaryState& start,
                                            const trajectory::BoundaryState& end) {
@@ -181,9 +185,7 @@ std::vector<Eigen::Vector3d> gridPath(search::AStar& astar, const search::Grid3&
 
 bool splineClear(const trajectory::UniformBspline& spline, const search::Grid3& grid,
                  const GridFrame& frame, double step) {
-  return !optimize::baselineCollides(
-      spline.controlPoints(),
-      [&](const Eigen::Vector3d& p) { return grid.blocked(frame.toIndex(p)); }, step);
+  return !optimize::baselineCollides(spline.controlPoints(), occupiedOn(grid, frame), step);
 }
 
 bool stretchUntilFeasible(trajectory::UniformBspline& spline,

@@ -22,6 +22,9 @@ trajectory::UniformBspline splineAlongPath(const std::vector<Eigen::Vector3d>& p
                                            double knot_span, const trajectory::BoundaryState& start,
                                            const trajectory::BoundaryState& end);
 
+/// Occupancy at a point (m) as `grid` in `frame` holds it (outside the grid: blocked).
+optimize::OccupiedFn occupiedOn(const search::Grid3& grid, const GridFrame& frame);
+
 /// kStartOccupied / kGoalOccupied when the start's or the end's voxel is blocked on `grid`.
 std::optional<LocalPlanStatus> endsBlocked(const search::Grid3& grid, const GridFrame& frame,
                                            const trajectory::BoundaryState& start,
