@@ -9,8 +9,12 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+include(GNUInstallDirs)
 
+option(QUADSIM_BUILD_SIM
+       "Build the MuJoCo testbed (controllers, worlds, render, sim, bench, quadsim); OFF: the \
+planner library, its tests and examples only (Eigen and LBFGSpp)" ON)
 option(QUADSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(QUADSIM_WERROR "Treat warnings as errors" OFF)
 
@@ -24,31 +28,43 @@ if(QUADSIM_SANITIZE)
 endif()
 
 # --- dependencies (Debian 12 packages; see scripts/setup-deps.sh) -------------------------
+# the planner library: Eigen, threads, LBFGSpp (header-only; Debian's liblbfgspp-dev ships no
+# CMake package, so its headers are found by hand)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(yaml-cpp REQUIRED)
-find_package(fcl REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+find_path(LBFGSPP_INCLUDE_DIR LBFGS.h PATH_SUFFIXES LBFGSpp REQUIRED)
+add_library(quadsim_lbfgspp INTERFACE)
+target_include_directories(quadsim_lbfgspp INTERFACE ${LBFGSPP_INCLUDE_DIR})
+set_target_properties(quadsim_lbfgspp PROPERTIES EXPORT_NAME lbfgspp)
 find_package(GTest REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 
-# Debian's mujocoConfig.cmake names a non-existent include directory (libqhull_r), which makes
-# CMake reject the imported target, so MuJoCo is found by hand.
-find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
-find_library(MUJOCO_LIBRARY mujoco REQUIRED)
-add_library(quadsim_mujoco INTERFACE)
-target_include_directories(quadsim_mujoco INTERFACE ${MUJOCO_INCLUDE_DIR})
-target_link_libraries(quadsim_mujoco INTERFACE ${MUJOCO_LIBRARY})
+if(QUADSIM_BUILD_SIM)
+  find_package(yaml-cpp REQUIRED)
+  find_package(fcl REQUIRED)
+  find_package(CLI11 REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+  pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
+
+  # Debian's mujocoConfig.cmake names a non-existent include directory (libqhull_r), which
+  # makes CMake reject the imported target, so MuJoCo is found by hand.
+  find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+  find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+  add_library(quadsim_mujoco INTERFACE)
+  target_include_directories(quadsim_mujoco INTERFACE ${MUJOCO_INCLUDE_DIR})
+  target_link_libraries(quadsim_mujoco INTERFACE ${MUJOCO_LIBRARY})
+endif()
 
 # --- rooms: one library per folder ---------------------------------------------------------
 add_subdirectory(planner)
-add_subdirectory(controllers)
-add_subdirectory(worlds)
-add_subdirectory(render)
-add_subdirectory(sim)
-add_subdirectory(bench)
+if(QUADSIM_BUILD_SIM)
+  add_subdirectory(controllers)
+  add_subdirectory(worlds)
+  add_subdirectory(render)
+  add_subdirectory(sim)
+  add_subdirectory(bench)
+endif()
 
 # --- tests ---------------------------------------------------------------------------------
 enable_testing()
@@ -56,5 +72,35 @@ add_subdirectory(tests)
 
 # --- examples (built and run by the tests) ------------------------------------------------
 add_executable(custom_planner examples/custom_planner.cpp)
-target_link_libraries(custom_planner PRIVATE quadsim_planner_manager)
+target_link_libraries(custom_planner PRIVATE quadsim::planner)
 add_test(NAME Examples.CustomPlanner COMMAND custom_planner)
+add_executable(plan_once examples/plan_once.cpp)
+target_link_libraries(plan_once PRIVATE quadsim::planner)
+add_test(NAME Examples.PlanOnce COMMAND plan_once)
+# the planner installed to a temporary prefix, and plan_once built against it by
+# find_package(quadsim) in a project of its own
+add_test(NAME Install.FindPackageBuildsPlanOnce
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/test-install.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(Install.FindPackageBuildsPlanOnce PROPERTIES TIMEOUT 600)
+
+# --- install: the planner library as the CMake package `quadsim` ---------------------------
+include(CMakePackageConfigHelpers)
+install(TARGETS quadsim_planner quadsim_planner_map quadsim_planner_search
+                quadsim_planner_trajectory quadsim_planner_optimize quadsim_planner_manager
+                quadsim_lbfgspp
+        EXPORT quadsimTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/quadsim)
+install(DIRECTORY planner/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/quadsim/planner
+        FILES_MATCHING PATTERN "*.hpp")
+install(EXPORT quadsimTargets NAMESPACE quadsim::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/quadsim)
+configure_package_config_file(cmake/quadsimConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/quadsimConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/quadsim)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/quadsimConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/quadsimConfig.cmake
+              ${PROJECT_BINARY_DIR}/quadsimConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/quadsim)

@@ -9,6 +9,7 @@
 
 #include "controllers/cascade.hpp"
 #include "planner/manager/trajectory_manager.hpp"
+#include "planner/manager/voxel_map_view.hpp"
 #include "sim/depth_camera.hpp"
 #include "sim/reference.hpp"
 #include "worlds/clearance.hpp"
@@ -464,25 +465,9 @@ FlightResult fly(const FlightSetup& s) {
     if (autonomous && fsm.state() == FlightState::kMission && result.map &&
         (t >= next_replan || result.map->version() != planned_map_version)) {
       planned_map_version = result.map->version();
-      const planner::map::VoxelMap& map = *result.map;
-      planner::manager::MapView view;
-      view.resolution = map.resolution();
-      view.origin = map.centerOf(planner::map::Index::Zero()) -
-                    Eigen::Vector3d::Constant(0.5 * map.resolution());
       // unknown space counts as free (optimistic) except near the vehicle (ManagerParams::
       // unknown_near_m): the check at 10 Hz replans it once seen
-      view.blocked = [&map](const Eigen::Vector3d& p) { return map.inflatedOccupied(p); };
-      view.unknown = [&map](const Eigen::Vector3d& p) {
-        return map.state(p) == planner::map::Occupancy::kUnknown;
-      };
-      view.clearance = [&map](const Eigen::Vector3d& p) { return map.obstacleDistance(p); };
-      // view.origin is the map's voxel corner 0: the view's voxel indices are the map's
-      view.blocked_box = [&map](const planner::search::Index& first,
-                                const planner::search::Index& size,
-                                std::uint8_t* out) { map.inflatedOccupiedBox(first, size, out); };
-      view.unknown_box = [&map](const planner::search::Index& first,
-                                const planner::search::Index& size,
-                                std::uint8_t* out) { map.unknownBox(first, size, out); };
+      const planner::manager::MapView view = planner::manager::voxelMapView(*result.map);
       const auto update_start = std::chrono::steady_clock::now();
       const auto report = manager.update(t, view);
       using planner::manager::UpdateOutcome;

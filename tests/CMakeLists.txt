@@ -5,14 +5,13 @@ function(quadsim_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE QUADSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                             QUADSIM_BINARY="$<TARGET_FILE:quadsim>")
+  target_compile_definitions(${name} PRIVATE QUADSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(QUADSIM_BUILD_SIM)
+    target_compile_definitions(${name} PRIVATE QUADSIM_BINARY="$<TARGET_FILE:quadsim>")
+  endif()
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-quadsim_test(controllers_tests
-  SOURCES controllers/pid_test.cpp controllers/mixer_test.cpp controllers/flight_state_machine_test.cpp
-  LIBS quadsim_controllers)
 quadsim_test(planner_map_tests
   SOURCES planner/map/raycast_test.cpp planner/map/voxel_map_test.cpp planner/map/esdf_test.cpp
   LIBS quadsim_planner_map)
@@ -30,7 +29,14 @@ quadsim_test(planner_optimize_tests
   LIBS quadsim_planner_optimize)
 quadsim_test(planner_manager_tests
   SOURCES planner/manager/mjps_planner_test.cpp planner/manager/baseline_planners_test.cpp planner/manager/trajectory_manager_test.cpp
+          planner/manager/voxel_map_view_test.cpp
   LIBS quadsim_planner_manager)
+if(NOT QUADSIM_BUILD_SIM)
+  return()
+endif()
+quadsim_test(controllers_tests
+  SOURCES controllers/pid_test.cpp controllers/mixer_test.cpp controllers/flight_state_machine_test.cpp
+  LIBS quadsim_controllers)
 quadsim_test(worlds_tests
   SOURCES worlds/loader_test.cpp worlds/forest_test.cpp worlds/clearance_test.cpp worlds/mjcf_test.cpp
   LIBS quadsim_worlds)

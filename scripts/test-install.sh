@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The planner library as another project uses it: configured with -DQUADSIM_BUILD_SIM=OFF
+# (Eigen, LBFGSpp and GoogleTest only), built with its tests, installed to a temporary prefix,
+# and examples/plan_once.cpp built there by find_package(quadsim) in a project of its own
+# (examples/installed/) and run. Called by CTest (Install.FindPackageBuildsPlanOnce).
+set -euo pipefail
+src="$(cd "$(dirname "$0")/.." && pwd)"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+step() { echo "test-install: $*"; }
+step "configure the planner alone (QUADSIM_BUILD_SIM=OFF) in $work/build"
+cmake -S "$src" -B "$work/build" -DQUADSIM_BUILD_SIM=OFF -DCMAKE_BUILD_TYPE=Release > "$work/log" 2>&1 ||
+  { cat "$work/log"; exit 1; }
+step "build it (libraries, tests, examples)"
+cmake --build "$work/build" -j2 > "$work/log" 2>&1 || { tail -50 "$work/log"; exit 1; }
+step "install to $work/prefix"
+cmake --install "$work/build" --prefix "$work/prefix" > "$work/log" 2>&1 || { cat "$work/log"; exit 1; }
+step "build examples/plan_once.cpp against the installed package"
+cmake -S "$src/examples/installed" -B "$work/user" -DCMAKE_PREFIX_PATH="$work/prefix" \
+  -DCMAKE_BUILD_TYPE=Release > "$work/log" 2>&1 || { cat "$work/log"; exit 1; }
+cmake --build "$work/user" > "$work/log" 2>&1 || { cat "$work/log"; exit 1; }
+step "run it"
+"$work/user/plan_once"

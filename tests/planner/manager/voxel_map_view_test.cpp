@@ -1,0 +1,88 @@
+#include "planner/manager/voxel_map_view.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace quadsim::planner::manager {
+namespace {
+
+const Eigen::Vector3d Z = Eigen::Vector3d::Zero();
+
+// a voxel map that has seen, from (0, 0, 1) looking along +x, a pillar 0.6 m wide at x = 3
+map::VoxelMap pillarSeen() {
+  map::VoxelMapParams p;
+  p.window_size = Eigen::Vector3d(12.8, 12.8, 6.4);
+  map::VoxelMap m(p, Eigen::Vector3d(0, 0, 1));
+  const map::CameraIntrinsics k = map::CameraIntrinsics::fromFovy(160, 120, 58);
+  map::DepthImage img{k.width, k.height,
+                      std::vector<float>(static_cast<size_t>(k.width * k.height), 0.0f)};
+  for (int v = 0; v < k.height; ++v)
+    for (int u = 0; u < k.width; ++u) {
+      const double lateral = (u - k.cx) / k.fx * 3.0;  // optical x at 3 m depth
+      if (std::abs(lateral) < 0.3) img.depth[v * k.width + u] = 3.0f;
+    }
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // optical z = world x
+  T.translation() = Eigen::Vector3d(0, 0, 1);
+  for (int i = 0; i < 3; ++i) m.integrate(img, k, T);
+  return m;
+}
+
+TEST(VoxelMapView, AnswersAsTheMapAndReadsBoxesAsItsVoxels) {
+  const map::VoxelMap m = pillarSeen();
+  const MapView view = voxelMapView(m);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> ux(-1, 6), uy(-3, 3), uz(0, 2);
+  int blocked = 0, unknown = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::Vector3d p(ux(rng), uy(rng), uz(rng));
+    ASSERT_EQ(view.blocked(p), m.inflatedOccupied(p));
+    ASSERT_EQ(view.unknown(p), m.state(p) == map::Occupancy::kUnknown);
+    ASSERT_EQ(view.clearance(p), m.obstacleDistance(p));
+    blocked += view.blocked(p);
+    unknown += view.unknown(p);
+  }
+  EXPECT_GT(blocked, 0);  // the pillar is in the map
+  EXPECT_GT(unknown, 0);  // and the space behind it is not seen
+  // a box read in bulk equals the voxels read one by one at their centres
+  // the voxels from (2, -1.5, 0.5) on: the pillar's front and the unknown space behind it
+  const search::Index first =
+      ((Eigen::Vector3d(2, -1.5, 0.5) - view.origin) / 0.1).array().floor().cast<int>().matrix();
+  const search::Index size(25, 30, 10);
+  std::vector<std::uint8_t> bulk(static_cast<size_t>(size.prod())), unknown_bulk(bulk.size());
+  view.blocked_box(first, size, bulk.data());
+  view.unknown_box(first, size, unknown_bulk.data());
+  int bulk_blocked = 0;
+  for (int z = 0; z < size.z(); ++z)
+    for (int y = 0; y < size.y(); ++y)
+      for (int x = 0; x < size.x(); ++x) {
+        const search::Index j = first + search::Index(x, y, z);
+        const Eigen::Vector3d c = view.origin + (j.cast<double>().array() + 0.5).matrix() * 0.1;
+        const size_t i = static_cast<size_t>(x + size.x() * (y + size.y() * z));
+        ASSERT_EQ(bulk[i] != 0, view.blocked(c)) << x << " " << y << " " << z;
+        ASSERT_EQ(unknown_bulk[i] != 0, view.unknown(c)) << x << " " << y << " " << z;
+        bulk_blocked += bulk[i];
+      }
+  EXPECT_GT(bulk_blocked, 0);
+}
+
+// the manager flies round what the voxel map shows through the view
+TEST(VoxelMapView, TheManagerReplansRoundWhatTheMapHolds) {
+  const map::VoxelMap m = pillarSeen();
+  const MapView view = voxelMapView(m);
+  ManagerParams p;
+  p.local.optimizer.max_velocity = 2.0;
+  p.local.optimizer.max_acceleration = 3.0;
+  TrajectoryManager manager(p);
+  manager.setGlobal(trajectory::minimumSnap({{0, 0, 1}, {6, 0, 1}},
+                                            trajectory::BoundaryState{{0, 0, 1}, Z, Z}, 2.0, 3.0),
+                    0.0);
+  ASSERT_GE(manager.firstCollision(0, manager.endTime(), view), 0);
+  const UpdateReport r = manager.update(0.0, view);
+  ASSERT_EQ(r.outcome, UpdateOutcome::kReplanned) << r.detail;
+  EXPECT_LT(manager.firstCollision(0, manager.endTime(), view), 0);
+}
+
+}  // namespace
+}  // namespace quadsim::planner::manager
