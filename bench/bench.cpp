@@ -1,4 +1,5 @@
 #include "bench/bench.hpp"
+#include "sim/outputs.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -20,26 +21,13 @@ std::string cpuModel() {
   return "unknown";
 }
 
-std::string commit() {
-  const std::string cmd =
-      std::string("git -C '") + QUADSIM_SOURCE_DIR + "' rev-parse --short HEAD 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return "unknown";
-  char buf[64] = "";
-  const bool ok = std::fgets(buf, sizeof(buf), p) != nullptr;
-  pclose(p);
-  std::string s = ok ? buf : "unknown";
-  s.erase(std::remove(s.begin(), s.end(), '\n'), s.end());
-  return s;
-}
-
 }  // namespace
 
 nlohmann::json preamble(const std::string& name) {
   return {
       {"benchmark", name},
       {"machine", {{"cpu", cpuModel()}, {"cores", std::thread::hardware_concurrency()}}},
-      {"commit", commit()},
+      {"commit", sim::sourceCommit()},
 #ifdef NDEBUG
       {"build", "release"},
 #else

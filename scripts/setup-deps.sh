@@ -8,7 +8,7 @@ packages=(
   libmujoco-dev libeigen3-dev libosmesa6-dev libfcl-dev libyaml-cpp-dev
   libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
   liblbfgspp-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
-  nlohmann-json3-dev gnuplot-nox
+  nlohmann-json3-dev gnuplot-nox parallel
 )
 
 missing=()

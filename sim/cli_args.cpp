@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "planner/manager/planner.hpp"
@@ -33,6 +34,54 @@ std::pair<long, long> parseSeedRange(const std::string& text, const std::string&
       last - first > 100000)
     throw worlds::InputError(flag + ": expected A-B with 0 <= A <= B (got '" + text + "')");
   return {first, last};
+}
+
+namespace {
+// a whole non-negative decimal number below 2^53, the whole of `text`
+bool wholeNumber(const std::string& text, long& value) {
+  if (text.empty() || text.size() > 16 ||
+      !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return false;
+  value = std::stol(text);
+  return value < (1L << 53);
+}
+}  // namespace
+
+std::vector<long> parseSeedList(const std::string& text, const std::string& flag) {
+  const std::string expected = flag +
+                               ": expected seeds and ranges A-B separated by commas, "
+                               "e.g. 1-100,205 (got '" +
+                               text + "')";
+  std::vector<long> seeds;
+  std::set<long> seen;
+  std::stringstream in(text);
+  if (text.empty() || text.back() == ',') throw worlds::InputError(expected);
+  for (std::string item; std::getline(in, item, ',');) {
+    const size_t dash = item.find('-');
+    long a = 0, b = 0;
+    if (!wholeNumber(item.substr(0, dash), a) ||
+        (dash != std::string::npos ? !wholeNumber(item.substr(dash + 1), b) : (b = a, false)) ||
+        b < a)
+      throw worlds::InputError(expected);
+    if (b - a + static_cast<long>(seeds.size()) > 100000)
+      throw worlds::InputError(flag + ": more than 100,001 seeds");
+    for (long seed = a; seed <= b; ++seed) {
+      if (!seen.insert(seed).second)
+        throw worlds::InputError(flag + ": seed " + std::to_string(seed) + " named twice");
+      seeds.push_back(seed);
+    }
+  }
+  return seeds;
+}
+
+std::pair<int, int> parseShard(const std::string& text, const std::string& flag) {
+  const size_t slash = text.find('/');
+  long k = 0, n = 0;
+  if (slash == std::string::npos || !wholeNumber(text.substr(0, slash), k) ||
+      !wholeNumber(text.substr(slash + 1), n) || k < 1 || n > 10000 || k > n)
+    throw worlds::InputError(flag + ": expected K/N with 1 <= K <= N <= 10000 (got '" + text +
+                             "')");
+  return {static_cast<int>(k), static_cast<int>(n)};
 }
 
 std::pair<double, double> wilsonInterval(int k, int n) {

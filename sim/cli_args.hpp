@@ -1,5 +1,6 @@
 #pragma once
-// Command-line values shared by the `quadsim` subcommands: planner lists and seed ranges. Each
+// Command-line values shared by the `quadsim` subcommands: planner lists, seed ranges and lists,
+// shards. Each
 // parser throws worlds::InputError with a one-line reason naming the flag.
 
 #include <string>
@@ -15,6 +16,14 @@ std::vector<std::string> parsePlannerList(const std::string& text,
 
 /// "A-B" with 0 <= A <= B and at most 100,001 seeds: the first and last seed.
 std::pair<long, long> parseSeedRange(const std::string& text, const std::string& flag = "--seeds");
+
+/// "1-100,205,300-310": seeds and ranges A-B (0 <= A <= B < 2^53), each seed once, at most
+/// 100,001 in all, in the order given. Anything else (signs, blanks, trailing text) is an error.
+std::vector<long> parseSeedList(const std::string& text, const std::string& flag = "--seeds");
+
+/// "K/N" with 1 <= K <= N <= 10,000: this process takes every N-th seed of the list, from the
+/// K-th on.
+std::pair<int, int> parseShard(const std::string& text, const std::string& flag = "--shard");
 
 /// Wilson score interval of k successes in n trials at 95 % ({0, 1} for n = 0).
 std::pair<double, double> wilsonInterval(int k, int n);

@@ -1,5 +1,8 @@
 #include "sim/config.hpp"
 
+#include <charconv>
+#include <map>
+
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -27,9 +30,10 @@ Field number(std::string key, double* v, double lo, double hi, std::string desc)
       std::move(key), std::move(desc),
       [=](const YAML::Node& n, const YamlContext& c) { *v = worlds::readNumber(n, c, lo, hi); },
       [=] {
-        std::ostringstream s;
-        s << *v;
-        return s.str();
+        // the shortest text that reads back as the same number
+        char buf[32];
+        const auto r = std::to_chars(buf, buf + sizeof(buf), *v);
+        return std::string(buf, r.ptr);
       }};
 }
 Field integer(std::string key, int* v, int lo, int hi, std::string desc) {
@@ -421,6 +425,36 @@ void validate(const Config& c) {
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("planner: ") + e.what());
   }
+}
+
+std::string configYaml(Config& config) {
+  // the dotted keys as nested maps, each value as listFields() prints it (numbers exactly)
+  struct Node {
+    std::string value;
+    std::map<std::string, Node> children;
+  };
+  Node root;
+  for (const Field& f : fields(config)) {
+    Node* n = &root;
+    std::stringstream path(f.key);
+    for (std::string part; std::getline(path, part, '.');) n = &n->children[part];
+    n->value = f.print();
+  }
+  std::ostringstream out;
+  out << "# quadsim configuration: every key (quadsim config --yaml); load with --config\n";
+  const std::function<void(const Node&, int)> emit = [&](const Node& n, int depth) {
+    for (const auto& [name, child] : n.children) {
+      out << std::string(2 * depth, ' ') << name << ":";
+      if (child.children.empty()) {
+        out << " " << child.value << "\n";
+      } else {
+        out << "\n";
+        emit(child, depth + 1);
+      }
+    }
+  };
+  emit(root, 0);
+  return out.str();
 }
 
 std::vector<ConfigField> listFields(Config& config) {

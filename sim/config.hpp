@@ -101,4 +101,8 @@ void validate(const Config& config);
 /// All fields with their current values.
 std::vector<ConfigField> listFields(Config& config);
 
+/// Every field as YAML that applyConfigText() reads back to the same configuration (numbers in
+/// their shortest exact form): `quadsim config --yaml`, and the record of a sweep's config.
+std::string configYaml(Config& config);
+
 }  // namespace quadsim::sim

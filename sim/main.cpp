@@ -19,6 +19,7 @@
 #include "sim/flight_video.hpp"
 #include "sim/map_evaluation.hpp"
 #include "sim/outputs.hpp"
+#include "sim/sweep.hpp"
 #include "sim/tables.hpp"
 #include "worlds/clearance.hpp"
 #include "worlds/forest.hpp"
@@ -157,122 +158,6 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
   return result.success ? kExitOk : kExitMissionFailed;
 }
 
-struct SweepOptions {
-  std::string type = "forest", seeds = "1-20", planner = "mjps", out = "out/sweep", config;
-  std::vector<std::string> sets;
-  double density = 0.28;
-  bool quiet = false;
-};
-
-// the statistics of one planner's runs (the block of sweep.json)
-struct SweepTally {
-  int runs = 0, successes = 0;
-  std::map<std::string, int> failures;
-  std::map<std::string, std::vector<double>> values;
-};
-
-int runSweep(const SweepOptions& o) {
-  if (o.type != "forest") throw worlds::InputError("--type: only 'forest' is available");
-  const std::vector<std::string> planners = sim::parsePlannerList(o.planner);
-  const auto [first, last] = sim::parseSeedRange(o.seeds);
-  worlds::ForestParams check;
-  check.density = o.density;
-  worlds::validate(check);
-  const sim::Config config = loadConfig(o.config, o.sets);
-  makeDirectory(o.out);
-  std::ofstream runs(o.out + "/runs.jsonl");
-  if (!runs) throw worlds::InputError(o.out + "/runs.jsonl: cannot write");
-  const char* columns[] = {
-      "path_length_m",      "avg_speed_mps",     "max_speed_mps",   "optimize_ms_median",
-      "frontend_ms_median", "mapping_ms_median", "esdf_ms_median",  "replans",
-      "min_clearance_m",    "tracking_rms_m",    "replan_ms_median"};
-  std::map<std::string, SweepTally> tallies;
-  int done = 0;
-  const long total = (last - first + 1) * static_cast<long>(planners.size());
-  // seeds outside, planners inside: a sweep stopped early has compared them on the same seeds
-  for (long seed = first; seed <= last; ++seed) {
-    worlds::ForestParams forest;
-    forest.seed = static_cast<std::uint64_t>(seed);
-    forest.density = o.density;
-    const worlds::World world = worlds::randomForest(forest);
-    for (const std::string& name : planners) {
-      sim::FlightSetup setup;
-      setup.world = world;
-      setup.config = config;
-      setup.config.planner.planner = name;
-      setup.reference = sim::ReferenceKind::kPlanner;
-      setup.seed = static_cast<std::uint64_t>(seed);
-      render::Image topview;
-      setup.on_finish = [&](const sim::FrameContext& f) {
-        topview = sim::renderTopView(setup.world, f, 1600, 900);
-      };
-      const sim::FlightResult r = sim::fly(setup);
-      const std::string world_name = "forest_seed" + std::to_string(seed);
-      nlohmann::json j = sim::summaryJson(r, sim::RunInfo{world_name, "planner", setup.seed, name});
-      j["density"] = o.density;
-      runs << j.dump() << "\n";
-      runs.flush();
-      ++done;
-      SweepTally& t = tallies[name];
-      ++t.runs;
-      if (r.success) {
-        ++t.successes;
-      } else {
-        ++t.failures[r.failure_reason];
-        // keep what is needed to replay it:
-        //   quadsim fly --world DIR/PLANNER/seed_N/world.yaml --planner PLANNER
-        const std::string dir = o.out + "/" + name + "/seed_" + std::to_string(seed);
-        makeDirectory(dir);
-        std::ofstream(dir + "/world.yaml") << worlds::toYaml(setup.world);
-        sim::writeJson(dir + "/summary.json", j);
-        sim::writeTimeline(dir + "/timeline.csv", r);
-        sim::writeEvents(dir + "/events.jsonl", r);
-        render::writePng(dir + "/topview.png", topview);
-      }
-      for (const char* c : columns)
-        if (j[c].is_number()) t.values[c].push_back(j[c].get<double>());
-      for (double ms : r.optimizer_ms) t.values["optimize_ms_per_replan"].push_back(ms);
-      if (!o.quiet) {
-        std::fprintf(stderr, "\r[sweep] %d/%ld runs  (seed %ld, %s: %s)            ", done, total,
-                     seed, name.c_str(), r.success ? "success" : r.failure_reason.c_str());
-        std::fflush(stderr);
-      }
-    }
-  }
-  if (!o.quiet) std::fprintf(stderr, "\n");
-  nlohmann::json results = nlohmann::json::object();
-  for (const std::string& name : planners) {
-    const SweepTally& t = tallies[name];
-    const auto [lo, hi] = sim::wilsonInterval(t.successes, t.runs);
-    nlohmann::json block{{"runs", t.runs},
-                         {"successes", t.successes},
-                         {"success_rate", t.runs ? double(t.successes) / t.runs : 0.0},
-                         {"success_rate_ci95", {lo, hi}},
-                         {"failures", t.failures}};
-    for (const char* c : columns) {
-      const auto v = t.values.find(c);
-      block[std::string(c) + "_median_of_runs"] =
-          sim::median(v == t.values.end() ? std::vector<double>{} : v->second);
-    }
-    const auto per_replan = t.values.find("optimize_ms_per_replan");
-    block["optimize_ms_per_replan"] =
-        per_replan == t.values.end() ? std::vector<double>{} : per_replan->second;
-    results[name] = block;
-    std::printf("sweep %s: %d/%d successes (%.1f %%, 95%% CI %.1f-%.1f %%)\n", name.c_str(),
-                t.successes, t.runs, t.runs ? 100.0 * t.successes / t.runs : 0.0, 100 * lo,
-                100 * hi);
-  }
-  const nlohmann::json sweep{{"type", o.type},
-                             {"planners", planners},
-                             {"seeds", o.seeds},
-                             {"density", o.density},
-                             {"ci_method", "Wilson score interval"},
-                             {"results", results}};
-  sim::writeJson(o.out + "/sweep.json", sweep);
-  std::printf("runs in %s/runs.jsonl, statistics in %s/sweep.json\n", o.out.c_str(), o.out.c_str());
-  return kExitOk;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -299,11 +184,12 @@ int main(int argc, char** argv) {
                           "; --reference planner uses planner.name)");
 
   // quadsim sweep
-  SweepOptions sweep;
+  sim::SweepOptions sweep;
   CLI::App* sweep_cmd =
       app.add_subcommand("sweep", "success rate of the autonomous mission over seeded worlds");
   sweep_cmd->add_option("--type", sweep.type, "world type (forest)")->capture_default_str();
-  sweep_cmd->add_option("--seeds", sweep.seeds, "seed range A-B")->capture_default_str();
+  sweep_cmd->add_option("--seeds", sweep.seeds, "seeds and ranges: 1-100,205,300-310")
+      ->capture_default_str();
   sweep_cmd->add_option("--density", sweep.density, "pillars per m²")->capture_default_str();
   sweep_cmd
       ->add_option("--planner", sweep.planner,
@@ -314,6 +200,20 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--config", sweep.config, "YAML config file");
   sweep_cmd->add_option("--set", sweep.sets, "override a config key: key.path=value");
   sweep_cmd->add_flag("--quiet", sweep.quiet, "no progress line");
+  sweep_cmd->add_option("--shard", sweep.shard, "K/N: every N-th seed of the list from the K-th");
+  sweep_cmd->add_option("--jobs", sweep.jobs, "flights at once (child processes)")
+      ->capture_default_str();
+  sweep_cmd->add_flag("--resume", sweep.resume, "skip the runs already in DIR/runs.jsonl");
+  sweep_cmd->add_flag("--force", sweep.force, "replace an earlier sweep in DIR");
+  std::vector<std::string> merge_dirs;
+  std::string merge_out = "out/sweep";
+  bool merge_force = false, merge_quiet = false;
+  CLI::App* merge_cmd = sweep_cmd->add_subcommand(
+      "merge", "join sweeps run apart (shards) into one: runs.jsonl, sweep.json, replays");
+  merge_cmd->add_option("dirs", merge_dirs, "sweep directories")->required();
+  merge_cmd->add_option("--out", merge_out, "output directory")->capture_default_str();
+  merge_cmd->add_flag("--force", merge_force, "replace an earlier sweep in --out");
+  merge_cmd->add_flag("--quiet", merge_quiet, "no summary line on standard error");
 
   // quadsim eval-map
   FlyOptions eval;
@@ -354,6 +254,9 @@ int main(int argc, char** argv) {
   CLI::App* config_cmd = app.add_subcommand("config", "print every config key with its value");
   config_cmd->add_option("--config", config_file, "YAML config file to apply first");
   config_cmd->add_option("--set", config_sets, "override: key.path=value");
+  bool config_yaml = false;
+  config_cmd->add_flag("--yaml", config_yaml,
+                       "print the configuration as YAML that --config loads back");
 
   // quadsim tables
   sim::TablesOptions tables;
@@ -418,19 +321,22 @@ int main(int argc, char** argv) {
   try {
     fly.planner_given = fly_cmd->count("--planner") > 0;
     if (fly_cmd->parsed()) return runFly(fly);
+    const auto self = [] {
+      std::error_code ec;
+      const fs::path path = fs::read_symlink("/proc/self/exe", ec);
+      if (ec) throw std::runtime_error("cannot find this program's path: " + ec.message());
+      return path.string();
+    };
+    if (merge_cmd->parsed())
+      return sim::mergeSweeps(merge_dirs, merge_out, merge_force, merge_quiet);
     if (sweep_cmd->parsed()) {
       try {
-        return runSweep(sweep);
+        return sim::runSweep(sweep, self());
       } catch (const std::invalid_argument& e) {
         throw worlds::InputError(e.what());
       }
     }
-    if (tables_cmd->parsed()) {
-      std::error_code ec;
-      const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-      if (ec) throw std::runtime_error("cannot find this program's path: " + ec.message());
-      return sim::runTables(tables, self.string());
-    }
+    if (tables_cmd->parsed()) return sim::runTables(tables, self());
     if (eval_cmd->parsed()) {
       return runFly(eval, true);  // the map is evaluated even when the scan flight fails
     }
@@ -462,6 +368,10 @@ int main(int argc, char** argv) {
     }
     if (config_cmd->parsed()) {
       sim::Config config = loadConfig(config_file, config_sets);
+      if (config_yaml) {
+        std::fputs(sim::configYaml(config).c_str(), stdout);
+        return std::fflush(stdout) == 0 && !std::ferror(stdout) ? kExitOk : kExitInternal;
+      }
       for (const sim::ConfigField& f : sim::listFields(config))
         std::printf("%-45s %-10s %s\n", f.key.c_str(), f.value.c_str(), f.description.c_str());
       return kExitOk;

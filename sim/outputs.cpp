@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <stdexcept>
@@ -65,6 +66,24 @@ nlohmann::json timingJson(const FlightResult& r) {
   return {{"wall_time_s", r.wall_time_s},
           {"sim_time_s", r.sim_time_s},
           {"real_time_factor", r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0}};
+}
+
+std::string sourceCommit() {
+  const auto run = [](const std::string& cmd) {
+    FILE* p = popen(cmd.c_str(), "r");
+    if (!p) return std::string();
+    std::string out;
+    char buf[256];
+    while (std::fgets(buf, sizeof(buf), p)) out += buf;
+    pclose(p);
+    return out;
+  };
+  const std::string git = std::string("git -C '") + QUADSIM_SOURCE_DIR + "' ";
+  std::string hash = run(git + "rev-parse --short HEAD 2>/dev/null");
+  hash.erase(std::remove(hash.begin(), hash.end(), '\n'), hash.end());
+  if (hash.empty()) return "unknown";
+  const std::string changes = run(git + "status --porcelain --untracked-files=no 2>/dev/null");
+  return changes.empty() ? hash : hash + "+dirty";
 }
 
 double median(std::vector<double> v) {

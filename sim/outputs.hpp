@@ -23,6 +23,10 @@ nlohmann::json summaryJson(const FlightResult& result, const RunInfo& info);
 /// Wall-clock figures of a flight (kept out of summary.json).
 nlohmann::json timingJson(const FlightResult& result);
 
+/// The source tree's commit (git rev-parse --short HEAD, "+dirty" with uncommitted changes),
+/// or "unknown" outside a git checkout.
+std::string sourceCommit();
+
 /// Median of `values` (0 for none).
 double median(std::vector<double> values);
 

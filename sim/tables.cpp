@@ -1,9 +1,5 @@
 #include "sim/tables.hpp"
 
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -15,8 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
+#include "sim/child_jobs.hpp"
 #include "sim/cli_args.hpp"
 #include "sim/config.hpp"
 #include "sim/outputs.hpp"
@@ -47,79 +43,6 @@ std::string label(const std::string& planner) {
   for (const PaperRow& r : kPaper)
     if (planner == r.planner) return std::string(r.label) + " (`" + planner + "`)";
   return "`" + planner + "`";
-}
-
-// one child process: `self` with `args`, its output into `log`
-struct Job {
-  std::string name;
-  std::vector<std::string> args;
-  std::string log;
-  bool mission_failure_ok = false;  // fly: exit 3 (the mission failed) is a result, not an error
-  int status = -1;
-};
-
-pid_t start(const Job& job, const std::string& self) {
-  const pid_t pid = fork();
-  if (pid != 0) return pid;
-  // child: output to the log, then this program with the job's arguments
-  const int fd = open(job.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd >= 0) {
-    dup2(fd, 1);
-    dup2(fd, 2);
-    close(fd);
-  }
-  std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(self.c_str()));
-  for (const std::string& a : job.args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  execv(self.c_str(), argv.data());
-  _exit(127);
-}
-
-// runs the jobs, `jobs` at a time, with a progress line from `progress` every 15 s; returns the
-// names of those that failed
-std::vector<std::string> runJobs(std::vector<Job>& queue, int jobs, const std::string& self,
-                                 bool quiet, const std::function<std::string()>& progress) {
-  const auto t0 = std::chrono::steady_clock::now();
-  std::map<pid_t, size_t> running;
-  size_t next = 0, done = 0;
-  double next_progress = 15;
-  std::vector<std::string> failed;
-  while (done < queue.size()) {
-    while (static_cast<int>(running.size()) < jobs && next < queue.size()) {
-      const pid_t pid = start(queue[next], self);
-      if (pid < 0) throw std::runtime_error("tables: fork failed");
-      running[pid] = next++;
-    }
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, WNOHANG);
-    if (pid < 0) throw std::runtime_error("tables: waitpid failed");
-    if (pid == 0) {
-      // all running: a progress line now and then
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (!quiet && s >= next_progress) {
-        std::fprintf(stderr, "[tables] %.0f s: %s\n", s, progress().c_str());
-        next_progress += 15;
-      }
-      continue;
-    }
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
-    Job& job = queue[it->second];
-    running.erase(it);
-    ++done;
-    job.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    const bool ok = job.status == 0 || (job.mission_failure_ok && job.status == 3);
-    if (!ok)
-      failed.push_back(job.name + " (exit " + std::to_string(job.status) + ", " + job.log + ")");
-    if (!quiet) {
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::fprintf(stderr, "[tables] %zu/%zu done after %.0f s: %s%s\n", done, queue.size(), s,
-                   job.name.c_str(), ok ? "" : " FAILED");
-    }
-  }
-  return failed;
 }
 
 json readJson(const std::string& path) {
@@ -240,7 +163,7 @@ int runTables(const TablesOptions& options, const std::string& self) {
     }
     return std::to_string(finished) + "/" + std::to_string(flights) + " flights done";
   };
-  const std::vector<std::string> failed = runJobs(queue, o.jobs, self, o.quiet, progress);
+  const std::vector<std::string> failed = runJobs(queue, o.jobs, self, o.quiet, "tables", progress);
   if (!failed.empty()) {
     for (const std::string& f : failed) std::fprintf(stderr, "quadsim: error: %s\n", f.c_str());
     return 1;

@@ -47,3 +47,10 @@ quadsim_test(sim_tests
           sim/cli_test.cpp sim/flight_video_test.cpp sim/depth_camera_test.cpp sim/map_accuracy_test.cpp
   LIBS quadsim_sim PkgConfig::FFMPEG)
 add_dependencies(sim_tests quadsim)
+
+# the GNU parallel recipe with two shards: both shards flown and merged into one sweep
+add_test(NAME Scripts.SweepParallelTwoShards
+         COMMAND bash -c "out=$(mktemp -d) && trap 'rm -rf $out' EXIT && \
+QUADSIM=$<TARGET_FILE:quadsim> bash ${PROJECT_SOURCE_DIR}/scripts/sweep-parallel.sh $out/sweep 2 \
+--seeds 1-2 && test $(wc -l < $out/sweep/runs.jsonl) -eq 2 && grep -q '\"runs\": 2' $out/sweep/sweep.json")
+set_tests_properties(Scripts.SweepParallelTwoShards PROPERTIES TIMEOUT 300)

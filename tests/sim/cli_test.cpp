@@ -192,6 +192,78 @@ TEST_F(Cli, SweepRejectsBadInputAndWritesItsOutputs) {
   EXPECT_NE(runs.find("\"seed\":1"), std::string::npos);
 }
 
+// seed lists, shards, refusing to overwrite, resuming, merging: every bad value is exit 2 before
+// anything is written; shards merged hold the same flights as one sweep of their seeds
+TEST_F(Cli, SweepSeedListsShardsResumeAndMerge) {
+  const fs::path none = dir_ / "none";
+  for (const char* bad : {"--seeds 1-1x", "--seeds 1,1", "--seeds -1", "--seeds 1,,2",
+                          "--seeds 1 --shard 0/2", "--seeds 1 --shard 3/2", "--seeds 1 --shard x",
+                          "--seeds 1 --jobs 0", "--seeds 1 --resume --force"}) {
+    const CliRun b = quadsim("sweep --quiet " + std::string(bad) + " --out " + none.string());
+    EXPECT_EQ(b.code, 2) << bad << ": " << b.output;
+    EXPECT_FALSE(fs::exists(none)) << bad;
+  }
+  const fs::path s1 = dir_ / "s1", s2 = dir_ / "s2", merged = dir_ / "merged";
+  ASSERT_EQ(quadsim("sweep --quiet --seeds 1,2 --shard 1/2 --out " + s1.string()).code, 0);
+  ASSERT_EQ(quadsim("sweep --quiet --seeds 1,2 --shard 2/2 --out " + s2.string()).code, 0);
+  const std::string runs1 = readFile(s1 / "runs.jsonl"), runs2 = readFile(s2 / "runs.jsonl");
+  EXPECT_NE(runs1.find("\"seed\":1,"), std::string::npos) << runs1;
+  EXPECT_EQ(runs1.find("\"seed\":2,"), std::string::npos) << runs1;
+  EXPECT_NE(runs2.find("\"seed\":2,"), std::string::npos) << runs2;
+  EXPECT_NE(runs1.find("\"wall_s\":"), std::string::npos) << runs1;
+  EXPECT_NE(runs1.find("\"commit\":"), std::string::npos) << runs1;
+  const std::string sweep1 = readFile(s1 / "sweep.json");
+  for (const char* key : {"\"commit\"", "\"config\"", "\"sets\"", "\"seeds\": \"1\""})
+    EXPECT_NE(sweep1.find(key), std::string::npos) << key << " in " << sweep1;
+  // an earlier sweep is kept: exit 2, runs.jsonl unchanged
+  CliRun again = quadsim("sweep --quiet --seeds 1 --out " + s1.string());
+  EXPECT_EQ(again.code, 2) << again.output;
+  EXPECT_NE(again.output.find("--resume"), std::string::npos) << again.output;
+  EXPECT_EQ(readFile(s1 / "runs.jsonl"), runs1);
+  // merging the shards: both runs, and refusals
+  CliRun m = quadsim("sweep merge " + s1.string() + " " + s2.string() + " --quiet --out " +
+                     merged.string());
+  ASSERT_EQ(m.code, 0) << m.output;
+  EXPECT_EQ(readFile(merged / "runs.jsonl"), runs1 + runs2);
+  EXPECT_NE(readFile(merged / "sweep.json").find("\"runs\": 2"), std::string::npos);
+  EXPECT_TRUE(fs::exists(merged / "config.yaml"));
+  EXPECT_EQ(quadsim("sweep merge " + s1.string() + " --quiet --out " + merged.string()).code, 2);
+  EXPECT_EQ(quadsim("sweep merge " + s1.string() + " " + s1.string() + " --quiet --force --out " +
+                    (dir_ / "twice").string())
+                .code,
+            2);
+  // resuming with another configuration is refused; with the same one only seed 2 is flown,
+  // the same flight as in the shard
+  EXPECT_EQ(
+      quadsim("sweep --quiet --resume --seeds 1,2 --set planner.horizon_s=2.5 --out " + s1.string())
+          .code,
+      2);
+  ASSERT_EQ(quadsim("sweep --quiet --resume --seeds 1,2 --out " + s1.string()).code, 0);
+  const std::string resumed = readFile(s1 / "runs.jsonl");
+  ASSERT_EQ(resumed.substr(0, runs1.size()), runs1);
+  const auto field = [](const std::string& line, const std::string& key) {
+    const size_t at = line.find("\"" + key + "\":");
+    return at == std::string::npos ? std::string("?") : line.substr(at, line.find(',', at) - at);
+  };
+  const std::string added = resumed.substr(runs1.size());
+  for (const char* key : {"seed", "path_length_m", "flight_time_s", "min_clearance_m", "success"})
+    EXPECT_EQ(field(added, key), field(runs2, key)) << key;
+}
+
+// quadsim config --yaml writes the whole configuration, numbers exactly, as YAML that --config
+// loads back to the same configuration
+TEST_F(Cli, ConfigYamlLoadsBackToTheSameConfiguration) {
+  const std::string sets =
+      " --set planner.name=ego --set loop.disturbance_force_std_n=0.123456789012 "
+      "--set perception.enabled=true";
+  const CliRun yaml = quadsim("config --yaml" + sets);
+  ASSERT_EQ(yaml.code, 0) << yaml.output;
+  const std::string file = write("all.yaml", yaml.output);
+  const CliRun direct = quadsim("config" + sets), loaded = quadsim("config --config " + file);
+  ASSERT_EQ(loaded.code, 0) << loaded.output;
+  EXPECT_EQ(loaded.output, direct.output);
+  EXPECT_NE(direct.output.find("0.123456789012"), std::string::npos) << direct.output;
+}
 }  // namespace
 
 namespace {
@@ -216,29 +288,20 @@ TEST_F(Cli, AutonomousMissionThroughARandomForest) {
 namespace {
 
 // the criterion: the autonomous mission over a fixed set of 20 seeded random forests
-// at the default density (0.28 pillars/m²) succeeds in at least 90 % of them. Two sweeps of
-// ten seeds run side by side (one per core); a failure lists the failed seeds and reasons.
+// at the default density (0.28 pillars/m²) succeeds in at least 90 % of them. One sweep with two
+// flights at a time (--jobs 2: child processes); a failure lists the failed seeds and reasons.
 TEST_F(Cli, TwentySeededForestsSucceedAtLeastNinetyPercent) {
-  const fs::path a = dir_ / "seeds_1_10", b = dir_ / "seeds_11_20";
-  const auto start = [](const fs::path& out, const std::string& seeds) {
-    const std::string cmd = std::string(QUADSIM_BINARY) + " sweep --type forest --density 0.28" +
-                            " --planner mjps --quiet --seeds " + seeds + " --out " + out.string() +
-                            " 2>&1";
-    return popen(cmd.c_str(), "r");
-  };
-  FILE* pa = start(a, "1-10");
-  FILE* pb = start(b, "11-20");
-  ASSERT_TRUE(pa && pb);
-  std::string output;
-  char buf[4096];
-  for (FILE* p : {pa, pb}) {
-    while (std::fgets(buf, sizeof(buf), p)) output += buf;
-    const int status = pclose(p);
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << output;
-  }
+  const fs::path a = dir_ / "seeds_1_20";
+  const CliRun r = quadsim(
+      "sweep --type forest --density 0.28 --planner mjps --quiet --seeds 1-20 "
+      "--jobs 2 --out " +
+      a.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  const std::string output = r.output;
+  EXPECT_FALSE(fs::exists(a / "jobs")) << "the children's folders are removed once merged";
   int runs = 0, successes = 0;
   std::string failed;
-  for (const fs::path& dir : {a, b}) {
+  for (const fs::path& dir : {a}) {
     std::istringstream lines(readFile(dir / "runs.jsonl"));
     for (std::string line; std::getline(lines, line);) {
       ++runs;
