@@ -96,6 +96,8 @@ std::vector<Field> fields(Config& c) {
                      "m/s, landed below this speed on the ground"));
   f.push_back(number("loop.extra_time_s", &l.extra_time_s, 1, 3600,
                      "s beyond the planned flight before a timeout"));
+  f.push_back(number("loop.bounds_margin_m", &l.bounds_margin_m, 0, 5,
+                     "m the planner keeps the vehicle inside the world's bounds"));
   f.push_back(number("loop.safety.max_tilt_deg", &l.safety.max_tilt_deg, 10, 90,
                      "deg, tilt that triggers Emergency"));
   f.push_back(number("loop.safety.max_tracking_error_m", &l.safety.max_tracking_error_m, 0.1, 100,

@@ -17,16 +17,19 @@ namespace quadsim::sim {
 
 /// Simulation loop and mission phases.
 struct LoopConfig {
-  double physics_rate_hz = 1000.0;           ///< Hz, physics step rate [100, 10000]
-  double control_rate_hz = 500.0;            ///< Hz, cascade rate; must divide the physics rate
-  double timeline_rate_hz = 50.0;            ///< Hz, rows of timeline.csv
-  double clearance_rate_hz = 100.0;          ///< Hz, FCL clearance samples
-  double takeoff_altitude_m = 1.2;           ///< m above the start position
-  double takeoff_speed_mps = 0.8;            ///< m/s, peak climb speed
-  double land_speed_mps = 0.5;               ///< m/s, peak descent speed
-  double hover_time_s = 1.5;                 ///< s, hover before and after the mission
-  double landed_speed_mps = 0.1;             ///< m/s: on the ground and slower than this = landed
-  double extra_time_s = 30.0;                ///< s beyond the planned flight before a timeout
+  double physics_rate_hz = 1000.0;   ///< Hz, physics step rate [100, 10000]
+  double control_rate_hz = 500.0;    ///< Hz, cascade rate; must divide the physics rate
+  double timeline_rate_hz = 50.0;    ///< Hz, rows of timeline.csv
+  double clearance_rate_hz = 100.0;  ///< Hz, FCL clearance samples
+  double takeoff_altitude_m = 1.2;   ///< m above the start position
+  double takeoff_speed_mps = 0.8;    ///< m/s, peak climb speed
+  double land_speed_mps = 0.5;       ///< m/s, peak descent speed
+  double hover_time_s = 1.5;         ///< s, hover before and after the mission
+  double landed_speed_mps = 0.1;     ///< m/s: on the ground and slower than this = landed
+  double extra_time_s = 30.0;        ///< s beyond the planned flight before a timeout
+  /// m: the autonomous mission's planner keeps the vehicle's centre this far inside the world's
+  /// bounds (the vehicle's radius), and a flight whose centre leaves the bounds fails
+  double bounds_margin_m = 0.19;
   controllers::SafetyLimits safety;          ///< emergency triggers
   std::string emergency_action = "descend";  ///< "descend" (controlled descent) or "hover"
   double disturbance_force_std_n = 0.0;  ///< N, std of a seeded Ornstein-Uhlenbeck force (0: off)

@@ -387,6 +387,11 @@ FlightResult fly(const FlightSetup& s) {
         ++error_count;
         result.tracking_max_m = std::max(result.tracking_max_m, e);
       }
+      if (airborne && result.out_of_bounds_time_s < 0 &&
+          !Eigen::AlignedBox3d(s.world.bounds_min, s.world.bounds_max).contains(st.position)) {
+        result.out_of_bounds_time_s = t;
+        result.out_of_bounds_position = st.position;
+      }
       if (airborne) {
         result.path_length_m += (st.position - last_position).norm();
         result.max_speed_mps = std::max(result.max_speed_mps, speed);
@@ -467,7 +472,11 @@ FlightResult fly(const FlightSetup& s) {
       planned_map_version = result.map->version();
       // unknown space counts as free (optimistic) except near the vehicle (ManagerParams::
       // unknown_near_m): the check at 10 Hz replans it once seen
-      const planner::manager::MapView view = planner::manager::voxelMapView(*result.map);
+      // ... and the world's bounds, less the vehicle's radius, are blocked
+      const Eigen::Vector3d margin = Eigen::Vector3d::Constant(loop.bounds_margin_m);
+      const planner::manager::MapView view = planner::manager::voxelMapView(
+          *result.map,
+          Eigen::AlignedBox3d(s.world.bounds_min + margin, s.world.bounds_max - margin));
       const auto update_start = std::chrono::steady_clock::now();
       const auto report = manager.update(t, view);
       using planner::manager::UpdateOutcome;
@@ -567,6 +576,8 @@ FlightResult fly(const FlightSetup& s) {
   result.avg_speed_mps = result.flight_time_s > 0 ? result.path_length_m / result.flight_time_s : 0;
   if (result.collided) {
     result.failure_reason = "collision";
+  } else if (result.out_of_bounds_time_s >= 0) {
+    result.failure_reason = "out_of_bounds";
   } else if (emergency) {
     result.failure_reason = "emergency_" + emergency_reason;
   } else if (result.failure_reason.empty() && fsm.state() != FlightState::kLanded) {

@@ -78,8 +78,8 @@ struct FlightSetup {
 /// Outcome and metrics of a flight.
 struct FlightResult {
   bool success = false;
-  std::string failure_reason;  ///< "" on success; collision, timeout, no_plan, emergency_<why>,
-                               ///< not_at_goal
+  std::string failure_reason;  ///< "" on success; collision, out_of_bounds, timeout, no_plan,
+                               ///< emergency_<why>, not_at_goal
   std::string failure_detail;  ///< autonomous missions: the last planner problem, if any
   double sim_time_s = 0;       ///< simulated time until the run ended
   double flight_time_s = 0;    ///< take-off to landed
@@ -90,6 +90,8 @@ struct FlightResult {
   bool collided = false;
   std::string collision_with;  ///< obstacle source of the first collision
   double collision_time_s = -1;
+  double out_of_bounds_time_s = -1;  ///< first time the vehicle's centre left the world's bounds
+  Eigen::Vector3d out_of_bounds_position = Eigen::Vector3d::Zero();  ///< ... and where
   double max_speed_mps = 0;
   double path_length_m = 0;  ///< flown while airborne
   double avg_speed_mps = 0;  ///< path length / flight time

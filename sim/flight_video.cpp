@@ -100,14 +100,28 @@ render::Image renderTopView(const worlds::World& world, const FrameContext& fram
       if (c.z() >= 0.2 && boxes.size() < 40000) boxes.push_back(render::Box{c, half});
     });
   }
-  const std::vector<render::Polyline> overlays = pathOverlays(frame, 3.0);
+  std::vector<render::Polyline> overlays = pathOverlays(frame, 3.0);
+  {  // the world's bounds, in white near the ground: the region the mission must keep within
+    const Eigen::Vector3d lo = world.bounds_min, hi = world.bounds_max;
+    const double z = lo.z() + 0.05;
+    overlays.push_back(render::Polyline{{{lo.x(), lo.y(), z},
+                                         {hi.x(), lo.y(), z},
+                                         {hi.x(), hi.y(), z},
+                                         {lo.x(), hi.y(), z},
+                                         {lo.x(), lo.y(), z}},
+                                        {0.95f, 0.95f, 0.95f, 1.0f},
+                                        0.04});
+  }
   size_t geoms = boxes.size() + 1000;
   for (const auto& p : overlays) geoms += p.points.size();
   render::SceneRenderer renderer(model, width, height, static_cast<int>(geoms));
   render::View top;
   top.kind = render::View::Kind::kTop;
-  top.region_min = world.bounds_min;
-  top.region_max = world.bounds_max;
+  // the bounds and a margin of 3 % around them, so that their outline shows
+  const Eigen::Vector3d pad(0.03 * (world.bounds_max - world.bounds_min).head<2>().maxCoeff(),
+                            0.03 * (world.bounds_max - world.bounds_min).head<2>().maxCoeff(), 0);
+  top.region_min = world.bounds_min - pad;
+  top.region_max = world.bounds_max + pad;
   renderer.render(frame.world->data(), top, overlays, 0, 0, width, height, boxes);
   return renderer.read();
 }

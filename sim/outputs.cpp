@@ -47,6 +47,11 @@ nlohmann::json summaryJson(const FlightResult& r, const RunInfo& info) {
   j["avg_speed_mps"] = r.avg_speed_mps;
   j["path_length_m"] = r.path_length_m;
   j["final_position"] = {r.final_position.x(), r.final_position.y(), r.final_position.z()};
+  if (r.out_of_bounds_time_s >= 0) {
+    j["out_of_bounds_time_s"] = r.out_of_bounds_time_s;
+    j["out_of_bounds_position"] = {r.out_of_bounds_position.x(), r.out_of_bounds_position.y(),
+                                   r.out_of_bounds_position.z()};
+  }
   j["events"] = r.events.size();
   // the columns of the paper's Table I (planner figures are 0 without the autonomous mission)
   j["failure_detail"] = r.failure_detail;
@@ -136,6 +141,14 @@ void writeEvents(const std::string& path, const FlightResult& r) {
                           {"collision_ahead_t", e.collision_time},
                           {"position", {e.position.x(), e.position.y(), e.position.z()}},
                           {"attempts", e.attempts}}
+               .dump()
+        << "\n";
+  }
+  if (r.out_of_bounds_time_s >= 0) {
+    const Eigen::Vector3d& p = r.out_of_bounds_position;
+    out << nlohmann::json{{"t", r.out_of_bounds_time_s},
+                          {"type", "out_of_bounds"},
+                          {"position", {p.x(), p.y(), p.z()}}}
                .dump()
         << "\n";
   }

@@ -250,6 +250,43 @@ TEST_F(Cli, SweepSeedListsShardsResumeAndMerge) {
     EXPECT_EQ(field(added, key), field(runs2, key)) << key;
 }
 
+// the world's bounds: the autonomous mission takes the longer way round a wall inside them
+// (the shorter one, round the wall's near end, lies beyond them), and a flight that leaves
+// them fails as out_of_bounds with the time and position
+TEST_F(Cli, TheMissionKeepsWithinTheWorldsBoundsAndLeavingThemFails) {
+  const fs::path out = dir_ / "bounded";
+  const CliRun r = quadsim("fly --world " + world("bounded_wall.yaml") +
+                           " --planner mjps --quiet --out " + out.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  std::istringstream rows(readFile(out / "timeline.csv"));
+  std::string row;
+  std::getline(rows, row);  // header: t,state,x,y,z,...
+  double y_min = 1e9, y_max = -1e9;
+  while (std::getline(rows, row)) {
+    std::istringstream cells(row);
+    std::string t, state, x, y;
+    std::getline(cells, t, ',');
+    std::getline(cells, state, ',');
+    std::getline(cells, x, ',');
+    std::getline(cells, y, ',');
+    y_min = std::min(y_min, std::stod(y));
+    y_max = std::max(y_max, std::stod(y));
+  }
+  EXPECT_GE(y_min, -1.5) << "left the bounds round the wall's near end";
+  EXPECT_GT(y_max, 4.0) << "round the wall's far end";
+  // a figure-8 (6 m x 2 m) in bounds of 4 m x 4 m
+  const std::string small =
+      write("small.yaml", "bounds: {min: [-2, -2, 0], max: [2, 2, 3]}\ngoal: [1, 0, 1]\n");
+  const fs::path out8 = dir_ / "figure8";
+  const CliRun f =
+      quadsim("fly --world " + small + " --reference figure8 --quiet --out " + out8.string());
+  EXPECT_EQ(f.code, 3) << f.output;
+  const std::string summary = readFile(out8 / "summary.json");
+  EXPECT_NE(summary.find("\"failure_reason\": \"out_of_bounds\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"out_of_bounds_time_s\""), std::string::npos) << summary;
+  EXPECT_NE(readFile(out8 / "events.jsonl").find("\"type\":\"out_of_bounds\""), std::string::npos);
+}
+
 // quadsim config --yaml writes the whole configuration, numbers exactly, as YAML that --config
 // loads back to the same configuration
 TEST_F(Cli, ConfigYamlLoadsBackToTheSameConfiguration) {
