@@ -26,16 +26,6 @@ std::vector<std::string> parsePlannerList(const std::string& text, const std::st
   return names;
 }
 
-std::pair<long, long> parseSeedRange(const std::string& text, const std::string& flag) {
-  long first = 0, last = 0;
-  char dash = 0;
-  std::istringstream in(text);
-  if (!(in >> first >> dash >> last) || dash != '-' || first < 0 || last < first ||
-      last - first > 100000)
-    throw worlds::InputError(flag + ": expected A-B with 0 <= A <= B (got '" + text + "')");
-  return {first, last};
-}
-
 namespace {
 // a whole non-negative decimal number below 2^53, the whole of `text`
 bool wholeNumber(const std::string& text, long& value) {
@@ -72,6 +62,16 @@ std::vector<long> parseSeedList(const std::string& text, const std::string& flag
     }
   }
   return seeds;
+}
+
+std::pair<long, long> parseSeedRange(const std::string& text, const std::string& flag) {
+  const size_t dash = text.find('-');
+  long first = 0, last = 0;
+  if (dash == std::string::npos || !wholeNumber(text.substr(0, dash), first) ||
+      !wholeNumber(text.substr(dash + 1), last) || last < first || last - first > 100000)
+    throw worlds::InputError(flag + ": expected A-B with 0 <= A <= B < 2^53 and at most 100,001 " +
+                             "seeds (got '" + text + "')");
+  return {first, last};
 }
 
 std::pair<int, int> parseShard(const std::string& text, const std::string& flag) {

@@ -14,7 +14,8 @@ namespace quadsim::sim {
 std::vector<std::string> parsePlannerList(const std::string& text,
                                           const std::string& flag = "--planner");
 
-/// "A-B" with 0 <= A <= B and at most 100,001 seeds: the first and last seed.
+/// "A-B" with 0 <= A <= B < 2^53 and at most 100,001 seeds, nothing else: the first and last
+/// seed.
 std::pair<long, long> parseSeedRange(const std::string& text, const std::string& flag = "--seeds");
 
 /// "1-100,205,300-310": seeds and ranges A-B (0 <= A <= B < 2^53), each seed once, at most

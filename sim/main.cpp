@@ -32,6 +32,16 @@ namespace fs = std::filesystem;
 
 constexpr int kExitOk = 0, kExitInternal = 1, kExitBadInput = 2, kExitMissionFailed = 3;
 
+// a seed or a count: digits only (CLI11 would wrap -1 round to 2^64 - 1 for unsigned options)
+const CLI::Validator kWholeNumber(
+    [](std::string& text) {
+      const bool digits =
+          !text.empty() && text.size() <= 19 &&
+          std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+      return digits ? std::string() : "must be a whole number >= 0 (got '" + text + "')";
+    },
+    "UINT");
+
 struct FlyOptions {
   std::string world, reference = "waypoints", video, out = "out/fly", config, model, planner;
   bool planner_given = false;  // --planner was given (possibly empty)
@@ -71,7 +81,9 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
     setup.config.planner.planner = names.front();
     setup.reference = sim::ReferenceKind::kPlanner;
   }
-  if (o.duration < 0) throw worlds::InputError("--duration: must be >= 0");
+  // (NaN fails the comparison: refused too)
+  if (!(o.duration >= 0 && o.duration <= 3600))
+    throw worlds::InputError("--duration: must be a number of seconds in [0, 3600] (0: config)");
   setup.duration_s = o.duration;
   setup.seed = o.seed;
   if (!o.model.empty()) setup.model_path = o.model;
@@ -173,7 +185,9 @@ int main(int argc, char** argv) {
   fly_cmd->add_option("--duration", fly.duration, "mission duration for hover, s (0: config)");
   fly_cmd->add_option("--video", fly.video, "write an MP4 video to this file");
   fly_cmd->add_option("--out", fly.out, "output directory")->capture_default_str();
-  fly_cmd->add_option("--seed", fly.seed, "random seed")->capture_default_str();
+  fly_cmd->add_option("--seed", fly.seed, "random seed")
+      ->check(kWholeNumber)
+      ->capture_default_str();
   fly_cmd->add_option("--config", fly.config, "YAML config file (see `quadsim config`)");
   fly_cmd->add_option("--set", fly.sets, "override a config key: key.path=value (repeatable)");
   fly_cmd->add_option("--model", fly.model, "vehicle MJCF (default: models/quadrotor.xml)");
@@ -226,7 +240,9 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--out", eval.out, "output directory (map_eval.json)")
       ->capture_default_str();
   eval_cmd->add_option("--video", eval.video, "write an MP4 video to this file");
-  eval_cmd->add_option("--seed", eval.seed, "random seed")->capture_default_str();
+  eval_cmd->add_option("--seed", eval.seed, "random seed")
+      ->check(kWholeNumber)
+      ->capture_default_str();
   eval_cmd->add_option("--config", eval.config, "YAML config file");
   eval_cmd->add_option("--set", eval.sets, "override a config key: key.path=value (repeatable)");
   eval_cmd->add_flag("--quiet", eval.quiet, "no progress line");
@@ -238,7 +254,9 @@ int main(int argc, char** argv) {
   std::string world_type = "forest", world_out;
   CLI::App* random_cmd = world_cmd->add_subcommand("random", "generate a seeded random world");
   random_cmd->add_option("--type", world_type, "world type (forest)")->capture_default_str();
-  random_cmd->add_option("--seed", forest.seed, "random seed")->capture_default_str();
+  random_cmd->add_option("--seed", forest.seed, "random seed")
+      ->check(kWholeNumber)
+      ->capture_default_str();
   random_cmd->add_option("--density", forest.density, "pillars per m²")->capture_default_str();
   random_cmd->add_option("--length", forest.length, "forest length along x, m")
       ->capture_default_str();
@@ -295,6 +313,7 @@ int main(int argc, char** argv) {
       ->add_option("--movingai", bench_scen, "a Moving AI .3dscen file (its .3dmap beside it)")
       ->check(CLI::ExistingFile);
   bench_search->add_option("--limit", bench_limit, "only the first N problems (0: all)")
+      ->check(kWholeNumber)
       ->capture_default_str();
   bench_search->add_option("--json", bench_json, "write results to this JSON file")->required();
   int bench_trials = 100;
@@ -349,11 +368,12 @@ int main(int argc, char** argv) {
       }
       const std::string yaml = worlds::toYaml(worlds::randomForest(forest));
       if (world_out.empty()) {
-        std::cout << yaml;
+        std::cout << yaml << std::flush;
+        if (!std::cout) throw worlds::InputError("standard output: write failed");
       } else {
         std::ofstream out(world_out);
         out << yaml;
-        if (!out) throw std::runtime_error(world_out + ": write failed");
+        if (!out) throw worlds::InputError(world_out + ": cannot write");
         std::printf("wrote %s\n", world_out.c_str());
       }
       return kExitOk;

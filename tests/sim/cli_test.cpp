@@ -287,6 +287,31 @@ TEST_F(Cli, TheMissionKeepsWithinTheWorldsBoundsAndLeavingThemFails) {
   EXPECT_NE(readFile(out8 / "events.jsonl").find("\"type\":\"out_of_bounds\""), std::string::npos);
 }
 
+// values a user cannot mean: exit 2 with the flag named, before anything runs
+TEST_F(Cli, NumbersOutOfRangeAreBadInput) {
+  const std::string empty = world("empty.yaml");
+  const std::string out = " --out " + (dir_ / "none").string();
+  for (const std::string& args :
+       {"fly --world " + empty + " --reference hover --duration inf --quiet" + out,
+        "fly --world " + empty + " --reference hover --duration nan --quiet" + out,
+        "fly --world " + empty + " --reference hover --duration 1e6 --quiet" + out,
+        "fly --world " + empty + " --seed -1 --quiet" + out, std::string("world random --seed -1"),
+        "bench search --limit -5 --json " + (dir_ / "none.json").string(),
+        "tables --seeds 9223372036854775806-9223372036854775807 --quiet" + out,
+        "tables --seeds 1-1x --quiet" + out}) {
+    const CliRun r = quadsim(args);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.output;
+    EXPECT_TRUE(r.output.find("--duration") != std::string::npos ||
+                r.output.find("--seed") != std::string::npos ||
+                r.output.find("--limit") != std::string::npos)
+        << args << ": " << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "none"));
+  EXPECT_FALSE(fs::exists(dir_ / "none.json"));
+  // output that cannot be written is not lost silently
+  EXPECT_EQ(quadsim("world random --seed 3 > /dev/full").code, 2);
+}
+
 // quadsim config --yaml writes the whole configuration, numbers exactly, as YAML that --config
 // loads back to the same configuration
 TEST_F(Cli, ConfigYamlLoadsBackToTheSameConfiguration) {
