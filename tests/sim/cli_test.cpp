@@ -287,6 +287,17 @@ TEST_F(Cli, TheMissionKeepsWithinTheWorldsBoundsAndLeavingThemFails) {
   EXPECT_NE(readFile(out8 / "events.jsonl").find("\"type\":\"out_of_bounds\""), std::string::npos);
 }
 
+// the demo's world: the mission sees the pillars on its way and replans round them
+TEST_F(Cli, TheDemoMissionReplansRoundThePillarsOnItsWay) {
+  const fs::path out = dir_ / "demo";
+  const CliRun r = quadsim("fly --world " + world("demo.yaml") + " --planner mjps --quiet --out " +
+                           out.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  const std::string summary = readFile(out / "summary.json");
+  EXPECT_NE(summary.find("\"collided\": false"), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("\"replans\": 0,"), std::string::npos) << summary;
+}
+
 // values a user cannot mean: exit 2 with the flag named, before anything runs
 TEST_F(Cli, NumbersOutOfRangeAreBadInput) {
   const std::string empty = world("empty.yaml");
