@@ -182,7 +182,7 @@ std::vector<Field> fields(Config& c) {
   f.push_back(number("perception.camera.noise_baseline_m", &cam.noise_baseline_m, 0.001, 1,
                      "m, stereo baseline"));
   f.push_back(number("perception.camera.dropout", &cam.dropout, 0, 0.99,
-                     "probability of a pixel without return"));
+                     "probability of a pixel without a measurement (the map skips it)"));
   f.push_back(number("perception.camera.quantization_m", &cam.quantization_m, 0, 0.5,
                      "m, depth step (0: none)"));
   planner::map::VoxelMapParams& m = pc.map;

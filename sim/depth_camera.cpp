@@ -1,5 +1,7 @@
 #include "sim/depth_camera.hpp"
 
+#include <limits>
+
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -53,21 +55,24 @@ void DepthCamera::capture(DepthFrame& frame) {
   gl_->makeCurrent();
   renderer_->render(world_.data(), config_.max_range_m, frame.image.depth);
 
-  // optional stereo noise: axial noise growing with z², dropout, quantization
-  if (config_.noise) {
+  // optional dropout (pixels without a measurement: NaN, which the map skips) and stereo noise:
+  // axial noise growing with z², quantization; a noisy depth outside the range is no measurement
+  if (config_.dropout > 0 || config_.noise) {
     std::normal_distribution<float> normal(0.0f, 1.0f);
     std::uniform_real_distribution<float> uniform(0.0f, 1.0f);
     const double k = config_.noise_subpixel / (intrinsics_.fx * config_.noise_baseline_m);
+    const float unmeasured = std::numeric_limits<float>::quiet_NaN();
     for (float& z : frame.image.depth) {
       if (z <= 0) continue;
       if (config_.dropout > 0 && uniform(rng_) < config_.dropout) {
-        z = 0;
+        z = unmeasured;
         continue;
       }
+      if (!config_.noise) continue;
       z += static_cast<float>(k * z * z) * normal(rng_);
       if (config_.quantization_m > 0)
         z = std::round(z / config_.quantization_m) * config_.quantization_m;
-      if (z <= 0 || z > config_.max_range_m) z = 0;
+      if (z <= 0 || z > config_.max_range_m) z = unmeasured;
     }
   }
 

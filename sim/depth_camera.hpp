@@ -32,8 +32,9 @@ struct DepthCameraConfig {
   bool noise = false;
   double noise_subpixel = 0.08;    ///< px, disparity error
   double noise_baseline_m = 0.05;  ///< m, stereo baseline (D435: 50 mm)
-  double dropout = 0.0;            ///< probability of a pixel without return [0, 1)
-  double quantization_m = 0.0;     ///< m, depth step (0: none)
+  double dropout = 0.0;         ///< probability of a pixel without a measurement (NaN) [0, 1), also
+                                ///< without noise
+  double quantization_m = 0.0;  ///< m, depth step (0: none)
 };
 
 /// One captured frame.

@@ -24,7 +24,9 @@ struct CameraIntrinsics {
 };
 
 /// A depth image: planar depth along the optical axis in metres, row-major from the top-left.
-/// A value that is not finite or <= 0 means "no return" (nothing within the sensor's range).
+/// NaN means "no measurement" (a dropped-out pixel, a failed stereo match): the map skips the
+/// pixel. Any other value that is not finite, or <= 0, means "no return" (nothing within the
+/// sensor's range): the map clears the ray up to the range.
 struct DepthImage {
   int width = 0, height = 0;
   std::vector<float> depth;  ///< m, width * height values

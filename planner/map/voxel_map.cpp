@@ -97,13 +97,15 @@ void castRow(int n, const RowGeometry& g, const float* __restrict depth,
   for (int u = 0; u < n; ++u) {
     const float z = depth[u];
     const bool valid = (z > 0) & (z <= max_range);  // false for NaN too
+    const bool unmeasured = z != z;                 // NaN: no measurement, skipped as too near
     const float t = valid ? z : max_range;
     const float x = rayEnd(cx, t, cdx[u], rx), y = rayEnd(cy, t, cdy[u], ry),
                 w = rayEnd(cz, t, cdz[u], rz);
     const int slot = (floorInt(x) & mask_x) | ((floorInt(y) & mask_y) << shift_y) |
                      ((floorInt(w) & mask_z) << shift_z);
     const bool outside = (x > hx) | (x < lx) | (y > hy) | (y < ly) | (w > hz) | (w < lz);
-    const int cls = int{valid} | (int{valid & (z < min_range)} << 1) | (int{outside} << 2);
+    const int cls =
+        int{valid} | (int{(valid & (z < min_range)) | unmeasured} << 1) | (int{outside} << 2);
     ends[u] = static_cast<std::uint32_t>(slot) | (static_cast<std::uint32_t>(cls) << kClassShift);
   }
   constexpr std::uint32_t kTooNear = std::uint32_t{2} << kClassShift;

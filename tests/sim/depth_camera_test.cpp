@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <random>
 
 #include "worlds/loader.hpp"
@@ -97,6 +99,34 @@ TEST(DepthCamera, NoiseGrowsWithTheSquareOfDepthAndIsSeeded) {
   EXPECT_NEAR(sigma, expected, 0.15 * expected);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
+}
+
+// dropout works without the noise model: about that share of the wall's pixels become NaN (no
+// measurement, which the map skips), and the others keep their depth
+TEST(DepthCamera, DropoutMarksPixelsUnmeasuredWithoutNoise) {
+  worlds::World world;
+  world.bounds_min = Eigen::Vector3d(-5, -5, 0);
+  world.bounds_max = Eigen::Vector3d(10, 5, 5);
+  world.walls.push_back(
+      worlds::Wall{Eigen::Vector2d(4.0, -5), Eigen::Vector2d(4.0, 5), 5.0, 0.2, 0.0});
+  MujocoWorld mw(world, defaultModelPath(), 1000);
+  DepthCameraConfig config;
+  config.dropout = 0.2;
+  config.max_range_m = 10.0;
+  place(mw, Eigen::Vector3d(0, 0, 2.0), 0.0);
+  DepthCamera camera(mw, config, 1);
+  const DepthFrame f = camera.capture();
+  int nan = 0, kept = 0, n = 0;
+  for (int v = 200; v < 280; ++v)
+    for (int u = 280; u < 360; ++u, ++n) {
+      const float z = f.image.at(u, v);
+      if (std::isnan(z))
+        ++nan;
+      else if (std::abs(z - 3.81f) < 0.02f)
+        ++kept;
+    }
+  EXPECT_NEAR(double(nan) / n, 0.2, 0.03);
+  EXPECT_EQ(nan + kept, n);
 }
 
 TEST(DepthCamera, CaptureIntoAReusedFrameEqualsAFreshCapture) {

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <set>
 
 namespace quadsim::planner::map {
@@ -92,6 +93,24 @@ TEST(VoxelMap, ObstacleSeenThenGoneIsCleared) {
   EXPECT_GT(map.version(), version);
   EXPECT_FALSE(map.inflatedOccupied(Eigen::Vector3d(2.85, 0.0, 1.0)));
   EXPECT_EQ(map.state(Eigen::Vector3d(4.5, 0.0, 1.0)), Occupancy::kFree);  // cleared to max range
+}
+
+// a pixel without a measurement (NaN: dropout, a failed stereo match) changes nothing, while one
+// without a return (0, +inf) clears its ray to the range
+TEST(VoxelMap, PixelsWithoutAMeasurementLeaveTheMapAlone) {
+  VoxelMap map(smallMap(), Eigen::Vector3d(0, 0, 1));
+  const auto T = lookingAlongX(Eigen::Vector3d(0, 0, 1));
+  for (int i = 0; i < 10; ++i) map.integrate(wall(kCamera, 3.0f), kCamera, T);
+  ASSERT_EQ(map.state(Eigen::Vector3d(3.02, 0.0, 1.0)), Occupancy::kOccupied);
+  const std::uint64_t version = map.version();
+  for (int i = 0; i < 20; ++i)
+    map.integrate(wall(kCamera, std::numeric_limits<float>::quiet_NaN()), kCamera, T);
+  EXPECT_EQ(map.version(), version);
+  EXPECT_EQ(map.state(Eigen::Vector3d(3.02, 0.0, 1.0)), Occupancy::kOccupied);
+  EXPECT_EQ(map.state(Eigen::Vector3d(4.5, 0.0, 1.0)), Occupancy::kUnknown);
+  for (int i = 0; i < 20; ++i)
+    map.integrate(wall(kCamera, std::numeric_limits<float>::infinity()), kCamera, T);
+  EXPECT_EQ(map.state(Eigen::Vector3d(3.02, 0.0, 1.0)), Occupancy::kFree);
 }
 
 // core_clearing: a ray that crosses only the corner of an occupied voxel (an obstacle's
