@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "planner/manager/planner.hpp"
+#include "worlds/forest.hpp"
 #include "worlds/yaml_util.hpp"
 
 namespace quadsim::sim {
@@ -82,6 +83,16 @@ std::pair<int, int> parseShard(const std::string& text, const std::string& flag)
     throw worlds::InputError(flag + ": expected K/N with 1 <= K <= N <= 10000 (got '" + text +
                              "')");
   return {static_cast<int>(k), static_cast<int>(n)};
+}
+
+void checkForestDensity(double density, const std::string& flag) {
+  worlds::ForestParams forest;
+  forest.density = density;
+  try {
+    worlds::validate(forest);
+  } catch (const std::invalid_argument& e) {
+    throw worlds::InputError(flag + ": " + e.what());
+  }
 }
 
 std::pair<double, double> wilsonInterval(int k, int n) {

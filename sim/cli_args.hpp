@@ -26,6 +26,10 @@ std::vector<long> parseSeedList(const std::string& text, const std::string& flag
 /// K-th on.
 std::pair<int, int> parseShard(const std::string& text, const std::string& flag = "--shard");
 
+/// Checks a random forest's density (pillars per m², worlds::validate(ForestParams)); the error
+/// names `flag`.
+void checkForestDensity(double density, const std::string& flag = "--density");
+
 /// Wilson score interval of k successes in n trials at 95 % ({0, 1} for n = 0).
 std::pair<double, double> wilsonInterval(int k, int n);
 

@@ -429,6 +429,13 @@ void validate(const Config& c) {
   }
 }
 
+Config loadConfig(const std::string& file, const std::vector<std::string>& sets) {
+  Config config;
+  if (!file.empty()) applyConfigFile(config, file);
+  for (const std::string& s : sets) applySet(config, s);
+  return config;
+}
+
 std::string configYaml(Config& config) {
   // the dotted keys as nested maps, each value as listFields() prints it (numbers exactly)
   struct Node {

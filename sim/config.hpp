@@ -94,6 +94,10 @@ void applyConfigFile(Config& config, const std::string& path);
 /// Applies YAML text (used by applyConfigFile and tests); `file` names it in messages.
 void applyConfigText(Config& config, const std::string& text, const std::string& file);
 
+/// A default configuration with the YAML file `file` (none when empty) and then the `sets`
+/// ("key.path=value") applied. Throws worlds::InputError.
+Config loadConfig(const std::string& file, const std::vector<std::string>& sets);
+
 /// Applies one "key.path=value" override. Throws worlds::InputError naming the key.
 void applySet(Config& config, const std::string& assignment);
 

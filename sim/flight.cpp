@@ -150,6 +150,10 @@ FlightResult fly(const FlightSetup& s) {
   const auto wall_start = std::chrono::steady_clock::now();
   const Config& cfg = s.config;
   const LoopConfig& loop = cfg.loop;
+  const Eigen::AlignedBox3d world_bounds(s.world.bounds_min, s.world.bounds_max);
+  const Eigen::Vector3d bounds_margin = Eigen::Vector3d::Constant(loop.bounds_margin_m);
+  const Eigen::AlignedBox3d planning_bounds(s.world.bounds_min + bounds_margin,
+                                            s.world.bounds_max - bounds_margin);
   validate(cfg);
 
   // the model, controller and ground-truth geometry
@@ -387,8 +391,7 @@ FlightResult fly(const FlightSetup& s) {
         ++error_count;
         result.tracking_max_m = std::max(result.tracking_max_m, e);
       }
-      if (airborne && result.out_of_bounds_time_s < 0 &&
-          !Eigen::AlignedBox3d(s.world.bounds_min, s.world.bounds_max).contains(st.position)) {
+      if (airborne && result.out_of_bounds_time_s < 0 && !world_bounds.contains(st.position)) {
         result.out_of_bounds_time_s = t;
         result.out_of_bounds_position = st.position;
       }
@@ -473,10 +476,8 @@ FlightResult fly(const FlightSetup& s) {
       // unknown space counts as free (optimistic) except near the vehicle (ManagerParams::
       // unknown_near_m): the check at 10 Hz replans it once seen
       // ... and the world's bounds, less the vehicle's radius, are blocked
-      const Eigen::Vector3d margin = Eigen::Vector3d::Constant(loop.bounds_margin_m);
-      const planner::manager::MapView view = planner::manager::voxelMapView(
-          *result.map,
-          Eigen::AlignedBox3d(s.world.bounds_min + margin, s.world.bounds_max - margin));
+      const planner::manager::MapView view =
+          planner::manager::voxelMapView(*result.map, planning_bounds);
       const auto update_start = std::chrono::steady_clock::now();
       const auto report = manager.update(t, view);
       using planner::manager::UpdateOutcome;

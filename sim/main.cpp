@@ -51,25 +51,12 @@ struct FlyOptions {
   bool quiet = false;
 };
 
-sim::Config loadConfig(const std::string& file, const std::vector<std::string>& sets) {
-  sim::Config config;
-  if (!file.empty()) sim::applyConfigFile(config, file);
-  for (const std::string& s : sets) sim::applySet(config, s);
-  return config;
-}
-
-void makeDirectory(const std::string& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw worlds::InputError(dir + ": cannot create directory: " + ec.message());
-}
-
 int runFly(const FlyOptions& o, bool evaluate_map = false) {
   sim::FlightSetup setup;
   setup.world = worlds::loadWorld(o.world);
   if (const std::string problem = worlds::startGoalProblem(setup.world); !problem.empty())
     throw worlds::InputError(o.world + ": " + problem);
-  setup.config = loadConfig(o.config, o.sets);
+  setup.config = sim::loadConfig(o.config, o.sets);
   if (evaluate_map) {
     setup.config.perception.enabled = true;
     setup.record_depth_returns = true;
@@ -87,12 +74,12 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
   setup.duration_s = o.duration;
   setup.seed = o.seed;
   if (!o.model.empty()) setup.model_path = o.model;
-  makeDirectory(o.out);
+  sim::makeDirectory(o.out);
 
   std::optional<sim::FlightVideo> video;
   if (!o.video.empty()) {
     if (fs::path(o.video).has_parent_path())
-      makeDirectory(fs::path(o.video).parent_path().string());
+      sim::makeDirectory(fs::path(o.video).parent_path().string());
     video.emplace(o.video, setup.config.video, setup.world);
     setup.frame_rate_hz = setup.config.video.fps;
     setup.on_frame = [&](const sim::FrameContext& f) { video->onFrame(f); };
@@ -387,7 +374,7 @@ int main(int argc, char** argv) {
       return kExitOk;
     }
     if (config_cmd->parsed()) {
-      sim::Config config = loadConfig(config_file, config_sets);
+      sim::Config config = sim::loadConfig(config_file, config_sets);
       if (config_yaml) {
         std::fputs(sim::configYaml(config).c_str(), stdout);
         return std::fflush(stdout) == 0 && !std::ferror(stdout) ? kExitOk : kExitInternal;

@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <stdexcept>
+
+#include "worlds/yaml_util.hpp"
 
 namespace quadsim::sim {
 namespace {
@@ -71,6 +74,12 @@ nlohmann::json timingJson(const FlightResult& r) {
   return {{"wall_time_s", r.wall_time_s},
           {"sim_time_s", r.sim_time_s},
           {"real_time_factor", r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0}};
+}
+
+void makeDirectory(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw worlds::InputError(dir + ": cannot create directory: " + ec.message());
 }
 
 std::string sourceCommit() {

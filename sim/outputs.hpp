@@ -27,6 +27,9 @@ nlohmann::json timingJson(const FlightResult& result);
 /// or "unknown" outside a git checkout.
 std::string sourceCommit();
 
+/// Creates `dir` and its parents. Throws worlds::InputError naming it when that fails.
+void makeDirectory(const std::string& dir);
+
 /// Median of `values` (0 for none).
 double median(std::vector<double> values);
 

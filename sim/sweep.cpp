@@ -37,12 +37,6 @@ const char* const kColumns[] = {
 using RunKey = std::pair<long, std::string>;  // seed, planner
 RunKey keyOf(const json& run) { return {run.at("seed").get<long>(), run.at("planner")}; }
 
-void makeDirectory(const fs::path& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw worlds::InputError(dir.string() + ": cannot create directory: " + ec.message());
-}
-
 // the run lines of DIR/runs.jsonl (none when it is absent)
 std::vector<json> readRuns(const fs::path& dir) {
   std::vector<json> runs;
@@ -183,7 +177,7 @@ json flyOne(long seed, const std::string& name, double density, const Config& co
   if (!r.success) {
     // what is needed to replay it: quadsim fly --world DIR/PLANNER/seed_N/world.yaml --planner P
     const fs::path dir = out / name / ("seed_" + std::to_string(seed));
-    makeDirectory(dir);
+    makeDirectory(dir.string());
     std::ofstream(dir / "world.yaml") << worlds::toYaml(setup.world);
     writeJson((dir / "summary.json").string(), j);
     writeTimeline((dir / "timeline.csv").string(), r);
@@ -201,7 +195,7 @@ void copyReplays(const fs::path& from, const fs::path& to, const std::set<RunKey
   for (const RunKey& k : keep) {
     const fs::path rel = fs::path(k.second) / ("seed_" + std::to_string(k.first));
     if (!fs::exists(from / rel)) continue;
-    makeDirectory(to / rel);
+    makeDirectory((to / rel).string());
     std::error_code ec;
     fs::copy(from / rel, to / rel,
              fs::copy_options::recursive | fs::copy_options::overwrite_existing, ec);
@@ -225,16 +219,8 @@ int runSweep(const SweepOptions& o, const std::string& self) {
   }
   if (o.jobs < 1 || o.jobs > 64) throw worlds::InputError("--jobs: must be in [1, 64]");
   if (o.resume && o.force) throw worlds::InputError("--resume and --force: choose one");
-  worlds::ForestParams check;
-  check.density = o.density;
-  try {
-    worlds::validate(check);
-  } catch (const std::invalid_argument& e) {
-    throw worlds::InputError(std::string("--density: ") + e.what());
-  }
-  Config config;
-  if (!o.config.empty()) applyConfigFile(config, o.config);
-  for (const std::string& s : o.sets) applySet(config, s);
+  checkForestDensity(o.density);
+  Config config = loadConfig(o.config, o.sets);
   validate(config);
   const std::string config_yaml = configYaml(config);
   const fs::path out(o.out);
@@ -255,7 +241,7 @@ int runSweep(const SweepOptions& o, const std::string& self) {
     }
   }
   if (o.force) removeSweep(out);
-  makeDirectory(out);
+  makeDirectory(out.string());
   {
     std::ofstream cfg(out / "config.yaml");
     cfg << config_yaml;
@@ -284,7 +270,7 @@ int runSweep(const SweepOptions& o, const std::string& self) {
       for (size_t i = static_cast<size_t>(k); i < left.size(); i += static_cast<size_t>(n))
         mine.push_back(left[i]);
       const fs::path dir = out / "jobs" / ("job_" + std::to_string(k + 1));
-      makeDirectory(dir);
+      makeDirectory(dir.string());
       queue.push_back(Job{"seeds " + seedListText(mine),
                           {"sweep", "--seeds", seedListText(mine), "--planner", o.planner,
                            "--density", std::to_string(o.density), "--out", dir.string(),
@@ -388,7 +374,7 @@ int mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir
   if (holdsSweep(out) && !force)
     throw worlds::InputError(out_dir + ": holds an earlier sweep (--force to replace it)");
   if (force) removeSweep(out);
-  makeDirectory(out);
+  makeDirectory(out.string());
   std::sort(all.begin(), all.end(),
             [](const json& a, const json& b) { return keyOf(a) < keyOf(b); });
   {

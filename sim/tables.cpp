@@ -76,23 +76,12 @@ int runTables(const TablesOptions& options, const std::string& self) {
   // every input checked before anything is written
   const std::vector<std::string> planners = parsePlannerList(o.planners);
   const auto [first, last] = parseSeedRange(o.seeds);
-  worlds::ForestParams forest;
-  forest.density = o.density;
-  try {
-    worlds::validate(forest);
-  } catch (const std::invalid_argument& e) {
-    throw worlds::InputError(std::string("--density: ") + e.what());
-  }
+  checkForestDensity(o.density);
   const worlds::World table1_world = worlds::loadWorld(o.world);
   if (const std::string problem = worlds::startGoalProblem(table1_world); !problem.empty())
     throw worlds::InputError(o.world + ": " + problem);
   if (o.jobs < 1 || o.jobs > 64) throw worlds::InputError("--jobs: must be in [1, 64]");
-  {
-    Config config;
-    if (!o.config.empty()) applyConfigFile(config, o.config);
-    for (const std::string& s : o.sets) applySet(config, s);
-    validate(config);
-  }
+  validate(loadConfig(o.config, o.sets));
   if (std::system("gnuplot --version > /dev/null 2>&1") != 0)
     throw worlds::InputError(
         "tables: gnuplot not found (tables.png needs it; scripts/setup-deps.sh installs "

@@ -64,13 +64,18 @@ TEST(DepthCamera, RenderedDepthAgreesWithMjRay) {
   EXPECT_GE(compared, returns * 97 / 100) << compared << " of " << returns;
 }
 
-TEST(DepthCamera, NoiseGrowsWithTheSquareOfDepthAndIsSeeded) {
+// a wall across x = 4 m (face at 3.9 m), 5 m high
+worlds::World wallAhead() {
   worlds::World world;
   world.bounds_min = Eigen::Vector3d(-5, -5, 0);
   world.bounds_max = Eigen::Vector3d(10, 5, 5);
   world.walls.push_back(
       worlds::Wall{Eigen::Vector2d(4.0, -5), Eigen::Vector2d(4.0, 5), 5.0, 0.2, 0.0});
-  MujocoWorld mw(world, defaultModelPath(), 1000);
+  return world;
+}
+
+TEST(DepthCamera, NoiseGrowsWithTheSquareOfDepthAndIsSeeded) {
+  MujocoWorld mw(wallAhead(), defaultModelPath(), 1000);
   DepthCameraConfig config;
   config.noise = true;
   config.max_range_m = 10.0;
@@ -104,12 +109,7 @@ TEST(DepthCamera, NoiseGrowsWithTheSquareOfDepthAndIsSeeded) {
 // dropout works without the noise model: about that share of the wall's pixels become NaN (no
 // measurement, which the map skips), and the others keep their depth
 TEST(DepthCamera, DropoutMarksPixelsUnmeasuredWithoutNoise) {
-  worlds::World world;
-  world.bounds_min = Eigen::Vector3d(-5, -5, 0);
-  world.bounds_max = Eigen::Vector3d(10, 5, 5);
-  world.walls.push_back(
-      worlds::Wall{Eigen::Vector2d(4.0, -5), Eigen::Vector2d(4.0, 5), 5.0, 0.2, 0.0});
-  MujocoWorld mw(world, defaultModelPath(), 1000);
+  MujocoWorld mw(wallAhead(), defaultModelPath(), 1000);
   DepthCameraConfig config;
   config.dropout = 0.2;
   config.max_range_m = 10.0;

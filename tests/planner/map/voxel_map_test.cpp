@@ -74,10 +74,16 @@ TEST(VoxelMap, TwoHitsAreNotYetOccupied) {
             Occupancy::kFree);  // p = 0.5 + evidence < 0.8
 }
 
-TEST(VoxelMap, ObstacleSeenThenGoneIsCleared) {
+// a map that has seen a wall 3 m ahead of the camera pose T ten times (occupied at its clamp)
+VoxelMap wallSeenTenTimes(const Eigen::Isometry3d& T) {
   VoxelMap map(smallMap(), Eigen::Vector3d(0, 0, 1));
-  const auto T = lookingAlongX(Eigen::Vector3d(0, 0, 1));
   for (int i = 0; i < 10; ++i) map.integrate(wall(kCamera, 3.0f), kCamera, T);
+  return map;
+}
+
+TEST(VoxelMap, ObstacleSeenThenGoneIsCleared) {
+  const auto T = lookingAlongX(Eigen::Vector3d(0, 0, 1));
+  VoxelMap map = wallSeenTenTimes(T);
   ASSERT_EQ(map.state(Eigen::Vector3d(3.02, 0.0, 1.0)), Occupancy::kOccupied);
   const std::uint64_t version = map.version();
   // the obstacle moves away: no returns, free space up to the 5 m range
@@ -98,9 +104,8 @@ TEST(VoxelMap, ObstacleSeenThenGoneIsCleared) {
 // a pixel without a measurement (NaN: dropout, a failed stereo match) changes nothing, while one
 // without a return (0, +inf) clears its ray to the range
 TEST(VoxelMap, PixelsWithoutAMeasurementLeaveTheMapAlone) {
-  VoxelMap map(smallMap(), Eigen::Vector3d(0, 0, 1));
   const auto T = lookingAlongX(Eigen::Vector3d(0, 0, 1));
-  for (int i = 0; i < 10; ++i) map.integrate(wall(kCamera, 3.0f), kCamera, T);
+  VoxelMap map = wallSeenTenTimes(T);
   ASSERT_EQ(map.state(Eigen::Vector3d(3.02, 0.0, 1.0)), Occupancy::kOccupied);
   const std::uint64_t version = map.version();
   for (int i = 0; i < 20; ++i)
