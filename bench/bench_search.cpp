@@ -15,6 +15,7 @@
 #include "planner/search/mjps.hpp"
 #include "planner/search/movingai.hpp"
 #include "sim/outputs.hpp"
+#include "worlds/yaml_util.hpp"
 
 namespace quadsim::bench {
 namespace {
@@ -47,11 +48,21 @@ int runSearchBenchmark(const std::string& scen_path, const std::string& json_pat
 
   // Moving AI: every problem (or the first `limit`), A* and JPS on the same problems
   if (!scen_path.empty()) {
-    const auto problems = planner::search::loadMovingAiScenarios(scen_path);
     std::string map_path = scen_path;
     if (map_path.size() > 7 && map_path.substr(map_path.size() - 7) == ".3dscen")
       map_path.resize(map_path.size() - 7);
-    const Grid3 grid = planner::search::loadMovingAiMap(map_path);
+    std::vector<planner::search::MovingAiProblem> problems;
+    Grid3 grid;
+    try {
+      problems = planner::search::loadMovingAiScenarios(scen_path);
+      grid = planner::search::loadMovingAiMap(map_path);
+    } catch (const planner::search::MovingAiError& e) {
+      throw worlds::InputError(e.what());
+    }
+    for (size_t k = 0; k < problems.size(); ++k)
+      if (!grid.inside(problems[k].start) || !grid.inside(problems[k].goal))
+        throw worlds::InputError(scen_path + ": problem " + std::to_string(k + 1) +
+                                 ": start or goal outside the map " + map_path);
     planner::search::AStar astar;
     planner::search::Jps jps;
     std::vector<double> astar_ms, jps_ms;

@@ -423,6 +423,11 @@ void validate(const Config& c) {
   if (!(c.planner.local.frontend.lambda <= c.planner.local.frontend.lambda_max))
     throw InputError("planner.frontend: need lambda <= lambda_max");
   try {
+    planner::map::validate(mapParams(c.perception));
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("perception.map: ") + e.what());
+  }
+  try {
     planner::manager::TrajectoryManager check(c.planner);
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("planner: ") + e.what());

@@ -4,7 +4,9 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -18,7 +20,9 @@
 #include "sim/flight.hpp"
 #include "sim/flight_video.hpp"
 #include "sim/map_evaluation.hpp"
+#include "sim/mujoco_world.hpp"
 #include "sim/outputs.hpp"
+#include "sim/progress.hpp"
 #include "sim/sweep.hpp"
 #include "sim/tables.hpp"
 #include "worlds/clearance.hpp"
@@ -74,21 +78,34 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
   setup.duration_s = o.duration;
   setup.seed = o.seed;
   if (!o.model.empty()) setup.model_path = o.model;
-  sim::makeDirectory(o.out);
+  sim::checkVehicleModel(setup.model_path, !o.video.empty());
 
+  // the video first: a path it cannot write is bad input, found before anything is written
   std::optional<sim::FlightVideo> video;
   if (!o.video.empty()) {
-    if (fs::path(o.video).has_parent_path())
-      sim::makeDirectory(fs::path(o.video).parent_path().string());
+    if (fs::is_directory(o.video))
+      throw worlds::InputError("--video " + o.video + ": is a directory, not a file");
+    try {
+      if (fs::path(o.video).has_parent_path())
+        sim::makeDirectory(fs::path(o.video).parent_path().string());
+    } catch (const worlds::InputError& e) {
+      throw worlds::InputError("--video " + o.video + ": " + e.what());
+    }
+    if (FILE* f = std::fopen(o.video.c_str(), "ab"))
+      std::fclose(f);
+    else
+      throw worlds::InputError("--video " + o.video + ": cannot write: " + std::strerror(errno));
     video.emplace(o.video, setup.config.video, setup.world);
     setup.frame_rate_hz = setup.config.video.fps;
     setup.on_frame = [&](const sim::FrameContext& f) { video->onFrame(f); };
   }
+  sim::makeDirectory(o.out);
   if (!o.quiet) {
     setup.on_progress = [](double t, double planned, controllers::FlightState s) {
-      std::fprintf(stderr, "\r[fly] t = %5.1f s of ~%.0f s  state %-9s", t, planned,
-                   controllers::toString(s));
-      std::fflush(stderr);
+      char line[96];
+      std::snprintf(line, sizeof(line), "[fly] t = %5.1f s of ~%.0f s  state %-9s", t, planned,
+                    controllers::toString(s));
+      sim::printProgress(line);
     };
   }
 
@@ -101,7 +118,7 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
   }
   const sim::FlightResult result = sim::fly(setup);
   if (video) video->finish();
-  if (!o.quiet) std::fprintf(stderr, "\n");
+  sim::endProgressLine();
 
   const sim::RunInfo info{o.world, autonomous ? "planner" : o.reference, o.seed,
                           autonomous ? setup.config.planner.planner : ""};
@@ -391,10 +408,12 @@ int main(int argc, char** argv) {
     if (bench_search->parsed())
       return bench::runSearchBenchmark(bench_scen, bench_json, bench_limit);
   } catch (const worlds::InputError& e) {
-    std::fprintf(stderr, "\nquadsim: error: %s\n", e.what());
+    sim::endProgressLine();
+    std::fprintf(stderr, "quadsim: error: %s\n", e.what());
     return kExitBadInput;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "\nquadsim: internal error: %s\n", e.what());
+    sim::endProgressLine();
+    std::fprintf(stderr, "quadsim: internal error: %s\n", e.what());
     return kExitInternal;
   }
   return kExitInternal;

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "controllers/mixer.hpp"
 #include "worlds/mjcf.hpp"
 #include "worlds/yaml_util.hpp"
 
@@ -15,6 +16,22 @@
 namespace quadsim::sim {
 
 std::string defaultModelPath() { return std::string(QUADSIM_SOURCE_DIR) + "/models/quadrotor.xml"; }
+
+void checkVehicleModel(const std::string& path, bool video) {
+  std::string problem;
+  try {
+    const MujocoWorld mw(worlds::World{}, path, 1000.0);
+    const controllers::Mixer mixer(mw.rotors());
+    if (mj_name2id(mw.model(), mjOBJ_CAMERA, "depth") < 0) problem = "no camera named 'depth'";
+    if (video && mj_name2id(mw.model(), mjOBJ_CAMERA, "chase") < 0)
+      problem = "no camera named 'chase' (the video's view)";
+  } catch (const worlds::InputError&) {
+    throw;  // names the file already (cannot open, not a regular file)
+  } catch (const std::exception& e) {
+    problem = e.what();
+  }
+  if (!problem.empty()) throw worlds::InputError(path + ": unsuitable vehicle model: " + problem);
+}
 
 MujocoWorld::MujocoWorld(const worlds::World& world, const std::string& vehicle_model_path,
                          double physics_rate_hz) {

@@ -19,6 +19,7 @@
 #include "sim/flight.hpp"
 #include "sim/flight_video.hpp"
 #include "sim/outputs.hpp"
+#include "sim/progress.hpp"
 #include "worlds/forest.hpp"
 #include "worlds/loader.hpp"
 
@@ -312,14 +313,15 @@ int runSweep(const SweepOptions& o, const std::string& self) {
       if (!lines) throw std::runtime_error(o.out + "/runs.jsonl: write failed");
       ++flown;
       if (!o.quiet) {
-        std::fprintf(stderr, "\r[sweep] %zu/%zu runs  (seed %ld, %s: %s)            ", flown,
-                     todo.size(), seed, name.c_str(),
-                     j.value("success", false) ? "success"
-                                               : j.value("failure_reason", std::string()).c_str());
-        std::fflush(stderr);
+        std::ostringstream line;
+        line << "[sweep] " << flown << "/" << todo.size() << " runs  (seed " << seed << ", " << name
+             << ": "
+             << (j.value("success", false) ? "success" : j.value("failure_reason", std::string()))
+             << ")            ";
+        printProgress(line.str());
       }
     }
-    if (!o.quiet && !todo.empty()) std::fprintf(stderr, "\n");
+    endProgressLine();
   }
   lines.close();
   const std::vector<json> all = readRuns(out);

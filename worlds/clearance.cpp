@@ -13,6 +13,8 @@
 #include <limits>
 #include <vector>
 
+#include "worlds/sdf.hpp"
+
 namespace quadsim::worlds {
 
 struct ClearanceQuery::Impl {
@@ -113,17 +115,21 @@ std::string startGoalProblem(const World& world, const VehicleEnvelope& envelope
     std::snprintf(buf, sizeof(buf), "(%.2f, %.2f, %.2f)", p.x(), p.y(), p.z());
     return std::string(buf);
   };
-  for (size_t i = 0; i < world.waypoints.size(); ++i) {
-    const ClearanceResult r = q.sphere(world.waypoints[i], 0.0);
-    if (r.distance <= 0)
+  // points: exact signed distances (FCL's signed distance of a point-sized sphere does not end
+  // for a point at a sphere's centre)
+  const std::vector<Primitive> prims = primitives(world);
+  const auto inside = [&](const Eigen::Vector3d& p) -> std::string {
+    for (const Primitive& prim : prims)
+      if (signedDistance(prim, p) <= 0) return prim.source;
+    return "";
+  };
+  for (size_t i = 0; i < world.waypoints.size(); ++i)
+    if (const std::string o = inside(world.waypoints[i]); !o.empty())
       return "waypoint " + std::to_string(i) + " " + fmt(world.waypoints[i]) +
-             " lies inside obstacle " + r.nearest;
-  }
-  if (world.goal) {
-    const ClearanceResult r = q.sphere(*world.goal, 0.0);
-    if (r.distance <= 0)
-      return "the goal " + fmt(*world.goal) + " lies inside obstacle " + r.nearest;
-  }
+             " lies inside obstacle " + o;
+  if (world.goal)
+    if (const std::string o = inside(*world.goal); !o.empty())
+      return "the goal " + fmt(*world.goal) + " lies inside obstacle " + o;
   return "";
 }
 

@@ -7,8 +7,31 @@
 namespace quadsim::worlds {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTiny = 1e-9;
+constexpr double kSize = kMaxWorldCoordinate;  // largest size or distance
+
+// a point of the world: every coordinate within ±kMaxWorldCoordinate
+Eigen::Vector3d readPoint(const YAML::Node& n, const YamlContext& c) {
+  const Eigen::Vector3d v = readVector3(n, c);
+  for (int i = 0; i < 3; ++i)
+    readNumber(n[i], c.index(i), -kMaxWorldCoordinate, kMaxWorldCoordinate);
+  return v;
+}
+Eigen::Vector2d readPoint2(const YAML::Node& n, const YamlContext& c) {
+  const Eigen::Vector2d v = readVector2(n, c);
+  for (int i = 0; i < 2; ++i)
+    readNumber(n[i], c.index(i), -kMaxWorldCoordinate, kMaxWorldCoordinate);
+  return v;
+}
+double readCoordinate(const YAML::Node& n, const YamlContext& c) {
+  return readNumber(n, c, -kMaxWorldCoordinate, kMaxWorldCoordinate);
+}
+double readYaw(const YAML::Node& n, const YamlContext& c) {
+  return readNumber(n, c, -kMaxYawDeg, kMaxYawDeg);
+}
+double readSize(const YAML::Node& n, const YamlContext& c) {
+  return readNumber(n, c, kTiny, kSize);
+}
 
 void forEachItem(const YAML::Node& list, const YamlContext& ctx, auto&& read) {
   if (!list.IsSequence()) ctx.fail(list, "expected a list");
@@ -20,10 +43,11 @@ Box readBox(const YAML::Node& n, const YamlContext& c) {
   Box b;
   if (!n["center"]) c.fail(n, "missing key 'center'");
   if (!n["size"]) c.fail(n, "missing key 'size'");
-  b.center = readVector3(n["center"], c.child("center"));
+  b.center = readPoint(n["center"], c.child("center"));
   b.size = readVector3(n["size"], c.child("size"));
   if (b.size.minCoeff() <= 0) c.child("size").fail(n["size"], "every extent must be > 0");
-  if (n["yaw_deg"]) b.yaw_deg = readNumber(n["yaw_deg"], c.child("yaw_deg"));
+  for (int i = 0; i < 3; ++i) readSize(n["size"][i], c.child("size").index(i));
+  if (n["yaw_deg"]) b.yaw_deg = readYaw(n["yaw_deg"], c.child("yaw_deg"));
   return b;
 }
 
@@ -32,10 +56,10 @@ Cylinder readCylinder(const YAML::Node& n, const YamlContext& c) {
   Cylinder y;
   if (!n["center"]) c.fail(n, "missing key 'center'");
   if (!n["radius"]) c.fail(n, "missing key 'radius'");
-  y.center = readVector2(n["center"], c.child("center"));
-  y.radius = readNumber(n["radius"], c.child("radius"), kTiny, kInf);
-  if (n["z_min"]) y.z_min = readNumber(n["z_min"], c.child("z_min"));
-  if (n["z_max"]) y.z_max = readNumber(n["z_max"], c.child("z_max"));
+  y.center = readPoint2(n["center"], c.child("center"));
+  y.radius = readSize(n["radius"], c.child("radius"));
+  if (n["z_min"]) y.z_min = readCoordinate(n["z_min"], c.child("z_min"));
+  if (n["z_max"]) y.z_max = readCoordinate(n["z_max"], c.child("z_max"));
   if (y.z_max <= y.z_min) c.child("z_max").fail(n["z_max"] ? n["z_max"] : n, "must be > z_min");
   return y;
 }
@@ -44,18 +68,18 @@ Sphere readSphere(const YAML::Node& n, const YamlContext& c) {
   requireMap(n, c, {"center", "radius"});
   if (!n["center"]) c.fail(n, "missing key 'center'");
   if (!n["radius"]) c.fail(n, "missing key 'radius'");
-  return Sphere{readVector3(n["center"], c.child("center")),
-                readNumber(n["radius"], c.child("radius"), kTiny, kInf)};
+  return Sphere{readPoint(n["center"], c.child("center")),
+                readSize(n["radius"], c.child("radius"))};
 }
 
 Ring readRing(const YAML::Node& n, const YamlContext& c) {
   requireMap(n, c, {"center", "radius", "thickness", "yaw_deg", "segments"});
   Ring r;
   if (!n["center"]) c.fail(n, "missing key 'center'");
-  r.center = readVector3(n["center"], c.child("center"));
-  if (n["radius"]) r.radius = readNumber(n["radius"], c.child("radius"), kTiny, kInf);
-  if (n["thickness"]) r.thickness = readNumber(n["thickness"], c.child("thickness"), kTiny, kInf);
-  if (n["yaw_deg"]) r.yaw_deg = readNumber(n["yaw_deg"], c.child("yaw_deg"));
+  r.center = readPoint(n["center"], c.child("center"));
+  if (n["radius"]) r.radius = readSize(n["radius"], c.child("radius"));
+  if (n["thickness"]) r.thickness = readSize(n["thickness"], c.child("thickness"));
+  if (n["yaw_deg"]) r.yaw_deg = readYaw(n["yaw_deg"], c.child("yaw_deg"));
   if (n["segments"]) r.segments = readInt(n["segments"], c.child("segments"), 6, 128);
   if (r.thickness >= r.radius) c.child("thickness").fail(n, "must be smaller than radius");
   return r;
@@ -65,11 +89,11 @@ Gate readGate(const YAML::Node& n, const YamlContext& c) {
   requireMap(n, c, {"center", "width", "height", "bar", "yaw_deg"});
   Gate g;
   if (!n["center"]) c.fail(n, "missing key 'center'");
-  g.center = readVector3(n["center"], c.child("center"));
-  if (n["width"]) g.width = readNumber(n["width"], c.child("width"), kTiny, kInf);
-  if (n["height"]) g.height = readNumber(n["height"], c.child("height"), kTiny, kInf);
-  if (n["bar"]) g.bar = readNumber(n["bar"], c.child("bar"), kTiny, kInf);
-  if (n["yaw_deg"]) g.yaw_deg = readNumber(n["yaw_deg"], c.child("yaw_deg"));
+  g.center = readPoint(n["center"], c.child("center"));
+  if (n["width"]) g.width = readSize(n["width"], c.child("width"));
+  if (n["height"]) g.height = readSize(n["height"], c.child("height"));
+  if (n["bar"]) g.bar = readSize(n["bar"], c.child("bar"));
+  if (n["yaw_deg"]) g.yaw_deg = readYaw(n["yaw_deg"], c.child("yaw_deg"));
   return g;
 }
 
@@ -78,12 +102,12 @@ Wall readWall(const YAML::Node& n, const YamlContext& c) {
   Wall w;
   if (!n["from"]) c.fail(n, "missing key 'from'");
   if (!n["to"]) c.fail(n, "missing key 'to'");
-  w.from = readVector2(n["from"], c.child("from"));
-  w.to = readVector2(n["to"], c.child("to"));
+  w.from = readPoint2(n["from"], c.child("from"));
+  w.to = readPoint2(n["to"], c.child("to"));
   if ((w.to - w.from).norm() < kTiny) c.child("to").fail(n["to"], "must differ from 'from'");
-  if (n["height"]) w.height = readNumber(n["height"], c.child("height"), kTiny, kInf);
-  if (n["thickness"]) w.thickness = readNumber(n["thickness"], c.child("thickness"), kTiny, kInf);
-  if (n["z_min"]) w.z_min = readNumber(n["z_min"], c.child("z_min"));
+  if (n["height"]) w.height = readSize(n["height"], c.child("height"));
+  if (n["thickness"]) w.thickness = readSize(n["thickness"], c.child("thickness"));
+  if (n["z_min"]) w.z_min = readCoordinate(n["z_min"], c.child("z_min"));
   return w;
 }
 
@@ -111,8 +135,8 @@ World parseWorld(const std::string& text, const std::string& file) {
     const YamlContext c = top.child("bounds");
     requireMap(b, c, {"min", "max"});
     if (!b["min"] || !b["max"]) c.fail(b, "needs both 'min' and 'max'");
-    w.bounds_min = readVector3(b["min"], c.child("min"));
-    w.bounds_max = readVector3(b["max"], c.child("max"));
+    w.bounds_min = readPoint(b["min"], c.child("min"));
+    w.bounds_max = readPoint(b["max"], c.child("max"));
     if ((w.bounds_max.array() <= w.bounds_min.array()).any())
       c.child("max").fail(b["max"], "every component must exceed 'min'");
   }
@@ -122,23 +146,38 @@ World parseWorld(const std::string& text, const std::string& file) {
     const YamlContext c = top.child("start");
     requireMap(s, c, {"position", "yaw_deg"});
     if (!s["position"]) c.fail(s, "missing key 'position'");
-    w.start_position = readVector3(s["position"], c.child("position"));
-    if (s["yaw_deg"]) w.start_yaw_deg = readNumber(s["yaw_deg"], c.child("yaw_deg"));
+    w.start_position = readPoint(s["position"], c.child("position"));
+    if (s["yaw_deg"]) w.start_yaw_deg = readYaw(s["yaw_deg"], c.child("yaw_deg"));
     if (!inside(w.start_position, w))
       c.child("position").fail(s["position"], "start lies outside the world bounds");
+    if (w.ground && w.start_position.z() < 0)
+      c.child("position").fail(s["position"], "start lies below the ground (z < 0)");
   }
   if (const YAML::Node g = root["goal"]) {
-    w.goal = readVector3(g, top.child("goal"));
+    w.goal = readPoint(g, top.child("goal"));
     if (!inside(*w.goal, w)) top.child("goal").fail(g, "goal lies outside the world bounds");
   }
   if (const YAML::Node list = root["waypoints"]) {
+    if (list.IsSequence() && list.size() > kMaxWaypoints)
+      top.child("waypoints")
+          .fail(list, "at most " + std::to_string(kMaxWaypoints) + " waypoints, got " +
+                          std::to_string(list.size()));
     forEachItem(list, top.child("waypoints"), [&](const YAML::Node& n, const YamlContext& c) {
-      w.waypoints.push_back(readVector3(n, c));
+      w.waypoints.push_back(readPoint(n, c));
       if (!inside(w.waypoints.back(), w)) c.fail(n, "waypoint lies outside the world bounds");
     });
   }
 
-  // obstacles
+  // obstacles: at most kMaxPrimitives primitives (a ring is one per segment, a gate four), counted
+  // before any is read
+  size_t count = 0;
+  for (const char* key : {"boxes", "cylinders", "spheres", "walls"})
+    if (root[key] && root[key].IsSequence()) count += root[key].size();
+  if (root["gates"] && root["gates"].IsSequence()) count += 4 * root["gates"].size();
+  if (root["rings"] && root["rings"].IsSequence()) count += 16 * root["rings"].size();
+  if (count > kMaxPrimitives)
+    top.fail(root, "too many obstacles: about " + std::to_string(count) + " primitives, at most " +
+                       std::to_string(kMaxPrimitives));
   if (root["boxes"])
     forEachItem(root["boxes"], top.child("boxes"), [&](const YAML::Node& n, const YamlContext& c) {
       w.boxes.push_back(readBox(n, c));
@@ -164,6 +203,9 @@ World parseWorld(const std::string& text, const std::string& file) {
     forEachItem(root["walls"], top.child("walls"), [&](const YAML::Node& n, const YamlContext& c) {
       w.walls.push_back(readWall(n, c));
     });
+  if (const size_t n = primitives(w).size(); n > kMaxPrimitives)
+    top.fail(root, "too many obstacles: " + std::to_string(n) + " primitives, at most " +
+                       std::to_string(kMaxPrimitives));
   return w;
 }
 

@@ -28,9 +28,16 @@ struct YamlContext {
 };
 
 /// Parses YAML text; a syntax error becomes an InputError with the parser's line and column.
+/// Refused as well, each naming its line: a second document, a key given twice in one map, a
+/// list, map, alias or nothing as a key, and application tags (`!name`; the standard `!!type`
+/// ones are allowed).
 YAML::Node parseYaml(const std::string& text, const std::string& file);
 
-/// Reads a whole file; a missing or unreadable file becomes an InputError.
+/// bytes: the largest input file read (worlds, configurations, Moving AI maps)
+constexpr long kMaxInputFileBytes = 64L << 20;
+
+/// Reads a whole regular file; a missing, unreadable or non-regular file (directory, device,
+/// FIFO), or one over kMaxInputFileBytes, becomes an InputError.
 std::string readFile(const std::string& path);
 
 /// Requires `node` to be a map whose keys are all in `allowed`.

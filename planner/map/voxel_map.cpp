@@ -43,6 +43,11 @@ int ceilPow2Shift(long n) {
   return s;
 }
 
+// log2 of the window's voxels along axis i: window_size / resolution rounded up to a power of 2
+int windowShift(const VoxelMapParams& p, int i) {
+  return ceilPow2Shift(static_cast<long>(std::ceil(p.window_size[i] / p.resolution - 1e-9)));
+}
+
 // floor to int for the range of voxel indices, without the library call (so that loops using it
 // vectorize)
 inline int floorInt(float x) {
@@ -136,7 +141,7 @@ const char* toString(Occupancy o) {
   return "?";
 }
 
-VoxelMap::VoxelMap(const VoxelMapParams& p, const Eigen::Vector3d& center) : params_(p) {
+void validate(const VoxelMapParams& p) {
   auto require = [](bool ok, const std::string& what) {
     if (!ok) throw std::invalid_argument("voxel map: " + what);
   };
@@ -151,13 +156,23 @@ VoxelMap::VoxelMap(const VoxelMapParams& p, const Eigen::Vector3d& center) : par
   require(p.inflation_radius >= 0 && p.inflation_radius < 5,
           "inflation_radius must be in [0, 5) m");
   require(p.recenter_distance >= 0, "recenter_distance must be >= 0");
+  int shifts = 0;
   for (int i = 0; i < 3; ++i) {
     require(p.window_size[i] >= 4 * p.resolution, "window_size must span at least 4 voxels");
-    shift_[i] = ceilPow2Shift(static_cast<long>(std::ceil(p.window_size[i] / p.resolution - 1e-9)));
+    shifts += windowShift(p, i);
+  }
+  require(shifts <= 27,
+          "the window (window_size / resolution per axis, each rounded up to a "
+          "power of two) holds more than 2^27 voxels");
+}
+
+VoxelMap::VoxelMap(const VoxelMapParams& p, const Eigen::Vector3d& center) : params_(p) {
+  validate(p);
+  for (int i = 0; i < 3; ++i) {
+    shift_[i] = windowShift(p, i);
     size_[i] = 1 << shift_[i];
     mask_[i] = size_[i] - 1;
   }
-  require(shift_.sum() <= 27, "window holds more than 2^27 voxels");
   l_hit_ = logOdds(p.p_hit);
   l_miss_ = logOdds(p.p_miss);
   l_min_ = logOdds(p.p_min);

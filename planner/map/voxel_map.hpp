@@ -102,6 +102,11 @@ class FrameMarks {
   std::vector<std::uint32_t> touched_;  // words set since the last clear
 };
 
+/// Throws std::invalid_argument for out-of-range parameters (as the VoxelMap constructor does),
+/// among them a window of more than 2^27 voxels (window_size / resolution per axis, each
+/// rounded up to a power of two).
+void validate(const VoxelMapParams& params);
+
 /// The voxel map.
 class VoxelMap {
  public:

@@ -8,19 +8,22 @@ namespace quadsim::planner::search {
 namespace {
 
 [[noreturn]] void fail(const std::string& path, long line, const std::string& what) {
-  throw std::runtime_error(path + ":" + std::to_string(line) + ": " + what);
+  throw MovingAiError(path + ":" + std::to_string(line) + ": " + what);
 }
 
 }  // namespace
 
 Grid3 loadMovingAiMap(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open file");
+  if (!in) throw MovingAiError(path + ": cannot open file");
   std::string word;
   Index size;
   if (!(in >> word >> size.x() >> size.y() >> size.z()) || word != "voxel" ||
       (size.array() <= 0).any())
     fail(path, 1, "expected 'voxel X Y Z' with positive sizes");
+  if ((size.array() > 4096).any() ||
+      static_cast<long>(size.x()) * size.y() * size.z() > kMaxMovingAiVoxels)
+    fail(path, 1, "map too large (each side at most 4096, at most 2^30 voxels)");
   Grid3 grid(size);
   long line = 1;
   Index v;
@@ -35,7 +38,7 @@ Grid3 loadMovingAiMap(const std::string& path) {
 
 std::vector<MovingAiProblem> loadMovingAiScenarios(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open file");
+  if (!in) throw MovingAiError(path + ": cannot open file");
   std::string text;
   std::getline(in, text);
   if (text.rfind("version", 0) != 0) fail(path, 1, "expected 'version 1'");
@@ -51,6 +54,8 @@ std::vector<MovingAiProblem> loadMovingAiScenarios(const std::string& path) {
     if (!(ss >> p.start.x() >> p.start.y() >> p.start.z() >> p.goal.x() >> p.goal.y() >>
           p.goal.z() >> p.optimal_length >> ratio))
       fail(path, line, "expected 'sx sy sz gx gy gz optimal_length ratio'");
+    if ((p.start.array() < 0).any() || (p.goal.array() < 0).any())
+      fail(path, line, "negative voxel coordinates");
     out.push_back(p);
   }
   return out;

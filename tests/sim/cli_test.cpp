@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -321,6 +322,61 @@ TEST_F(Cli, NumbersOutOfRangeAreBadInput) {
   EXPECT_FALSE(fs::exists(dir_ / "none.json"));
   // output that cannot be written is not lost silently
   EXPECT_EQ(quadsim("world random --seed 3 > /dev/full").code, 2);
+}
+
+// user errors that once ended as internal errors (exit 1), hung or were read wrongly: each is
+// one line, exit 2, with nothing written
+TEST_F(Cli, BadModelsVideosMapsAndFilesAreBadInput) {
+  const std::string empty = world("empty.yaml");
+  const std::string out = " --out " + (dir_ / "none").string();
+  std::ifstream model_in(std::string(QUADSIM_SOURCE_DIR) + "/models/quadrotor.xml");
+  const std::string model((std::istreambuf_iterator<char>(model_in)), {});
+  const auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string m = model;
+    for (size_t at = m.find(from); at != std::string::npos; at = m.find(from, at + to.size()))
+      m.replace(at, from.size(), to);
+    return m;
+  };
+  const std::string truncated = write("truncated.xml", model.substr(0, 500));
+  const std::string no_body = write("no_body.xml", replaced("name=\"quadrotor\"", "name=\"q\""));
+  const std::string no_depth = write("no_depth.xml", replaced("name=\"depth\"", "name=\"d\""));
+  const std::string no_chase = write("no_chase.xml", replaced("name=\"chase\"", "name=\"c\""));
+  write("bad.3dmap", "voxel 3 3\n");
+  const std::string scen = write("bad.3dmap.3dscen", "version 1\nbad.3dmap\n1 1 1 2 2 2 1.7 1\n");
+  const std::string dup = write("dup.yaml", "goal: [4, 0, 1]\ngoal: [3, 0, 1]\n");
+  const std::string docs = write("docs.yaml", "goal: [4, 0, 1]\n---\ngoal: [3, 0, 1]\n");
+  const std::string cfg_dup = write("cfg.yaml", "loop:\n  extra_time_s: 5\n  extra_time_s: 6\n");
+  const struct {
+    std::string args, message;
+  } cases[] = {
+      {"fly --world " + empty + " --model " + truncated, "truncated.xml: unsuitable vehicle model"},
+      {"fly --world " + empty + " --model " + no_body, "no body named 'quadrotor'"},
+      {"fly --world " + empty + " --model " + no_depth, "no camera named 'depth'"},
+      {"fly --world " + empty + " --model " + no_chase + " --video " + (dir_ / "v.mp4").string(),
+       "no camera named 'chase'"},
+      {"fly --world " + empty + " --video " + dir_.string(), "is a directory, not a file"},
+      {"fly --world " + empty + " --video /proc/none/v.mp4", "--video /proc/none/v.mp4: "},
+      {"fly --world " + empty + " --set perception.map.resolution_m=0.01",
+       "perception.map: voxel map: the window"},
+      {"fly --world " + empty + " --config " + dir_.string(), "is a directory, not a file"},
+      {"fly --world " + empty + " --config " + cfg_dup, "loop.extra_time_s: duplicate key"},
+      {"fly --world " + dup, "goal: duplicate key"},
+      {"fly --world " + docs, "a second YAML document"},
+      {"world check /dev/zero", "/dev/zero: not a regular file"},
+      {"bench search --movingai " + scen + " --json " + (dir_ / "none.json").string(),
+       "bad.3dmap:1: expected 'voxel X Y Z'"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = quadsim(c.args + (c.args.rfind("fly", 0) == 0 ? " --quiet" + out : ""));
+    EXPECT_EQ(r.code, 2) << c.args << ": " << r.output;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << ": " << r.output;
+    // one line, the error itself first
+    EXPECT_EQ(r.output.rfind("quadsim: error: ", 0), 0u) << c.args << ": " << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << c.args << ": " << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "none"));
+  EXPECT_FALSE(fs::exists(dir_ / "none.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "v.mp4"));
 }
 
 // quadsim config --yaml writes the whole configuration, numbers exactly, as YAML that --config

@@ -51,5 +51,19 @@ TEST(Clearance, StartOrGoalInsideAnObstacleIsReported) {
             std::string::npos);
 }
 
+TEST(Clearance, AGoalAtASpheresCentreIsInsideIt) {
+  // FCL's signed distance of a point-sized probe at a sphere's centre does not return
+  World w;
+  w.goal = Eigen::Vector3d(4, 0, 1);
+  w.waypoints = {Eigen::Vector3d(2, 1, 1)};
+  w.spheres.push_back(Sphere{Eigen::Vector3d(2, 1, 1), 0.5});
+  EXPECT_NE(
+      startGoalProblem(w).find("waypoint 0 (2.00, 1.00, 1.00) lies inside obstacle spheres[0]"),
+      std::string::npos);
+  w.spheres.front().center = *w.goal;
+  EXPECT_NE(startGoalProblem(w).find("the goal (4.00, 0.00, 1.00) lies inside obstacle spheres[0]"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace quadsim::worlds

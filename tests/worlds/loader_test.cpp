@@ -125,6 +125,82 @@ TEST(WorldLoaderErrors, StartOrGoalOutsideBounds) {
       << e;
 }
 
+TEST(WorldLoaderErrors, CoordinatesAndSizesBeyondTheDocumentedRange) {
+  // FCL aborts or never returns for sizes and positions near the limits of double
+  const std::string r = errorOf("cylinders:\n  - {center: [0, 0], radius: 1e12}\n");
+  EXPECT_NE(r.find("test.yaml:2:30: cylinders[0].radius: must be in [1e-09, 10000]"),
+            std::string::npos)
+      << r;
+  const std::string p = errorOf("spheres:\n  - {center: [1e308, 0, 1], radius: 1}\n");
+  EXPECT_NE(p.find("spheres[0].center[0]: must be in [-10000, 10000], got 1e308"),
+            std::string::npos)
+      << p;
+  const std::string y =
+      errorOf("boxes:\n  - {center: [1, 0, 1], size: [1, 1, 1], yaw_deg: 1e300}\n");
+  EXPECT_NE(y.find("boxes[0].yaw_deg: must be in"), std::string::npos) << y;
+}
+
+TEST(WorldLoaderErrors, TooManyObstaclesOrWaypoints) {
+  std::string text = "cylinders:\n";
+  for (size_t i = 0; i <= kMaxPrimitives; ++i) text += "  - {center: [1, 2], radius: 0.1}\n";
+  const std::string c = errorOf(text);
+  EXPECT_NE(c.find("too many obstacles"), std::string::npos) << c.substr(0, 200);
+  std::string rings = "rings:\n";
+  for (size_t i = 0; i < kMaxPrimitives / 128 + 1; ++i)
+    rings += "  - {center: [1, 2, 1], segments: 128}\n";
+  EXPECT_NE(errorOf(rings).find("too many obstacles"), std::string::npos);
+  std::string points = "waypoints:\n";
+  for (size_t i = 0; i <= kMaxWaypoints; ++i) points += "  - [1, 2, 1]\n";
+  EXPECT_NE(errorOf(points).find("waypoints: at most 1000 waypoints"), std::string::npos);
+}
+
+TEST(WorldLoaderErrors, StartBelowTheGround) {
+  const std::string e =
+      errorOf("bounds: {min: [-5, -5, -5], max: [5, 5, 3]}\nstart: {position: [0, 0, -3]}\n");
+  EXPECT_NE(e.find("test.yaml:2:19: start.position: start lies below the ground"),
+            std::string::npos)
+      << e;
+  EXPECT_EQ(errorOf("ground: false\nbounds: {min: [-5, -5, -5], max: [5, 5, 3]}\n"
+                    "start: {position: [0, 0, -3]}\n"),
+            "");
+}
+
+TEST(WorldLoaderErrors, YamlThatTheReadersWouldMisread) {
+  // a key given twice (yaml-cpp keeps the first), a second document (ignored), complex keys,
+  // application tags (ignored)
+  const std::string d = errorOf("goal: [4, 0, 1]\ngoal: [3, 0, 1]\n");
+  EXPECT_NE(d.find("test.yaml:2:1: goal: duplicate key (first at line 1)"), std::string::npos) << d;
+  const std::string n = errorOf("cylinders:\n  - {center: [1, 2], radius: 0.3, radius: 0.4}\n");
+  EXPECT_NE(n.find("cylinders[0].radius: duplicate key"), std::string::npos) << n;
+  const std::string m = errorOf("goal: [4, 0, 1]\n---\ngoal: [3, 0, 1]\n");
+  EXPECT_NE(m.find("test.yaml:2:1: (top level): a second YAML document"), std::string::npos) << m;
+  const std::string k = errorOf("? [1, 2]\n: 3\n");
+  EXPECT_NE(k.find("a list or map as a key"), std::string::npos) << k;
+  const std::string t = errorOf("goal: !max [4, 0, 1]\n");
+  EXPECT_NE(t.find("test.yaml:1:7: goal: YAML tag '!max' is not supported"), std::string::npos)
+      << t;
+  const std::string a = errorOf("a: &x 1\n*x : 2\n");
+  EXPECT_NE(a.find("an alias (*name) as a key"), std::string::npos) << a;
+  // the standard tags and aliases as values stay allowed
+  EXPECT_EQ(errorOf("name: !!str 12\ngoal: &g [4, 0, 1]\nwaypoints: [*g]\n"), "");
+}
+
+TEST(WorldLoaderErrors, OnlyRegularFilesAreRead) {
+  const std::string dir = ::testing::TempDir();
+  try {
+    loadWorld(dir);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory, not a file"), std::string::npos);
+  }
+  try {
+    loadWorld("/dev/zero");  // would never end
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/zero: not a regular file"), std::string::npos);
+  }
+}
+
 TEST(WorldLoaderErrors, EmptyFile) {
   EXPECT_NE(errorOf("").find("the file is empty"), std::string::npos);
 }
