@@ -47,6 +47,14 @@ quadsim_test(sim_tests
           sim/cli_test.cpp sim/flight_video_test.cpp sim/depth_camera_test.cpp sim/map_accuracy_test.cpp
   LIBS quadsim_sim PkgConfig::FFMPEG)
 add_dependencies(sim_tests quadsim)
+quadsim_test(fuzz_tests
+  SOURCES fuzz/loaders_fuzz_test.cpp fuzz/loader_fuzz.cpp fuzz/mutator.cpp
+  LIBS quadsim_sim)
+if(QUADSIM_FUZZ)
+  add_executable(loader_fuzzer fuzz/loader_fuzzer.cpp fuzz/loader_fuzz.cpp)
+  target_link_libraries(loader_fuzzer PRIVATE quadsim_sim)
+  target_link_options(loader_fuzzer PRIVATE -fsanitize=fuzzer)
+endif()
 
 # the GNU parallel recipe with two shards: both shards flown and merged into one sweep
 add_test(NAME Scripts.SweepParallelTwoShards

@@ -1,0 +1,3 @@
+perception:
+  map:
+    resolution_m: 0.01
