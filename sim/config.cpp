@@ -324,6 +324,9 @@ std::vector<Field> fields(Config& c) {
   f.push_back(integer("planner.ego.max_iterations", &ego.max_iterations, 1, 100000,
                       "ego: L-BFGS iterations per solve"));
   planner::optimize::EsdfOptimizerParams& esdf = lp.esdf;
+  f.push_back(number("planner.esdf.half_extent_m", &mp.esdf_half_extent_m, 1, 50,
+                     "m, eni/ei: the distance field rebuilt after each map update spans the "
+                     "vehicle's position ± this horizontally"));
   f.push_back(number("planner.esdf.lambda_smoothness", &esdf.lambda_smoothness, 0, 1e9,
                      "eni/ei: weight of the raw-jerk smoothness"));
   f.push_back(number("planner.esdf.lambda_distance", &esdf.lambda_distance, 1e-9, 1e9,

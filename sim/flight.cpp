@@ -481,10 +481,11 @@ FlightResult fly(const FlightSetup& s) {
       const auto update_start = std::chrono::steady_clock::now();
       const auto report = manager.update(t, view);
       using planner::manager::UpdateOutcome;
+      // the distance field of eni / ei: rebuilt after each map update (mapping time)
+      if (report.esdf_built) result.esdf_ms.push_back(report.esdf_ms);
       if (report.plan) {
         result.frontend_ms.push_back(report.plan->frontend_ms);
         result.optimizer_ms.push_back(report.plan->optimizer_ms);
-        result.esdf_ms.push_back(report.plan->esdf_ms);
         // the whole step: the check, the local grids read from the map, front and back end
         result.replan_ms.push_back(std::chrono::duration<double, std::milli>(
                                        std::chrono::steady_clock::now() - update_start)

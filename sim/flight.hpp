@@ -122,7 +122,7 @@ struct FlightResult {
   int replans = 0;
   int emergency_stops = 0;
   std::vector<double> frontend_ms, optimizer_ms;
-  std::vector<double> esdf_ms;  ///< per local plan: building the distance field (ESDF planners)
+  std::vector<double> esdf_ms;  ///< per map update: rebuilding the distance field (eni / ei)
   /// wall time of each manager update that planned: the trajectory check, the local search
   /// grids read from the voxel map, and the local plans (front and back end, all tries)
   std::vector<double> replan_ms;

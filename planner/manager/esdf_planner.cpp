@@ -50,15 +50,29 @@ LocalPlanResult EsdfPlanner::plan(const search::Grid3& grid, const GridFrame& fr
                                        start, end);
   }
 
-  // the distance field over the plan's grid (after the initialization: a plan without a path needs
-  // none)
-  const auto te = Clock::now();
-  esdf_.build(grid.data(), grid.size(), frame.origin, frame.resolution);
-  r.esdf_ms = ms(te);
+  // the distance field: the caller's, or one over the plan's grid (after the initialization: a
+  // plan without a path needs none)
+  if (!shared_) {
+    const auto te = Clock::now();
+    esdf_.build(grid.data(), grid.size(), frame.origin, frame.resolution);
+    r.esdf_ms = ms(te);
+  }
+  const map::Esdf& field = esdf();
+  // beyond the caller's field nothing is known: no distance cost there (Fast-Planner's local
+  // range). A field over the plan's grid extends its border outward (map::Esdf::distance()),
+  // where the grid counts as blocked anyway
+  const bool clip = static_cast<bool>(shared_);
+  const Eigen::AlignedBox3d known(field.origin(),
+                                  field.origin() + field.size().cast<double>() * field.resolution());
 
   // optimization on the field, then time stretching
-  const optimize::DistanceFn distance = [this](const Eigen::Vector3d& p, Eigen::Vector3d* g) {
-    return esdf_.distance(p, g);
+  const optimize::DistanceFn distance = [&field, &known, clip](const Eigen::Vector3d& p,
+                                                               Eigen::Vector3d* g) {
+    if (clip && !known.contains(p)) {
+      if (g) g->setZero();
+      return map::Esdf::kFar;
+    }
+    return field.distance(p, g);
   };
   const optimize::OccupiedFn occupied = occupiedOn(grid, frame);
   const auto optimize = [&](trajectory::UniformBspline& s) {

@@ -2,9 +2,11 @@
 // The ESDF-based baselines of the paper's Tables I-II: "eni" (ESDF, collision-free
 // initialization: the trajectory fitted to an A* path from start to end) and "ei" (ESDF,
 // collision-based initialization: the colliding trajectory itself, pushed out by the ESDF's
-// gradient). Both build an exact ESDF (map::Esdf) over the plan's grid, optimize with
-// optimize::optimizeEsdf() (Fast-Planner's terms and weights), and stretch time when beyond the
-// limits, optimizing again where the slower trajectory collides.
+// gradient). Both optimize on an exact ESDF (map::Esdf) with optimize::optimizeEsdf()
+// (Fast-Planner's terms and weights), and stretch time when beyond the limits, optimizing again
+// where the slower trajectory collides. In flight the field is the trajectory manager's, rebuilt
+// after each map update over a box round the vehicle (as Fast-Planner's SDF map updates its local
+// range), and points outside it have no distance cost; a plan on its own builds one over its grid.
 
 #include "planner/manager/planner.hpp"
 #include "planner/map/esdf.hpp"
@@ -30,14 +32,19 @@ class EsdfPlanner final : public Planner {
   LocalPlanResult plan(const search::Grid3& grid, const GridFrame& frame,
                        const trajectory::BoundaryState& start, const trajectory::BoundaryState& end,
                        const std::optional<trajectory::UniformBspline>& initial) override;
-  /// The field of the last plan.
-  const map::Esdf& esdf() const { return esdf_; }
+  bool usesDistanceField() const override { return true; }
+  void useDistanceField(std::shared_ptr<const map::Esdf> field) override {
+    shared_ = std::move(field);
+  }
+  /// The field of the last plan: the caller's, or the one built over the last plan's grid.
+  const map::Esdf& esdf() const { return shared_ ? *shared_ : esdf_; }
 
  private:
   EsdfInit init_;
   LocalPlannerParams params_;
   search::AStar astar_;
-  map::Esdf esdf_;
+  map::Esdf esdf_;                         // built over the plan's grid when shared_ is null
+  std::shared_ptr<const map::Esdf> shared_;  // the caller's field
 };
 
 }  // namespace quadsim::planner::manager

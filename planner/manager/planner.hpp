@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "planner/map/esdf.hpp"
 #include "planner/optimize/bspline_optimizer.hpp"
 #include "planner/optimize/ego_optimizer.hpp"
 #include "planner/optimize/esdf_optimizer.hpp"
@@ -80,8 +81,9 @@ struct LocalPlanResult {
   int escalations = 0;      ///< times the collision weight was raised, all attempts
   double lambda = 0;        ///< M-JPS: λ of the last front-end search
   /// wall times, ms. total_ms covers the whole plan; frontend_ms the path searches, optimizer_ms
-  /// the back end, esdf_ms building the distance field (0 for planners without one: the
-  /// paper's Table I counts it as mapping time)
+  /// the back end, esdf_ms building the distance field over the plan's grid (planners with a
+  /// field only, and only without one from the caller: in flight the manager builds it after
+  /// each map update, UpdateReport::esdf_ms; the paper's Table I counts it as mapping time)
   double frontend_ms = 0, optimizer_ms = 0, esdf_ms = 0, total_ms = 0;
   /// M-JPS: the last optimization (terms, status); its spline is `spline` before the time
   /// reallocations that followed it without a re-optimization
@@ -105,6 +107,13 @@ class Planner {
                                const trajectory::BoundaryState& start,
                                const trajectory::BoundaryState& end,
                                const std::optional<trajectory::UniformBspline>& initial) = 0;
+  /// Whether the planner optimizes on a Euclidean distance field kept by its caller (eni, ei).
+  /// The trajectory manager then rebuilds one after each map update over a box round the
+  /// vehicle (ManagerParams::esdf_half_extent_m) and hands it over with useDistanceField().
+  virtual bool usesDistanceField() const { return false; }
+  /// The field plan() reads from now on; nullptr: plan() builds one over each plan's own grid
+  /// (a plan on its own, as in `bench optimizer`).
+  virtual void useDistanceField(std::shared_ptr<const map::Esdf> field) { (void)field; }
 };
 
 /// Makes a planner from the parameters (throws std::invalid_argument for bad ones).

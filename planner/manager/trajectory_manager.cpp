@@ -1,5 +1,7 @@
 #include "planner/manager/trajectory_manager.hpp"
 
+#include <chrono>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -267,6 +269,8 @@ TrajectoryManager::TrajectoryManager(const ManagerParams& p, std::unique_ptr<Pla
     throw std::invalid_argument("trajectory manager: horizon, steps and margins out of range");
   if (!(p.unknown_radius_m >= 0 && p.unknown_radius_m <= 2))
     throw std::invalid_argument("trajectory manager: unknown_radius_m must be in [0, 2] m");
+  if (!(p.esdf_half_extent_m >= 1 && p.esdf_half_extent_m <= 50))
+    throw std::invalid_argument("trajectory manager: esdf_half_extent_m must be in [1, 50] m");
 }
 
 void TrajectoryManager::setGlobal(const trajectory::PiecewisePolynomial& global, double t0) {
@@ -311,8 +315,49 @@ MapView TrajectoryManager::escapeView(const MapView& map, const Eigen::Vector3d&
   return view;
 }
 
-UpdateReport TrajectoryManager::update(double now, const MapView& raw) {
+UpdateReport TrajectoryManager::update(double now, const MapView& map) {
   if (timeline_.pieces().empty()) return {};
+  // planners with a distance field: rebuilt when the map changed (or may have)
+  double esdf_ms = -1;
+  if (local_->usesDistanceField() &&
+      (!field_built_ || map.version == 0 || map.version != field_version_))
+    esdf_ms = rebuildDistanceField(now, map);
+  UpdateReport r = check(now, map);
+  if (esdf_ms >= 0) {
+    r.esdf_built = true;
+    r.esdf_ms = esdf_ms;
+  }
+  return r;
+}
+
+double TrajectoryManager::rebuildDistanceField(double now, const MapView& map) {
+  const auto t0 = std::chrono::steady_clock::now();
+  // the box: the position ± esdf_half_extent_m, the local plans' altitude band (planInBox())
+  const Eigen::Vector3d at = timeline_.evaluate(now, 0);
+  const double res = map.resolution, half = params_.esdf_half_extent_m;
+  Eigen::Vector3d lo(at.x() - half, at.y() - half,
+                     std::max(global_z_min_ - params_.vertical_margin_m, params_.z_min));
+  Eigen::Vector3d hi(at.x() + half, at.y() + half,
+                     std::min(global_z_max_ + params_.vertical_margin_m, params_.z_max));
+  lo.z() = std::min(lo.z(), at.z() - res);
+  hi.z() = std::max(hi.z(), at.z() + res);
+  GridFrame frame;
+  frame.resolution = res;
+  frame.origin = map.origin + ((lo - map.origin) / res).array().floor().matrix() * res;
+  const search::Index size =
+      (((hi - frame.origin) / res).array().ceil().matrix()).cast<int>().cwiseMax(1);
+  // the map itself, without the rules the manager adds near the vehicle
+  search::Grid3 grid(size);
+  readGrid(map, frame, grid);
+  if (!field_) field_ = std::make_shared<map::Esdf>();
+  field_->build(grid.data(), grid.size(), frame.origin, frame.resolution);
+  field_version_ = map.version;
+  field_built_ = true;
+  local_->useDistanceField(field_);
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+UpdateReport TrajectoryManager::check(double now, const MapView& raw) {
   // the view used for this update: unknown space near the vehicle counts as blocked
   MapView map = raw;
   if (raw.unknown && params_.unknown_near_m > params_.unknown_clear_m) {

@@ -3,6 +3,7 @@
 // checks the part ahead against the map at each replan, and replaces only the colliding part
 // with a local plan whose ends keep position, velocity and acceleration continuous.
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -70,6 +71,9 @@ class Timeline {
 struct MapView {
   double resolution = 0.1;
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  /// changes whenever the map does (voxelMapView(): VoxelMap::version()); 0: unknown, every
+  /// update counts as a map update
+  std::uint64_t version = 0;
   std::function<bool(const Eigen::Vector3d&)> blocked;
   /// optional: space never observed (see ManagerParams::unknown_near_m)
   std::function<bool(const Eigen::Vector3d&)> unknown;
@@ -137,6 +141,10 @@ struct ManagerParams {
   /// below (within [z_min, z_max]): climbing or descending far takes the vehicle out of its
   /// camera's view (±29° vertically), where it flies into space it has not seen
   double vertical_margin_m = 0.8;
+  /// m: planners that optimize on a distance field (Planner::usesDistanceField(): eni, ei) get one
+  /// rebuilt after each map update over the vehicle's position ± this horizontally, and the local
+  /// plans' altitude band (Fast-Planner's local update range, 5.5 m)
+  double esdf_half_extent_m = 5.5;
 };
 
 /// What one update did.
@@ -158,6 +166,10 @@ struct UpdateReport {
   double collision_time = -1;           ///< manager time of the first collision found, -1: none
   std::string detail;                   ///< local planner status on failure
   std::optional<LocalPlanResult> plan;  ///< the local plan tried, if any
+  /// planners with a distance field: whether this update rebuilt it (the map changed), and in how
+  /// long (ms; the paper's Table I counts it as mapping time)
+  bool esdf_built = false;
+  double esdf_ms = 0;
 };
 
 /// One local planning problem as the manager posed it (kept for diagnostics).
@@ -191,7 +203,8 @@ class TrajectoryManager {
 
   /// Starts flying `global` at time t0.
   void setGlobal(const trajectory::PiecewisePolynomial& global, double t0);
-  /// The check of one replan cycle at time `now` (see the class comment and the README).
+  /// The check of one replan cycle at time `now` (see the class comment and the README). For
+  /// planners with a distance field, the field is rebuilt first when the map changed.
   UpdateReport update(double now, const MapView& map);
 
   const Timeline& timeline() const { return timeline_; }
@@ -211,6 +224,11 @@ class TrajectoryManager {
   double firstCollision(double from, double to, const MapView& map) const;
 
  private:
+  // update() after the distance field
+  UpdateReport check(double now, const MapView& map);
+  // the planner's distance field over the box round the position at `now` from `map` (without
+  // the manager's rules near the vehicle); the time taken, ms
+  double rebuildDistanceField(double now, const MapView& map);
   UpdateReport replaceCollision(double now, double t_hit, const MapView& map);
   // `map` where points within start_clear_m of `at` no closer to the obstacle count as free
   MapView escapeView(const MapView& map, const Eigen::Vector3d& at) const;
@@ -243,6 +261,9 @@ class TrajectoryManager {
   int replans_ = 0;
   std::optional<LocalProblem> last_problem_;
   std::vector<std::uint8_t> cells_;  // readGrid's scratch
+  std::shared_ptr<map::Esdf> field_;  // the planner's distance field, if it uses one
+  std::uint64_t field_version_ = 0;   // the map version it was built from
+  bool field_built_ = false;
 };
 
 /// Adapters.

@@ -8,6 +8,7 @@ namespace quadsim::planner::manager {
 MapView voxelMapView(const map::VoxelMap& map,
                      const std::optional<Eigen::AlignedBox3d>& keep_within) {
   MapView view;
+  view.version = map.version();
   view.resolution = map.resolution();
   view.origin =
       map.centerOf(map::Index::Zero()) - Eigen::Vector3d::Constant(0.5 * map.resolution());

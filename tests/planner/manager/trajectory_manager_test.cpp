@@ -1,5 +1,7 @@
 #include "planner/manager/trajectory_manager.hpp"
 
+#include "planner/manager/esdf_planner.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -159,6 +161,42 @@ namespace {
 
 // a brake from a state accelerating beyond the limit (per-axis limits allow up to √3 times it)
 // still stops soon, where it should, and keeps its start state
+// eni / ei plan on the manager's distance field: rebuilt once per map version, over the position
+// ± esdf_half_extent_m and the altitude band, and no longer per plan; other planners get none
+TEST(TrajectoryManager, DistanceFieldPlannersGetAFieldRebuiltAfterEachMapUpdate) {
+  ManagerParams p = params();
+  p.planner = "eni";
+  TrajectoryManager m(p);
+  m.setGlobal(straightLine(), 0.0);
+  const auto pillar = [](const Eigen::Vector3d& q) {
+    return (q.head<2>() - Eigen::Vector2d(4.0, 0.05)).norm() < 0.5;
+  };
+  MapView map = view(pillar);
+  map.version = 7;
+  const UpdateReport first = m.update(1.0, map);
+  EXPECT_TRUE(first.esdf_built);
+  EXPECT_GT(first.esdf_ms, 0);
+  ASSERT_EQ(first.outcome, UpdateOutcome::kReplanned) << first.detail;
+  ASSERT_TRUE(first.plan);
+  EXPECT_EQ(first.plan->esdf_ms, 0);  // the plan read the manager's field
+  const auto& eni = dynamic_cast<const EsdfPlanner&>(m.planner());
+  const map::Esdf& field = eni.esdf();
+  const Eigen::Vector3d at = m.evaluate(1.0, 0);
+  EXPECT_NEAR(field.origin().x(), at.x() - p.esdf_half_extent_m, 0.1 + 1e-9);
+  EXPECT_NEAR(field.size().x() * field.resolution(), 2 * p.esdf_half_extent_m, 0.2 + 1e-9);
+  // the field holds the pillar: negative at its axis, about 1.5 m beside it
+  EXPECT_LT(field.distance(Eigen::Vector3d(4.0, 0.05, 1.0)), 0);
+  EXPECT_NEAR(field.distance(Eigen::Vector3d(4.0, 2.05, 1.0)), 1.5, 0.1);
+  // the same map version: not rebuilt; a new one: rebuilt
+  EXPECT_FALSE(m.update(1.1, map).esdf_built);
+  map.version = 8;
+  EXPECT_TRUE(m.update(1.2, map).esdf_built);
+  // planners without a field build none
+  TrajectoryManager mjps(params());
+  mjps.setGlobal(straightLine(), 0.0);
+  EXPECT_FALSE(mjps.update(1.0, map).esdf_built);
+}
+
 TEST(Brake, StopsSoonFromAnyStateAndKeepsItsStart) {
   const trajectory::BoundaryState s{Eigen::Vector3d(1, 2, 1.5), Eigen::Vector3d(2.0, 1.0, -0.5),
                                     Eigen::Vector3d(3.0, 3.0, -2.0)};
