@@ -16,6 +16,32 @@
 #include "worlds/yaml_util.hpp"
 
 namespace quadsim::sim {
+
+const char* toString(FailureReason r) {
+  switch (r) {
+    case FailureReason::kNone:
+      return "";
+    case FailureReason::kSelfCheckFailed:
+      return "self_check_failed";
+    case FailureReason::kCollision:
+      return "collision";
+    case FailureReason::kOutOfBounds:
+      return "out_of_bounds";
+    case FailureReason::kEmergencyNonfiniteState:
+      return "emergency_nonfinite_state";
+    case FailureReason::kEmergencyTilt:
+      return "emergency_tilt";
+    case FailureReason::kEmergencyTrackingError:
+      return "emergency_tracking_error";
+    case FailureReason::kNoPlan:
+      return "no_plan";
+    case FailureReason::kTimeout:
+      return "timeout";
+    case FailureReason::kNotAtGoal:
+      return "not_at_goal";
+  }
+  return "?";
+}
 namespace {
 
 using controllers::FlightState;
@@ -237,7 +263,7 @@ FlightResult fly(const FlightSetup& s) {
   double phase_start = 0, hover_until = 0, slow_on_ground_since = -1, landed_time = -1;
   double takeoff_time = -1;
   bool mission_done = false, emergency = false;
-  std::string emergency_reason;
+  FailureReason emergency_reason = FailureReason::kNone;
   double error_sq_sum = 0;
   long error_count = 0;
   std::vector<double> thrusts(mw.model()->nu, 0.0);
@@ -258,7 +284,7 @@ FlightResult fly(const FlightSetup& s) {
       controller.reset();
     }
   };
-  auto enterEmergency = [&](double t, const std::string& why, const controllers::VehicleState& st) {
+  auto enterEmergency = [&](double t, FailureReason why, const controllers::VehicleState& st) {
     emergency = true;
     emergency_reason = why;
     const Eigen::Vector3d p = st.position.allFinite() ? st.position : setpoint.position;
@@ -268,7 +294,8 @@ FlightResult fly(const FlightSetup& s) {
       held = makeRestToRest({p, Eigen::Vector3d(p.x(), p.y(), ground_z)}, yaw, loop.land_speed_mps,
                             1.0);
     }
-    enter(FlightState::kEmergency, t, why, held.get());
+    // the event names the cause: the reason without its "emergency_" prefix
+    enter(FlightState::kEmergency, t, std::string(toString(why)).substr(10), held.get());
   };
 
   const long max_steps = static_cast<long>(std::ceil(time_limit / dt));
@@ -287,13 +314,13 @@ FlightResult fly(const FlightSetup& s) {
       const double tilt =
           std::acos(std::clamp(st.attitude.toRotationMatrix()(2, 2), -1.0, 1.0)) * kRadToDeg;
       if (!finite(st)) {
-        if (airborne) enterEmergency(t, "nonfinite_state", st);
+        if (airborne) enterEmergency(t, FailureReason::kEmergencyNonfiniteState, st);
         break;  // the physics cannot continue from a non-finite state
       } else if (airborne && tilt > loop.safety.max_tilt_deg) {
-        enterEmergency(t, "tilt", st);
+        enterEmergency(t, FailureReason::kEmergencyTilt, st);
       } else if (airborne && state != FlightState::kLand &&
                  tracking_error > loop.safety.max_tracking_error_m) {
-        enterEmergency(t, "tracking_error", st);
+        enterEmergency(t, FailureReason::kEmergencyTrackingError, st);
       }
 
       const double speed = st.velocity.norm();
@@ -309,7 +336,7 @@ FlightResult fly(const FlightSetup& s) {
             enter(FlightState::kTakeOff, t, "self-check passed", takeoff.get());
             takeoff_time = t;
           } else {
-            result.failure_reason = "self_check_failed";
+            result.failure_reason = FailureReason::kSelfCheckFailed;
             fsm.request(FlightState::kTakeOff, t, "self-check failed: " + problem);
           }
           break;
@@ -502,16 +529,16 @@ FlightResult fly(const FlightSetup& s) {
         last_plan_problem.clear();
       } else if (report.outcome == UpdateOutcome::kEmergencyStop) {
         ++result.emergency_stops;
-        last_plan_problem = report.detail;
+        last_plan_problem = report.detailText();
       } else if (report.outcome != UpdateOutcome::kClear) {
-        last_plan_problem = report.detail;
+        last_plan_problem = report.detailText();
       }
       if (s.on_plan_failure && report.plan &&
           report.plan->status != planner::manager::LocalPlanStatus::kSuccess &&
           manager.lastProblem())
         s.on_plan_failure(t, *manager.lastProblem());
       if (report.outcome != UpdateOutcome::kClear) {
-        result.planner_events.push_back({t, toString(report.outcome), report.detail,
+        result.planner_events.push_back({t, toString(report.outcome), report.detailText(),
                                          report.collision_time, st.position,
                                          report.plan ? report.plan->attempts : 0});
         planned_path.clear();
@@ -538,7 +565,7 @@ FlightResult fly(const FlightSetup& s) {
 
     // end of the run: landed, or a collision
     if (landed_time >= 0 && t >= landed_time + 0.5) break;
-    if (!result.failure_reason.empty()) break;
+    if (result.failure_reason != FailureReason::kNone) break;
 
     mj_step(mw.model(), mw.data());
 
@@ -576,21 +603,24 @@ FlightResult fly(const FlightSetup& s) {
   if (takeoff_time >= 0)
     result.flight_time_s = (landed_time >= 0 ? landed_time : result.sim_time_s) - takeoff_time;
   result.avg_speed_mps = result.flight_time_s > 0 ? result.path_length_m / result.flight_time_s : 0;
+  const bool failed_before = result.failure_reason != FailureReason::kNone;
   if (result.collided) {
-    result.failure_reason = "collision";
+    result.failure_reason = FailureReason::kCollision;
   } else if (result.out_of_bounds_time_s >= 0) {
-    result.failure_reason = "out_of_bounds";
+    result.failure_reason = FailureReason::kOutOfBounds;
   } else if (emergency) {
-    result.failure_reason = "emergency_" + emergency_reason;
-  } else if (result.failure_reason.empty() && fsm.state() != FlightState::kLanded) {
+    result.failure_reason = emergency_reason;
+  } else if (!failed_before && fsm.state() != FlightState::kLanded) {
     // an autonomous mission stopped for want of a plan ends as no_plan
-    result.failure_reason = autonomous && manager.braking() ? "no_plan" : "timeout";
+    result.failure_reason =
+        autonomous && manager.braking() ? FailureReason::kNoPlan : FailureReason::kTimeout;
     if (autonomous && !last_plan_problem.empty()) result.failure_detail = last_plan_problem;
-  } else if (result.failure_reason.empty()) {
+  } else if (!failed_before) {
     const Eigen::Vector2d landed_xy = final_state.position.head<2>();
-    if ((landed_xy - mission_end.head<2>()).norm() > 0.5) result.failure_reason = "not_at_goal";
+    if ((landed_xy - mission_end.head<2>()).norm() > 0.5)
+      result.failure_reason = FailureReason::kNotAtGoal;
   }
-  result.success = result.failure_reason.empty();
+  result.success = result.failure_reason == FailureReason::kNone;
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;

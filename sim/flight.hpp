@@ -75,11 +75,28 @@ struct FlightSetup {
   std::function<void(double, double, controllers::FlightState)> on_progress;
 };
 
+/// Why a flight failed.
+enum class FailureReason {
+  kNone,                     ///< it did not
+  kSelfCheckFailed,          ///< the pre-flight self-check refused to take off
+  kCollision,                ///< a contact other than the legs on the ground
+  kOutOfBounds,              ///< the vehicle's centre left the world's bounds
+  kEmergencyNonfiniteState,  ///< emergency: the state became NaN or infinite
+  kEmergencyTilt,            ///< emergency: tilted beyond loop.max_tilt_deg
+  kEmergencyTrackingError,   ///< emergency: too far from the reference
+  kNoPlan,                   ///< an autonomous mission held for want of a plan until the end
+  kTimeout,                  ///< not landed within the time limit
+  kNotAtGoal,                ///< landed more than 0.5 m from the goal
+};
+/// As summary.json writes it: "" (kNone), "self_check_failed", "collision", "out_of_bounds",
+/// "emergency_nonfinite_state", "emergency_tilt", "emergency_tracking_error", "no_plan",
+/// "timeout", "not_at_goal".
+const char* toString(FailureReason r);
+
 /// Outcome and metrics of a flight.
 struct FlightResult {
   bool success = false;
-  std::string failure_reason;  ///< "" on success; collision, out_of_bounds, timeout, no_plan,
-                               ///< emergency_<why>, not_at_goal
+  FailureReason failure_reason = FailureReason::kNone;
   std::string failure_detail;  ///< autonomous missions: the last planner problem, if any
   double sim_time_s = 0;       ///< simulated time until the run ended
   double flight_time_s = 0;    ///< take-off to landed

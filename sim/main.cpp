@@ -168,8 +168,9 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
       "%s: %s%s  flight %.1f s  tracking rms %.3f m max %.3f m  min clearance %.2f m  "
       "max speed %.2f m/s\n",
       o.world.c_str(), result.success ? "success" : "FAILED ",
-      result.success ? "" : ("(" + result.failure_reason + ")").c_str(), result.flight_time_s,
-      result.tracking_rms_m, result.tracking_max_m, result.min_clearance_m, result.max_speed_mps);
+      result.success ? "" : ("(" + std::string(toString(result.failure_reason)) + ")").c_str(),
+      result.flight_time_s, result.tracking_rms_m, result.tracking_max_m, result.min_clearance_m,
+      result.max_speed_mps);
   std::printf("outputs in %s/%s\n", o.out.c_str(), video ? (" and " + o.video).c_str() : "");
   return result.success ? kExitOk : kExitMissionFailed;
 }

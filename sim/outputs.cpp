@@ -32,7 +32,7 @@ void closeOut(std::ofstream& out, const std::string& path) {
 nlohmann::json summaryJson(const FlightResult& r, const RunInfo& info) {
   nlohmann::json j;
   j["success"] = r.success;
-  j["failure_reason"] = r.failure_reason;
+  j["failure_reason"] = toString(r.failure_reason);
   j["world"] = info.world_file;
   j["reference"] = info.reference;
   if (!info.planner.empty()) j["planner"] = info.planner;

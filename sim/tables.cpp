@@ -250,7 +250,8 @@ int runTables(const TablesOptions& options, const std::string& self) {
                                       : "failed: " + r["failure_reason"].get<std::string>())
          << " |\n";
     md << "\nOptimize time: median wall time of the back end per local plan. Mapping time: median "
-          "time to build the ESDF per local plan (the paper's definition: the planners without an "
+          "time to rebuild the ESDF per map update (the paper's definition: the planners without "
+          "an "
           "ESDF have 0). Voxel-map integration, the same for every planner, is not in it (median "
           "per depth frame: "
        << fixed(table1.empty() ? 0.0 : table1[0]["map_integration_ms_median"].get<double>(), 2)

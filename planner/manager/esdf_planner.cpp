@@ -62,8 +62,8 @@ LocalPlanResult EsdfPlanner::plan(const search::Grid3& grid, const GridFrame& fr
   // range). A field over the plan's grid extends its border outward (map::Esdf::distance()),
   // where the grid counts as blocked anyway
   const bool clip = static_cast<bool>(shared_);
-  const Eigen::AlignedBox3d known(field.origin(),
-                                  field.origin() + field.size().cast<double>() * field.resolution());
+  const Eigen::AlignedBox3d known(
+      field.origin(), field.origin() + field.size().cast<double>() * field.resolution());
 
   // optimization on the field, then time stretching
   const optimize::DistanceFn distance = [&field, &known, clip](const Eigen::Vector3d& p,

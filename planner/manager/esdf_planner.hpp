@@ -43,7 +43,7 @@ class EsdfPlanner final : public Planner {
   EsdfInit init_;
   LocalPlannerParams params_;
   search::AStar astar_;
-  map::Esdf esdf_;                         // built over the plan's grid when shared_ is null
+  map::Esdf esdf_;                           // built over the plan's grid when shared_ is null
   std::shared_ptr<const map::Esdf> shared_;  // the caller's field
 };
 

@@ -90,6 +90,26 @@ const char* toString(PieceKind k) {
   return "unknown";
 }
 
+const char* toString(UpdateDetail d) {
+  switch (d) {
+    case UpdateDetail::kNone:
+    case UpdateDetail::kPlanStatus:
+      return "";
+    case UpdateDetail::kHeldTrajectoryBlocked:
+      return "held_trajectory_blocked";
+    case UpdateDetail::kGoalBlocked:
+      return "goal_blocked";
+    case UpdateDetail::kTooClose:
+      return "too_close";
+  }
+  return "?";
+}
+
+std::string UpdateReport::detailText() const {
+  if (detail == UpdateDetail::kPlanStatus) return plan ? toString(plan->status) : "";
+  return toString(detail);
+}
+
 const char* toString(UpdateOutcome o) {
   switch (o) {
     case UpdateOutcome::kClear:
@@ -446,7 +466,7 @@ UpdateReport TrajectoryManager::check(double now, const MapView& raw) {
     if (t_hit >= 0 && timeline_.kindAt(t_hit) == PieceKind::kLocal) {
       UpdateReport report;
       report.collision_time = t_hit;
-      report.detail = "held_trajectory_blocked";
+      report.detail = UpdateDetail::kHeldTrajectoryBlocked;
       brakeAndHold(now, map);
       report.outcome = UpdateOutcome::kEmergencyStop;
       return report;
@@ -602,7 +622,7 @@ UpdateReport TrajectoryManager::replaceCollision(double now, double t_hit, const
     t_a = a;
     t_b = b;
     if (!(t_a < t_hit && t_b > t_a)) {
-      report.detail = t_b < 0 ? "goal_blocked" : "too_close";
+      report.detail = t_b < 0 ? UpdateDetail::kGoalBlocked : UpdateDetail::kTooClose;
       break;
     }
     std::vector<Eigen::Vector3d> through;
@@ -613,7 +633,7 @@ UpdateReport TrajectoryManager::replaceCollision(double now, double t_hit, const
         planBetween(timeline_.state(t_a), timeline_.state(t_b), through, t_b - t_a, map);
     if (plan) addTimes(next, *plan);
     plan = std::move(next);
-    report.detail = toString(plan->status);
+    report.detail = UpdateDetail::kPlanStatus;
     if (plan->status == LocalPlanStatus::kSuccess) break;
   }
   if (plan && plan->status == LocalPlanStatus::kSuccess) {
@@ -661,7 +681,7 @@ UpdateReport TrajectoryManager::resume(double now, const MapView& map) {
        t += params_.check_step_s)
     if (map.blocked(rest.evaluate(std::min(t, s1), 0))) last_blocked = t;
   if (map.blocked(rest.evaluate(s1, 0))) {
-    report.detail = "goal_blocked";
+    report.detail = UpdateDetail::kGoalBlocked;
     return report;
   }
   // ... and far enough from where the vehicle is to get up to the speed there from rest
@@ -692,7 +712,7 @@ UpdateReport TrajectoryManager::resume(double now, const MapView& map) {
                                              Eigen::Vector3d::Zero()}
                  : rest.state(t_r);
   LocalPlanResult plan = planBetween(timeline_.state(t_a), rejoin, through, 0.0, map);
-  report.detail = toString(plan.status);
+  report.detail = UpdateDetail::kPlanStatus;
   if (plan.status != LocalPlanStatus::kSuccess) {
     report.plan = std::move(plan);
     return report;

@@ -161,11 +161,25 @@ enum class UpdateOutcome {
 };
 const char* toString(UpdateOutcome o);
 
+/// What an update has to say beyond its outcome (UpdateReport::detail).
+enum class UpdateDetail {
+  kNone,                   ///< nothing (a clear check)
+  kPlanStatus,             ///< the status of the local plan tried, UpdateReport::plan
+  kHeldTrajectoryBlocked,  ///< held: the move under way runs into the map (braked again)
+  kGoalBlocked,            ///< the end of the trajectory (the goal) is blocked
+  kTooClose,               ///< the collision is too close for free joints before it
+};
+/// "held_trajectory_blocked", "goal_blocked", "too_close"; "" for kNone and kPlanStatus.
+const char* toString(UpdateDetail d);
+
 struct UpdateReport {
   UpdateOutcome outcome = UpdateOutcome::kClear;
-  double collision_time = -1;           ///< manager time of the first collision found, -1: none
-  std::string detail;                   ///< local planner status on failure
+  double collision_time = -1;  ///< manager time of the first collision found, -1: none
+  UpdateDetail detail = UpdateDetail::kNone;
   std::optional<LocalPlanResult> plan;  ///< the local plan tried, if any
+  /// The detail as events.jsonl writes it: the plan's status ("success", "no_path", ...) for
+  /// kPlanStatus, else toString(detail).
+  std::string detailText() const;
   /// planners with a distance field: whether this update rebuilt it (the map changed), and in how
   /// long (ms; the paper's Table I counts it as mapping time)
   bool esdf_built = false;
@@ -260,7 +274,7 @@ class TrajectoryManager {
   int resume_tries_ = 0;                        // plans tried since the stop
   int replans_ = 0;
   std::optional<LocalProblem> last_problem_;
-  std::vector<std::uint8_t> cells_;  // readGrid's scratch
+  std::vector<std::uint8_t> cells_;   // readGrid's scratch
   std::shared_ptr<map::Esdf> field_;  // the planner's distance field, if it uses one
   std::uint64_t field_version_ = 0;   // the map version it was built from
   bool field_built_ = false;

@@ -21,7 +21,7 @@ TEST(Flight, HoverHoldsPositionWithin2cmAfterSettling) {
   s.duration_s = 8.0;
   s.config.loop.disturbance_force_std_n = 0.15;  // a light breeze, so that holding is work
   const FlightResult r = fly(s);
-  ASSERT_TRUE(r.success) << r.failure_reason;
+  ASSERT_TRUE(r.success) << toString(r.failure_reason);
   // the whole Mission phase comes after take-off and 1.5 s of hover: it is settled
   double worst = 0;
   int rows = 0;
@@ -40,7 +40,7 @@ TEST(Flight, Figure8At2mpsTrackedWithin10cmRms) {
   s.world = world("default");
   s.reference = ReferenceKind::kFigure8;
   const FlightResult r = fly(s);
-  ASSERT_TRUE(r.success) << r.failure_reason;
+  ASSERT_TRUE(r.success) << toString(r.failure_reason);
   EXPECT_LE(r.tracking_rms_m, 0.10);
   EXPECT_GT(r.max_speed_mps, 1.9);  // the reference really reached 2 m/s
   EXPECT_FALSE(r.collided);
@@ -54,7 +54,7 @@ TEST(Flight, WaypointsThroughTheDefaultWorld) {
   s.world = world("default");
   s.reference = ReferenceKind::kWaypoints;
   const FlightResult r = fly(s);
-  ASSERT_TRUE(r.success) << r.failure_reason;
+  ASSERT_TRUE(r.success) << toString(r.failure_reason);
   EXPECT_LT((r.final_position.head<2>() - s.world.goal->head<2>()).norm(), 0.5);
   EXPECT_GT(r.min_clearance_m, 0.1);
 }
@@ -66,7 +66,7 @@ TEST(Flight, FlyingIntoAWallIsACollision) {
   const FlightResult r = fly(s);
   EXPECT_FALSE(r.success);
   EXPECT_TRUE(r.collided);
-  EXPECT_EQ(r.failure_reason, "collision");
+  EXPECT_EQ(r.failure_reason, FailureReason::kCollision);
   EXPECT_EQ(r.collision_with, "walls[0]");
   // the wall's face is at x = 3.85 m; the rotors reach 0.19 m ahead of the body origin
   EXPECT_NEAR(r.final_position.x(), 3.85 - 0.19, 0.1);
@@ -82,7 +82,7 @@ TEST(Flight, TrackingErrorBeyondTheLimitIsAnEmergencyThatLands) {
   s.config.loop.safety.max_tracking_error_m = 0.1;
   const FlightResult r = fly(s);
   EXPECT_FALSE(r.success);
-  EXPECT_EQ(r.failure_reason, "emergency_tracking_error");
+  EXPECT_EQ(r.failure_reason, FailureReason::kEmergencyTrackingError);
   ASSERT_FALSE(r.events.empty());
   EXPECT_EQ(r.events.back().to, controllers::FlightState::kLanded);
   EXPECT_FALSE(r.collided);

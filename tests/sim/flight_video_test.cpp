@@ -25,7 +25,7 @@ TEST(FlightVideo, DecodesToTheExpectedNumberOfFrames) {
   s.on_frame = [&](const FrameContext& f) { video.onFrame(f); };
   const FlightResult r = fly(s);
   video.finish();
-  ASSERT_TRUE(r.success) << r.failure_reason;
+  ASSERT_TRUE(r.success) << toString(r.failure_reason);
   // one frame at t = 0 and every 1/30 s of simulated time after it
   const long expected = static_cast<long>(std::floor(r.sim_time_s * 30.0 + 1e-6)) + 1;
   EXPECT_NEAR(video.frames(), expected, 1);

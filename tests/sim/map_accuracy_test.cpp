@@ -17,7 +17,7 @@ TEST(MapAccuracy, ScanFlightThroughTheDefaultForest) {
   s.config.perception.enabled = true;
   s.record_depth_returns = true;
   const FlightResult r = fly(s);
-  ASSERT_TRUE(r.success) << r.failure_reason;
+  ASSERT_TRUE(r.success) << toString(r.failure_reason);
   ASSERT_TRUE(r.map);
   EXPECT_NEAR(r.depth_frames, r.sim_time_s * 15.0, 2.0);  // 15 Hz
   const MapEvaluation e = evaluateMap(*r.map, s.world, r.depth_return_frames);

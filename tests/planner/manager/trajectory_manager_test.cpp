@@ -83,7 +83,7 @@ TEST(TrajectoryManager, ObstacleOnTheTrajectoryIsAvoidedAndOnlyThatPartChanges) 
   };
   // the pillar lies about 2.7 s ahead from t = 1 s
   const UpdateReport r = m.update(1.0, view(pillar));
-  ASSERT_EQ(r.outcome, UpdateOutcome::kReplanned) << r.detail;
+  ASSERT_EQ(r.outcome, UpdateOutcome::kReplanned) << r.detailText();
   EXPECT_EQ(m.replans(), 1);
   const Timeline& after = m.timeline();
   ASSERT_EQ(after.pieces().size(), 3u);
@@ -123,7 +123,7 @@ TEST(TrajectoryManager, EmergencyStopRecoversWhenTheBlockerDisappears) {
     return std::abs(p.x() - (x_now + 1.5)) < 0.3;
   };
   const UpdateReport stop = m.update(t_now, view(wall));
-  ASSERT_EQ(stop.outcome, UpdateOutcome::kEmergencyStop) << stop.detail;
+  ASSERT_EQ(stop.outcome, UpdateOutcome::kEmergencyStop) << stop.detailText();
   EXPECT_TRUE(m.braking());
   // braking is continuous and comes to rest before the wall
   expectSameState(m.timeline(), t_now, m.timeline(), t_now + 1e-9, 1e-6);
@@ -134,7 +134,7 @@ TEST(TrajectoryManager, EmergencyStopRecoversWhenTheBlockerDisappears) {
   EXPECT_EQ(m.update(t_now + 2, view(wall)).outcome, UpdateOutcome::kHolding);
   // the wall is gone: resume, ending at the goal
   const UpdateReport go = m.update(t_now + 3, view([](const Eigen::Vector3d&) { return false; }));
-  ASSERT_EQ(go.outcome, UpdateOutcome::kResumed) << go.detail;
+  ASSERT_EQ(go.outcome, UpdateOutcome::kResumed) << go.detailText();
   EXPECT_FALSE(m.braking());
   expectSameState(m.timeline(), t_now + 3 + 0.25 - 1e-9, m.timeline(), t_now + 3 + 0.25, 1e-5);
   EXPECT_NEAR((m.evaluate(m.endTime(), 0) - Eigen::Vector3d(12, 0, 1)).norm(), 0, 1e-6);
@@ -150,7 +150,7 @@ TEST(TrajectoryManager, GoalInsideAnObstacleIsReportedNotFlownInto) {
   const UpdateReport r = m.update(m.endTime() - 2.5, view(around_goal));
   EXPECT_NE(r.outcome, UpdateOutcome::kReplanned);
   EXPECT_NE(r.outcome, UpdateOutcome::kClear);
-  EXPECT_FALSE(r.detail.empty());
+  EXPECT_NE(r.detail, UpdateDetail::kNone);
 }
 
 }  // namespace
@@ -176,7 +176,7 @@ TEST(TrajectoryManager, DistanceFieldPlannersGetAFieldRebuiltAfterEachMapUpdate)
   const UpdateReport first = m.update(1.0, map);
   EXPECT_TRUE(first.esdf_built);
   EXPECT_GT(first.esdf_ms, 0);
-  ASSERT_EQ(first.outcome, UpdateOutcome::kReplanned) << first.detail;
+  ASSERT_EQ(first.outcome, UpdateOutcome::kReplanned) << first.detailText();
   ASSERT_TRUE(first.plan);
   EXPECT_EQ(first.plan->esdf_ms, 0);  // the plan read the manager's field
   const auto& eni = dynamic_cast<const EsdfPlanner&>(m.planner());
@@ -336,7 +336,7 @@ TEST(TrajectoryManager, PlansFromAboveTheAltitudeBand) {
   map.resolution = 0.1;
   map.blocked = post;
   const UpdateReport r = m.update(0.0, map);
-  ASSERT_EQ(r.outcome, UpdateOutcome::kReplanned) << r.detail;
+  ASSERT_EQ(r.outcome, UpdateOutcome::kReplanned) << r.detailText();
   for (double t = 0; t <= m.endTime(); t += 0.01) EXPECT_FALSE(post(m.evaluate(t, 0))) << t;
 }
 
@@ -363,7 +363,7 @@ TEST(TrajectoryManager, ReplansRejoinTheGlobalTrajectory) {
     return pillar(p) || (p - on_local).norm() < 0.3;
   };
   const UpdateReport r = m.update(1.6, view(both));
-  ASSERT_EQ(r.outcome, UpdateOutcome::kReplanned) << r.detail;
+  ASSERT_EQ(r.outcome, UpdateOutcome::kReplanned) << r.detailText();
   // the new local part is the last one; after it only the global trajectory, and the old
   // local part appears (cut) only before it
   const auto& pieces = m.timeline().pieces();
@@ -414,7 +414,7 @@ TEST(TrajectoryManager, HeldVehicleGetsThroughAWallWithAHole) {
                         << m.evaluate(hit, 0).transpose() << ")";
       going = r.outcome == UpdateOutcome::kResumed;
     } else {
-      EXPECT_EQ(r.outcome, UpdateOutcome::kHolding) << r.detail;
+      EXPECT_EQ(r.outcome, UpdateOutcome::kHolding) << r.detailText();
     }
   }
   EXPECT_TRUE(going);
@@ -487,7 +487,7 @@ TEST(TrajectoryManager, LocalGridsReadInBulkEqualThoseReadVoxelByVoxel) {
       EXPECT_EQ(differ, 0) << (bulk == &both ? "unknown in bulk" : "unknown voxel by voxel")
                            << ", radius " << radius;
       EXPECT_EQ(ra.outcome, rb.outcome);
-      EXPECT_EQ(ra.detail, rb.detail);
+      EXPECT_EQ(ra.detailText(), rb.detailText());
     }
   }
 }

@@ -80,7 +80,7 @@ TEST(VoxelMapView, TheManagerReplansRoundWhatTheMapHolds) {
                     0.0);
   ASSERT_GE(manager.firstCollision(0, manager.endTime(), view), 0);
   const UpdateReport r = manager.update(0.0, view);
-  ASSERT_EQ(r.outcome, UpdateOutcome::kReplanned) << r.detail;
+  ASSERT_EQ(r.outcome, UpdateOutcome::kReplanned) << r.detailText();
   EXPECT_LT(manager.firstCollision(0, manager.endTime(), view), 0);
 }
 
