@@ -8,8 +8,10 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <sstream>
 
@@ -175,165 +177,257 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
   return result.success ? kExitOk : kExitMissionFailed;
 }
 
+// one subcommand: registered with its options, run when it was the one parsed
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+// where this program lives: sweeps and tables start copies of it
+std::string selfPath() {
+  std::error_code ec;
+  const fs::path path = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot find this program's path: " + ec.message());
+  return path.string();
+}
+
+// the options fly and eval-map share
+void addFlightOptions(CLI::App* c, FlyOptions& o) {
+  c->add_option("--world", o.world, "world YAML file")->required();
+  c->add_option("--video", o.video, "write an MP4 video to this file");
+  c->add_option("--out", o.out, "output directory")->capture_default_str();
+  c->add_option("--seed", o.seed, "random seed")->check(kWholeNumber)->capture_default_str();
+  c->add_option("--config", o.config, "YAML config file (see `quadsim config`)");
+  c->add_option("--set", o.sets, "override a config key: key.path=value (repeatable)");
+  c->add_flag("--quiet", o.quiet, "no progress line");
+}
+
+Command flyCommand(CLI::App& app) {
+  auto o = std::make_shared<FlyOptions>();
+  CLI::App* c = app.add_subcommand("fly", "fly a mission in a world");
+  addFlightOptions(c, *o);
+  c->add_option("--reference", o->reference, "hover | figure8 | waypoints")->capture_default_str();
+  c->add_option("--duration", o->duration, "mission duration for hover, s (0: config)");
+  c->add_option("--model", o->model, "vehicle MJCF (default: models/quadrotor.xml)");
+  c->add_option("--planner", o->planner,
+                "fly the autonomous mission with this local planner (" +
+                    planner::manager::plannerNameList() +
+                    "; --reference planner uses planner.name)");
+  return {c, [o, c] {
+            o->planner_given = c->count("--planner") > 0;
+            return runFly(*o);
+          }};
+}
+
+Command evalMapCommand(CLI::App& app) {
+  auto o = std::make_shared<FlyOptions>();
+  o->out = "out/eval-map";
+  CLI::App* c =
+      app.add_subcommand("eval-map", "scan flight with the depth camera; map precision/recall");
+  addFlightOptions(c, *o);
+  c->add_option("--reference", o->reference, "scan path: waypoints | figure8 | hover")
+      ->capture_default_str();
+  // the map is evaluated even when the scan flight fails
+  return {c, [o] { return runFly(*o, true); }};
+}
+
+Command sweepCommand(CLI::App& app, Command& merge) {
+  auto o = std::make_shared<sim::SweepOptions>();
+  CLI::App* c =
+      app.add_subcommand("sweep", "success rate of the autonomous mission over seeded worlds");
+  c->add_option("--type", o->type, "world type (forest)")->capture_default_str();
+  c->add_option("--seeds", o->seeds, "seeds and ranges: 1-100,205,300-310")->capture_default_str();
+  c->add_option("--density", o->density, "pillars per m²")->capture_default_str();
+  c->add_option("--planner", o->planner,
+                "comma-separated planners, each flown on every seed (" +
+                    planner::manager::plannerNameList() + ")")
+      ->capture_default_str();
+  c->add_option("--out", o->out, "output directory")->capture_default_str();
+  c->add_option("--config", o->config, "YAML config file");
+  c->add_option("--set", o->sets, "override a config key: key.path=value");
+  c->add_flag("--quiet", o->quiet, "no progress line");
+  c->add_option("--shard", o->shard, "K/N: every N-th seed of the list from the K-th");
+  c->add_option("--jobs", o->jobs, "flights at once (child processes)")->capture_default_str();
+  c->add_flag("--resume", o->resume, "skip the runs already in DIR/runs.jsonl");
+  c->add_flag("--force", o->force, "replace an earlier sweep in DIR");
+
+  // quadsim sweep merge
+  struct MergeOptions {
+    std::vector<std::string> dirs;
+    std::string out = "out/sweep";
+    bool force = false, quiet = false;
+  };
+  auto m = std::make_shared<MergeOptions>();
+  CLI::App* mc = c->add_subcommand(
+      "merge", "join sweeps run apart (shards) into one: runs.jsonl, sweep.json, replays");
+  mc->add_option("dirs", m->dirs, "sweep directories")->required();
+  mc->add_option("--out", m->out, "output directory")->capture_default_str();
+  mc->add_flag("--force", m->force, "replace an earlier sweep in --out");
+  mc->add_flag("--quiet", m->quiet, "no summary line on standard error");
+  merge = {mc, [m] { return sim::mergeSweeps(m->dirs, m->out, m->force, m->quiet); }};
+
+  return {c, [o] {
+            try {
+              return sim::runSweep(*o, selfPath());
+            } catch (const std::invalid_argument& e) {
+              throw worlds::InputError(e.what());
+            }
+          }};
+}
+
+Command tablesCommand(CLI::App& app) {
+  auto o = std::make_shared<sim::TablesOptions>();
+  CLI::App* c = app.add_subcommand(
+      "tables", "the paper's Tables I and II for each planner (table1.md, table2.md, tables.png)");
+  c->add_option("--out", o->out, "output directory")->capture_default_str();
+  c->add_option("--seeds", o->seeds, "Table II forest seeds A-B")->capture_default_str();
+  c->add_option("--density", o->density, "Table II forests, pillars per m²")->capture_default_str();
+  c->add_option("--planner", o->planners, "comma-separated planners")->capture_default_str();
+  c->add_option("--world", o->world, "Table I mission world (default: worlds/table1_forest.yaml)");
+  c->add_option("--jobs", o->jobs, "flights at once (processes)")->capture_default_str();
+  c->add_option("--config", o->config, "YAML config file for every flight");
+  c->add_option("--set", o->sets, "override a config key for every flight");
+  c->add_flag("--quiet", o->quiet, "no progress lines");
+  c->add_flag("--force", o->force, "replace an earlier run in --out");
+  return {c, [o] { return sim::runTables(*o, selfPath()); }};
+}
+
+int runWorldRandom(const std::string& type, const worlds::ForestParams& forest,
+                   const std::string& out_file) {
+  if (type != "forest") throw worlds::InputError("--type: only 'forest' is available");
+  try {
+    worlds::validate(forest);
+  } catch (const std::invalid_argument& e) {
+    throw worlds::InputError(e.what());
+  }
+  const std::string yaml = worlds::toYaml(worlds::randomForest(forest));
+  if (out_file.empty()) {
+    std::cout << yaml << std::flush;
+    if (!std::cout) throw worlds::InputError("standard output: write failed");
+  } else {
+    std::ofstream out(out_file);
+    out << yaml;
+    if (!out) throw worlds::InputError(out_file + ": cannot write");
+    std::printf("wrote %s\n", out_file.c_str());
+  }
+  return kExitOk;
+}
+
+int runWorldCheck(const std::string& file) {
+  const worlds::World w = worlds::loadWorld(file);
+  if (const std::string problem = worlds::startGoalProblem(w); !problem.empty())
+    throw worlds::InputError(file + ": " + problem);
+  std::printf("%s: ok (%zu obstacle primitives)\n", file.c_str(), worlds::primitives(w).size());
+  return kExitOk;
+}
+
+// quadsim world random | check
+std::vector<Command> worldCommands(CLI::App& app) {
+  CLI::App* world = app.add_subcommand("world", "make or check worlds");
+  world->require_subcommand(1);
+  struct RandomOptions {
+    worlds::ForestParams forest;
+    std::string type = "forest", out;
+  };
+  auto r = std::make_shared<RandomOptions>();
+  CLI::App* rc = world->add_subcommand("random", "generate a seeded random world");
+  rc->add_option("--type", r->type, "world type (forest)")->capture_default_str();
+  rc->add_option("--seed", r->forest.seed, "random seed")
+      ->check(kWholeNumber)
+      ->capture_default_str();
+  rc->add_option("--density", r->forest.density, "pillars per m²")->capture_default_str();
+  rc->add_option("--length", r->forest.length, "forest length along x, m")->capture_default_str();
+  rc->add_option("--width", r->forest.width, "forest width along y, m")->capture_default_str();
+  rc->add_option("--out", r->out, "write to this file instead of standard output");
+  auto file = std::make_shared<std::string>();
+  CLI::App* cc = world->add_subcommand("check", "validate a world file");
+  cc->add_option("file", *file, "world YAML file")->required();
+  return {{rc, [r] { return runWorldRandom(r->type, r->forest, r->out); }},
+          {cc, [file] { return runWorldCheck(*file); }}};
+}
+
+Command configCommand(CLI::App& app) {
+  struct ConfigOptions {
+    std::string file;
+    std::vector<std::string> sets;
+    bool yaml = false;
+  };
+  auto o = std::make_shared<ConfigOptions>();
+  CLI::App* c = app.add_subcommand("config", "print every config key with its value");
+  c->add_option("--config", o->file, "YAML config file to apply first");
+  c->add_option("--set", o->sets, "override: key.path=value");
+  c->add_flag("--yaml", o->yaml, "print the configuration as YAML that --config loads back");
+  return {c, [o] {
+            sim::Config config = sim::loadConfig(o->file, o->sets);
+            if (o->yaml) {
+              std::fputs(sim::configYaml(config).c_str(), stdout);
+              return std::fflush(stdout) == 0 && !std::ferror(stdout) ? kExitOk : kExitInternal;
+            }
+            for (const sim::ConfigField& f : sim::listFields(config))
+              std::printf("%-45s %-10s %s\n", f.key.c_str(), f.value.c_str(),
+                          f.description.c_str());
+            return kExitOk;
+          }};
+}
+
+// quadsim bench sim | map | search | optimizer
+std::vector<Command> benchCommands(CLI::App& app) {
+  CLI::App* bench = app.add_subcommand("bench", "benchmarks (JSON output)");
+  bench->require_subcommand(1);
+  struct BenchOptions {
+    std::string json, scen, planners = "mjps";
+    int limit = 0, trials = 100;
+  };
+  auto o = std::make_shared<BenchOptions>();
+  const auto json_option = [&o](CLI::App* c) {
+    c->add_option("--json", o->json, "write results to this JSON file")->required();
+  };
+  CLI::App* sim_cmd = bench->add_subcommand("sim", "physics + control speed, video fps");
+  json_option(sim_cmd);
+  CLI::App* map_cmd = bench->add_subcommand("map", "depth rendering and voxel-map integration");
+  json_option(map_cmd);
+  CLI::App* search = bench->add_subcommand("search", "A* and JPS on Moving AI and forest maps");
+  search->add_option("--movingai", o->scen, "a Moving AI .3dscen file (its .3dmap beside it)")
+      ->check(CLI::ExistingFile);
+  search->add_option("--limit", o->limit, "only the first N problems (0: all)")
+      ->check(kWholeNumber)
+      ->capture_default_str();
+  json_option(search);
+  CLI::App* opt =
+      bench->add_subcommand("optimizer", "front end + back end on random cylinder patches");
+  opt->add_option("--trials", o->trials, "plans per density")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  json_option(opt);
+  opt->add_option("--planner", o->planners,
+                  "comma-separated planners, each on the same worlds (" +
+                      planner::manager::plannerNameList() + ")")
+      ->capture_default_str();
+  return {{sim_cmd, [o] { return bench::runSimBenchmark(o->json); }},
+          {map_cmd, [o] { return bench::runMapBenchmark(o->json); }},
+          {search, [o] { return bench::runSearchBenchmark(o->scen, o->json, o->limit); }},
+          {opt, [o] {
+             return bench::runOptimizerBenchmark(o->json, o->trials,
+                                                 sim::parsePlannerList(o->planners));
+           }}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"quadsim: M-JPS + gradient-descent B-spline planner and its MuJoCo testbed"};
   app.require_subcommand(1);
-
-  // quadsim fly
-  FlyOptions fly;
-  CLI::App* fly_cmd = app.add_subcommand("fly", "fly a mission in a world");
-  fly_cmd->add_option("--world", fly.world, "world YAML file")->required();
-  fly_cmd->add_option("--reference", fly.reference, "hover | figure8 | waypoints")
-      ->capture_default_str();
-  fly_cmd->add_option("--duration", fly.duration, "mission duration for hover, s (0: config)");
-  fly_cmd->add_option("--video", fly.video, "write an MP4 video to this file");
-  fly_cmd->add_option("--out", fly.out, "output directory")->capture_default_str();
-  fly_cmd->add_option("--seed", fly.seed, "random seed")
-      ->check(kWholeNumber)
-      ->capture_default_str();
-  fly_cmd->add_option("--config", fly.config, "YAML config file (see `quadsim config`)");
-  fly_cmd->add_option("--set", fly.sets, "override a config key: key.path=value (repeatable)");
-  fly_cmd->add_option("--model", fly.model, "vehicle MJCF (default: models/quadrotor.xml)");
-  fly_cmd->add_flag("--quiet", fly.quiet, "no progress line");
-  fly_cmd->add_option("--planner", fly.planner,
-                      "fly the autonomous mission with this local planner (" +
-                          planner::manager::plannerNameList() +
-                          "; --reference planner uses planner.name)");
-
-  // quadsim sweep
-  sim::SweepOptions sweep;
-  CLI::App* sweep_cmd =
-      app.add_subcommand("sweep", "success rate of the autonomous mission over seeded worlds");
-  sweep_cmd->add_option("--type", sweep.type, "world type (forest)")->capture_default_str();
-  sweep_cmd->add_option("--seeds", sweep.seeds, "seeds and ranges: 1-100,205,300-310")
-      ->capture_default_str();
-  sweep_cmd->add_option("--density", sweep.density, "pillars per m²")->capture_default_str();
-  sweep_cmd
-      ->add_option("--planner", sweep.planner,
-                   "comma-separated planners, each flown on every seed (" +
-                       planner::manager::plannerNameList() + ")")
-      ->capture_default_str();
-  sweep_cmd->add_option("--out", sweep.out, "output directory")->capture_default_str();
-  sweep_cmd->add_option("--config", sweep.config, "YAML config file");
-  sweep_cmd->add_option("--set", sweep.sets, "override a config key: key.path=value");
-  sweep_cmd->add_flag("--quiet", sweep.quiet, "no progress line");
-  sweep_cmd->add_option("--shard", sweep.shard, "K/N: every N-th seed of the list from the K-th");
-  sweep_cmd->add_option("--jobs", sweep.jobs, "flights at once (child processes)")
-      ->capture_default_str();
-  sweep_cmd->add_flag("--resume", sweep.resume, "skip the runs already in DIR/runs.jsonl");
-  sweep_cmd->add_flag("--force", sweep.force, "replace an earlier sweep in DIR");
-  std::vector<std::string> merge_dirs;
-  std::string merge_out = "out/sweep";
-  bool merge_force = false, merge_quiet = false;
-  CLI::App* merge_cmd = sweep_cmd->add_subcommand(
-      "merge", "join sweeps run apart (shards) into one: runs.jsonl, sweep.json, replays");
-  merge_cmd->add_option("dirs", merge_dirs, "sweep directories")->required();
-  merge_cmd->add_option("--out", merge_out, "output directory")->capture_default_str();
-  merge_cmd->add_flag("--force", merge_force, "replace an earlier sweep in --out");
-  merge_cmd->add_flag("--quiet", merge_quiet, "no summary line on standard error");
-
-  // quadsim eval-map
-  FlyOptions eval;
-  eval.out = "out/eval-map";
-  CLI::App* eval_cmd =
-      app.add_subcommand("eval-map", "scan flight with the depth camera; map precision/recall");
-  eval_cmd->add_option("--world", eval.world, "world YAML file")->required();
-  eval_cmd->add_option("--reference", eval.reference, "scan path: waypoints | figure8 | hover")
-      ->capture_default_str();
-  eval_cmd->add_option("--out", eval.out, "output directory (map_eval.json)")
-      ->capture_default_str();
-  eval_cmd->add_option("--video", eval.video, "write an MP4 video to this file");
-  eval_cmd->add_option("--seed", eval.seed, "random seed")
-      ->check(kWholeNumber)
-      ->capture_default_str();
-  eval_cmd->add_option("--config", eval.config, "YAML config file");
-  eval_cmd->add_option("--set", eval.sets, "override a config key: key.path=value (repeatable)");
-  eval_cmd->add_flag("--quiet", eval.quiet, "no progress line");
-
-  // quadsim world random | check
-  CLI::App* world_cmd = app.add_subcommand("world", "make or check worlds");
-  world_cmd->require_subcommand(1);
-  worlds::ForestParams forest;
-  std::string world_type = "forest", world_out;
-  CLI::App* random_cmd = world_cmd->add_subcommand("random", "generate a seeded random world");
-  random_cmd->add_option("--type", world_type, "world type (forest)")->capture_default_str();
-  random_cmd->add_option("--seed", forest.seed, "random seed")
-      ->check(kWholeNumber)
-      ->capture_default_str();
-  random_cmd->add_option("--density", forest.density, "pillars per m²")->capture_default_str();
-  random_cmd->add_option("--length", forest.length, "forest length along x, m")
-      ->capture_default_str();
-  random_cmd->add_option("--width", forest.width, "forest width along y, m")->capture_default_str();
-  random_cmd->add_option("--out", world_out, "write to this file instead of standard output");
-  std::string check_file;
-  CLI::App* check_cmd = world_cmd->add_subcommand("check", "validate a world file");
-  check_cmd->add_option("file", check_file, "world YAML file")->required();
-
-  // quadsim config
-  std::string config_file;
-  std::vector<std::string> config_sets;
-  CLI::App* config_cmd = app.add_subcommand("config", "print every config key with its value");
-  config_cmd->add_option("--config", config_file, "YAML config file to apply first");
-  config_cmd->add_option("--set", config_sets, "override: key.path=value");
-  bool config_yaml = false;
-  config_cmd->add_flag("--yaml", config_yaml,
-                       "print the configuration as YAML that --config loads back");
-
-  // quadsim tables
-  sim::TablesOptions tables;
-  CLI::App* tables_cmd = app.add_subcommand(
-      "tables", "the paper's Tables I and II for each planner (table1.md, table2.md, tables.png)");
-  tables_cmd->add_option("--out", tables.out, "output directory")->capture_default_str();
-  tables_cmd->add_option("--seeds", tables.seeds, "Table II forest seeds A-B")
-      ->capture_default_str();
-  tables_cmd->add_option("--density", tables.density, "Table II forests, pillars per m²")
-      ->capture_default_str();
-  tables_cmd->add_option("--planner", tables.planners, "comma-separated planners")
-      ->capture_default_str();
-  tables_cmd->add_option("--world", tables.world,
-                         "Table I mission world (default: worlds/table1_forest.yaml)");
-  tables_cmd->add_option("--jobs", tables.jobs, "flights at once (processes)")
-      ->capture_default_str();
-  tables_cmd->add_option("--config", tables.config, "YAML config file for every flight");
-  tables_cmd->add_option("--set", tables.sets, "override a config key for every flight");
-  tables_cmd->add_flag("--quiet", tables.quiet, "no progress lines");
-  tables_cmd->add_flag("--force", tables.force, "replace an earlier run in --out");
-
-  // quadsim bench
-  CLI::App* bench_cmd = app.add_subcommand("bench", "benchmarks (JSON output)");
-  bench_cmd->require_subcommand(1);
-  std::string bench_json;
-  CLI::App* bench_sim = bench_cmd->add_subcommand("sim", "physics + control speed, video fps");
-  bench_sim->add_option("--json", bench_json, "write results to this JSON file")->required();
-  CLI::App* bench_map =
-      bench_cmd->add_subcommand("map", "depth rendering and voxel-map integration");
-  bench_map->add_option("--json", bench_json, "write results to this JSON file")->required();
-  std::string bench_scen;
-  int bench_limit = 0;
-  CLI::App* bench_search =
-      bench_cmd->add_subcommand("search", "A* and JPS on Moving AI and forest maps");
-  bench_search
-      ->add_option("--movingai", bench_scen, "a Moving AI .3dscen file (its .3dmap beside it)")
-      ->check(CLI::ExistingFile);
-  bench_search->add_option("--limit", bench_limit, "only the first N problems (0: all)")
-      ->check(kWholeNumber)
-      ->capture_default_str();
-  bench_search->add_option("--json", bench_json, "write results to this JSON file")->required();
-  int bench_trials = 100;
-  CLI::App* bench_opt =
-      bench_cmd->add_subcommand("optimizer", "front end + back end on random cylinder patches");
-  bench_opt->add_option("--trials", bench_trials, "plans per density")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 100000));
-  bench_opt->add_option("--json", bench_json, "write results to this JSON file")->required();
-  std::string bench_planners = "mjps";
-  bench_opt
-      ->add_option("--planner", bench_planners,
-                   "comma-separated planners, each on the same worlds (" +
-                       planner::manager::plannerNameList() + ")")
-      ->capture_default_str();
+  // the subcommands; a nested one (sweep merge) before its parent, which counts as parsed too
+  std::vector<Command> commands{flyCommand(app)};
+  Command merge;
+  const Command sweep = sweepCommand(app, merge);
+  commands.push_back(merge);
+  commands.push_back(sweep);
+  commands.push_back(evalMapCommand(app));
+  for (Command& c : worldCommands(app)) commands.push_back(std::move(c));
+  commands.push_back(configCommand(app));
+  commands.push_back(tablesCommand(app));
+  for (Command& c : benchCommands(app)) commands.push_back(std::move(c));
 
   try {
     app.parse(argc, argv);
@@ -341,73 +435,9 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitBadInput;
   }
-
   try {
-    fly.planner_given = fly_cmd->count("--planner") > 0;
-    if (fly_cmd->parsed()) return runFly(fly);
-    const auto self = [] {
-      std::error_code ec;
-      const fs::path path = fs::read_symlink("/proc/self/exe", ec);
-      if (ec) throw std::runtime_error("cannot find this program's path: " + ec.message());
-      return path.string();
-    };
-    if (merge_cmd->parsed())
-      return sim::mergeSweeps(merge_dirs, merge_out, merge_force, merge_quiet);
-    if (sweep_cmd->parsed()) {
-      try {
-        return sim::runSweep(sweep, self());
-      } catch (const std::invalid_argument& e) {
-        throw worlds::InputError(e.what());
-      }
-    }
-    if (tables_cmd->parsed()) return sim::runTables(tables, self());
-    if (eval_cmd->parsed()) {
-      return runFly(eval, true);  // the map is evaluated even when the scan flight fails
-    }
-    if (random_cmd->parsed()) {
-      if (world_type != "forest") throw worlds::InputError("--type: only 'forest' is available");
-      try {
-        worlds::validate(forest);
-      } catch (const std::invalid_argument& e) {
-        throw worlds::InputError(e.what());
-      }
-      const std::string yaml = worlds::toYaml(worlds::randomForest(forest));
-      if (world_out.empty()) {
-        std::cout << yaml << std::flush;
-        if (!std::cout) throw worlds::InputError("standard output: write failed");
-      } else {
-        std::ofstream out(world_out);
-        out << yaml;
-        if (!out) throw worlds::InputError(world_out + ": cannot write");
-        std::printf("wrote %s\n", world_out.c_str());
-      }
-      return kExitOk;
-    }
-    if (check_cmd->parsed()) {
-      const worlds::World w = worlds::loadWorld(check_file);
-      if (const std::string problem = worlds::startGoalProblem(w); !problem.empty())
-        throw worlds::InputError(check_file + ": " + problem);
-      std::printf("%s: ok (%zu obstacle primitives)\n", check_file.c_str(),
-                  worlds::primitives(w).size());
-      return kExitOk;
-    }
-    if (config_cmd->parsed()) {
-      sim::Config config = sim::loadConfig(config_file, config_sets);
-      if (config_yaml) {
-        std::fputs(sim::configYaml(config).c_str(), stdout);
-        return std::fflush(stdout) == 0 && !std::ferror(stdout) ? kExitOk : kExitInternal;
-      }
-      for (const sim::ConfigField& f : sim::listFields(config))
-        std::printf("%-45s %-10s %s\n", f.key.c_str(), f.value.c_str(), f.description.c_str());
-      return kExitOk;
-    }
-    if (bench_sim->parsed()) return bench::runSimBenchmark(bench_json);
-    if (bench_map->parsed()) return bench::runMapBenchmark(bench_json);
-    if (bench_opt->parsed())
-      return bench::runOptimizerBenchmark(bench_json, bench_trials,
-                                          sim::parsePlannerList(bench_planners));
-    if (bench_search->parsed())
-      return bench::runSearchBenchmark(bench_scen, bench_json, bench_limit);
+    for (const Command& c : commands)
+      if (c.app->parsed()) return c.run();
   } catch (const worlds::InputError& e) {
     sim::endProgressLine();
     std::fprintf(stderr, "quadsim: error: %s\n", e.what());

@@ -82,7 +82,7 @@ std::string seedListText(const std::vector<long>& seeds) {
 json statistics(const std::vector<json>& runs, const std::vector<std::string>& planners) {
   json results = json::object();
   for (const std::string& name : planners) {
-    int n = 0, successes = 0;
+    int n = 0, successes = 0, envelope_touches = 0, collisions = 0;
     std::map<std::string, int> failures;
     std::map<std::string, std::vector<double>> values;
     std::vector<double> per_replan;
@@ -93,6 +93,12 @@ json statistics(const std::vector<json>& runs, const std::vector<std::string>& p
         ++successes;
       else
         ++failures[r.value("failure_reason", std::string("unknown"))];
+      // the vehicle's envelope reached an obstacle (FCL clearance <= 0), whether or not MuJoCo
+      // saw a contact: a success that touched counts here too
+      if (r.contains("min_clearance_m") && r["min_clearance_m"].is_number() &&
+          r["min_clearance_m"].get<double>() <= 0)
+        ++envelope_touches;
+      if (r.value("failure_reason", std::string()) == "collision") ++collisions;
       for (const char* c : kColumns)
         if (r.contains(c) && r[c].is_number()) values[c].push_back(r[c].get<double>());
       if (r.contains("optimize_ms_per_replan"))
@@ -103,7 +109,9 @@ json statistics(const std::vector<json>& runs, const std::vector<std::string>& p
                {"successes", successes},
                {"success_rate", n ? double(successes) / n : 0.0},
                {"success_rate_ci95", {lo, hi}},
-               {"failures", failures}};
+               {"failures", failures},
+               {"collisions", collisions},
+               {"envelope_touches", envelope_touches}};
     for (const char* c : kColumns) block[std::string(c) + "_median_of_runs"] = median(values[c]);
     block["optimize_ms_per_replan"] = per_replan;
     results[name] = block;

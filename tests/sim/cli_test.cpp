@@ -191,6 +191,20 @@ TEST_F(Cli, SweepRejectsBadInputAndWritesItsOutputs) {
   EXPECT_NE(runs.find("\"planner\":\"mjps\""), std::string::npos) << runs;
   EXPECT_NE(runs.find("\"planner\":\"ego\""), std::string::npos) << runs;
   EXPECT_NE(runs.find("\"seed\":1"), std::string::npos);
+  EXPECT_NE(sweep.find("\"envelope_touches\": 0"), std::string::npos) << sweep;
+  // a flight whose envelope reached an obstacle counts in envelope_touches (success or not)
+  const fs::path touched = dir_ / "touched";
+  fs::copy(out, touched, fs::copy_options::recursive);
+  std::string edited = runs;
+  const size_t at = edited.find("\"min_clearance_m\":");
+  ASSERT_NE(at, std::string::npos);
+  edited.replace(at, edited.find(',', at) - at, "\"min_clearance_m\":-0.01");
+  std::ofstream(touched / "runs.jsonl") << edited;
+  const fs::path merged = dir_ / "merged";
+  const CliRun m =
+      quadsim("sweep merge " + touched.string() + " --out " + merged.string() + " --quiet");
+  ASSERT_EQ(m.code, 0) << m.output;
+  EXPECT_NE(readFile(merged / "sweep.json").find("\"envelope_touches\": 1"), std::string::npos);
 }
 
 // seed lists, shards, refusing to overwrite, resuming, merging: every bad value is exit 2 before
