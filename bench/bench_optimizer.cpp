@@ -11,6 +11,8 @@
 
 #include "bench/bench.hpp"
 #include "planner/manager/planner.hpp"
+#include "planner/search/astar.hpp"
+#include "planner/search/mjps.hpp"
 #include "sim/outputs.hpp"
 
 namespace quadsim::bench {
@@ -134,6 +136,34 @@ nlohmann::json runDensity(int cylinders, int trials, const std::string& planner_
           {"plan_ms_p90", p90(plan_ms)}};
 }
 
+// the whole problem, start to goal, searched by A* and by M-JPS (its obstacle table built on each
+// new grid, as in the local planner) on the worlds of runDensity(): the front ends compared on one
+// and the same problem (the `ego` planner searches only round the colliding segments instead)
+nlohmann::json runStartToEndSearch(int cylinders, int trials) {
+  std::mt19937_64 rng(1000 + cylinders);  // the worlds of runDensity()
+  planner::search::AStar astar;
+  planner::search::MJps mjps{planner::search::MJpsParams{}};
+  const Index s = kFrame.toIndex(Eigen::Vector3d(0, 0, 1)),
+              g = kFrame.toIndex(Eigen::Vector3d(7.5, 0, 1));
+  std::vector<double> astar_ms, mjps_ms, astar_exp, mjps_exp;
+  for (int trial = 0; trial < trials; ++trial) {
+    const Grid3 grid = patch(cylinders, rng);
+    const auto a = astar.search(grid, s, g);
+    const auto m = mjps.search(grid, s, g, planner::search::SearchParams{});
+    astar_ms.push_back(a.time_ms);
+    mjps_ms.push_back(m.time_ms);
+    astar_exp.push_back(static_cast<double>(a.expansions));
+    mjps_exp.push_back(static_cast<double>(m.expansions));
+  }
+  return {{"cylinders", cylinders},
+          {"astar_ms_median", sim::median(astar_ms)},
+          {"astar_ms_p90", p90(astar_ms)},
+          {"astar_expansions_median", sim::median(astar_exp)},
+          {"mjps_ms_median", sim::median(mjps_ms)},
+          {"mjps_ms_p90", p90(mjps_ms)},
+          {"mjps_expansions_median", sim::median(mjps_exp)}};
+}
+
 // the medians of `a` over those of `b`, per density (null where b's is 0: ei has no front end)
 nlohmann::json ratios(const nlohmann::json& a, const nlohmann::json& b) {
   nlohmann::json out = nlohmann::json::array();
@@ -175,8 +205,11 @@ int runOptimizerBenchmark(const std::string& json_path, int trials,
     }
     by_planner[name] = densities;
   }
+  nlohmann::json start_to_end = nlohmann::json::array();
+  for (int cylinders : {10, 20, 30}) start_to_end.push_back(runStartToEndSearch(cylinders, trials));
   nlohmann::json j = preamble("optimizer");
   j["solver"] = planner::optimize::toString(Solver::kLbfgs);
+  j["start_to_end_search"] = start_to_end;
   j["planners"] = by_planner;
   if (by_planner.contains("mjps")) {
     j["densities"] = by_planner["mjps"];
@@ -196,7 +229,9 @@ int runOptimizerBenchmark(const std::string& json_path, int trials,
       "stretching; eni / ei: ESDF over the grid, Fast-Planner's terms, A* path / the straight "
       "line as initialization); `densities`: mjps; `gradient_descent`: mjps with Barzilai-"
       "Borwein gradient descent; `lambda_heur_2`: mjps with lambda_heur 2 from the first search; "
-      "`mjps_over_X`: mjps medians / X's, success difference; first_attempt_success_rate: "
+      "`mjps_over_X`: mjps medians / X's, success difference; `start_to_end_search`: A* and "
+      "M-JPS (obstacle table included) from start to goal on the same worlds; "
+      "first_attempt_success_rate: "
       "successes with one back-end attempt (ego: one optimization from the straight line, as one "
       "EGO-Planner call; its later attempts are its replanning's other initializations); "
       "success = sampled every 0.01 s "
