@@ -183,6 +183,8 @@ std::vector<Field> fields(Config& c) {
                      "m, stereo baseline"));
   f.push_back(number("perception.camera.dropout", &cam.dropout, 0, 0.99,
                      "probability of a pixel without a measurement (the map skips it)"));
+  f.push_back(number("perception.camera.frame_loss", &cam.frame_loss, 0, 1,
+                     "probability that a whole depth frame is lost (fault model)"));
   f.push_back(number("perception.camera.quantization_m", &cam.quantization_m, 0, 0.5,
                      "m, depth step (0: none)"));
   planner::map::VoxelMapParams& m = pc.map;

@@ -35,6 +35,9 @@ struct DepthCameraConfig {
   double dropout = 0.0;         ///< probability of a pixel without a measurement (NaN) [0, 1), also
                                 ///< without noise
   double quantization_m = 0.0;  ///< m, depth step (0: none)
+  /// probability [0, 1] that a whole frame is lost (a fault model: a dropped USB frame, a
+  /// stalled driver): neither rendered nor integrated; drawn per frame from the flight's seed
+  double frame_loss = 0.0;
 };
 
 /// One captured frame.

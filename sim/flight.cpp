@@ -273,6 +273,12 @@ FlightResult fly(const FlightSetup& s) {
   result.min_clearance_m = std::numeric_limits<double>::infinity();
   double last_clearance = std::numeric_limits<double>::infinity();
   std::mt19937_64 rng(s.seed);
+  // lost depth frames: a stream of their own, so that the other random draws stay the same
+  std::mt19937_64 frame_loss_rng(s.seed ^ 0x6a09e667f3bcc909ULL);
+  const auto frame_lost = [&] {
+    const double p = cfg.perception.camera.frame_loss;
+    return p > 0 && std::uniform_real_distribution<double>(0, 1)(frame_loss_rng) < p;
+  };
   std::normal_distribution<double> normal(0.0, 1.0);
   Eigen::Vector3d disturbance = Eigen::Vector3d::Zero();
   Eigen::Vector3d last_position = start;
@@ -469,7 +475,10 @@ FlightResult fly(const FlightSetup& s) {
         result.flown_path.push_back(st.position);
       next_timeline += 1.0 / loop.timeline_rate_hz;
     }
-    if (camera && t >= next_depth) {
+    if (camera && t >= next_depth && frame_lost()) {
+      ++result.depth_frames_lost;
+      next_depth += 1.0 / cfg.perception.camera.rate_hz;
+    } else if (camera && t >= next_depth) {
       camera->capture(frame);
       result.map->recenter(st.position);
       const auto integrate_start = std::chrono::steady_clock::now();

@@ -119,7 +119,8 @@ struct FlightResult {
   std::vector<Eigen::Vector3d> reference_path;
   std::vector<Eigen::Vector3d> flown_path;
   // perception (when enabled): wall times per frame and the final map
-  long depth_frames = 0;
+  long depth_frames = 0;                 ///< depth frames captured and integrated
+  long depth_frames_lost = 0;            ///< depth frames lost (perception.camera.frame_loss)
   std::vector<double> depth_render_ms;   ///< rendering + readback (+ noise) per frame
   std::vector<double> map_integrate_ms;  ///< ray casting + log-odds + inflation per frame
   std::shared_ptr<planner::map::VoxelMap> map;

@@ -130,8 +130,9 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
     timing["video_frames"] = video->frames();
     timing["video_render_encode_s"] = video->renderSeconds();
   }
-  if (result.depth_frames > 0) {
+  if (result.depth_frames > 0 || result.depth_frames_lost > 0) {
     timing["depth_frames"] = result.depth_frames;
+    timing["depth_frames_lost"] = result.depth_frames_lost;
     timing["depth_render_ms_median"] = sim::median(result.depth_render_ms);
     timing["map_integrate_ms_median"] = sim::median(result.map_integrate_ms);
   }

@@ -393,6 +393,33 @@ TEST_F(Cli, BadModelsVideosMapsAndFilesAreBadInput) {
   EXPECT_FALSE(fs::exists(dir_ / "v.mp4"));
 }
 
+// perception.camera.frame_loss: whole depth frames lost, seeded; 0 loses none, 1 every one
+TEST_F(Cli, DepthFramesAreLostAtTheConfiguredRate) {
+  const auto frames = [&](const std::string& loss, const std::string& name) {
+    const fs::path out = dir_ / name;
+    const CliRun r = quadsim("fly --world " + world("empty.yaml") +
+                             " --reference hover --duration 2 --quiet --set perception.enabled=true"
+                             " --set perception.camera.frame_loss=" +
+                             loss + " --out " + out.string());
+    EXPECT_EQ(r.code, 0) << r.output;
+    const std::string t = readFile(out / "timing.json");
+    const auto value = [&t](const std::string& key) {
+      const size_t at = t.find("\"" + key + "\": ");
+      return at == std::string::npos ? -1L : std::stol(t.substr(at + key.size() + 4));
+    };
+    return std::make_pair(value("depth_frames"), value("depth_frames_lost"));
+  };
+  const auto none = frames("0", "none"), half = frames("0.5", "half"), all = frames("1", "all");
+  EXPECT_GT(none.first, 50);
+  EXPECT_EQ(none.second, 0);
+  EXPECT_EQ(all.first, 0);
+  EXPECT_EQ(all.second, none.first);
+  EXPECT_EQ(half.first + half.second, none.first);
+  EXPECT_GT(half.second, none.first / 4);
+  EXPECT_LT(half.second, 3 * none.first / 4);
+  EXPECT_EQ(frames("0.5", "again"), half);  // seeded
+}
+
 // quadsim config --yaml writes the whole configuration, numbers exactly, as YAML that --config
 // loads back to the same configuration
 TEST_F(Cli, ConfigYamlLoadsBackToTheSameConfiguration) {
