@@ -50,7 +50,19 @@ MujocoWorld::MujocoWorld(const worlds::World& world, const std::string& vehicle_
   if (!model_) throw std::runtime_error(std::string("MuJoCo cannot compile the model: ") + error);
   model_->opt.timestep = 1.0 / physics_rate_hz;
   data_ = mj_makeData(model_);
+  try {
+    indexModel(world);
+  } catch (...) {
+    // a constructor that throws runs no destructor: the model and data are freed here
+    mj_deleteData(data_);
+    mj_deleteModel(model_);
+    data_ = nullptr;
+    model_ = nullptr;
+    throw;
+  }
+}
 
+void MujocoWorld::indexModel(const worlds::World& world) {
   // ids of the vehicle, its legs and the world geoms' sources
   vehicle_body_ = mj_name2id(model_, mjOBJ_BODY, "quadrotor");
   if (vehicle_body_ < 0) throw std::runtime_error("vehicle model has no body named 'quadrotor'");

@@ -81,6 +81,9 @@ class MujocoWorld {
   const std::string& geomSource(int id) const { return geom_source_[id]; }
 
  private:
+  // the ids of the vehicle, its legs and the obstacle geoms, the rest height and the start pose
+  void indexModel(const worlds::World& world);
+
   mjModel* model_ = nullptr;
   mjData* data_ = nullptr;
   int vehicle_body_ = -1;
