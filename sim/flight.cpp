@@ -1,7 +1,9 @@
 #include "sim/flight.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -172,467 +174,561 @@ ReferenceKind parseReferenceKind(const std::string& text) {
                            text + "')");
 }
 
-FlightResult fly(const FlightSetup& s) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  const Config& cfg = s.config;
-  const LoopConfig& loop = cfg.loop;
-  const Eigen::AlignedBox3d world_bounds(s.world.bounds_min, s.world.bounds_max);
-  const Eigen::Vector3d bounds_margin = Eigen::Vector3d::Constant(loop.bounds_margin_m);
-  const Eigen::AlignedBox3d planning_bounds(s.world.bounds_min + bounds_margin,
-                                            s.world.bounds_max - bounds_margin);
-  validate(cfg);
+namespace {
 
-  // the model, controller and ground-truth geometry
-  MujocoWorld mw(s.world, s.model_path, loop.physics_rate_hz);
-  const controllers::VehicleParams vehicle = mw.vehicleParams();
-  controllers::CascadeController controller(vehicle, cfg.controller,
-                                            controllers::Mixer(mw.rotors()));
-  std::unique_ptr<worlds::ClearanceQuery> clearance;
-  if (s.measure_clearance) clearance = std::make_unique<worlds::ClearanceQuery>(s.world);
-  controllers::FlightStateMachine fsm;
-  FlightResult result;
+const Config& validated(const Config& c) {
+  validate(c);
+  return c;
+}
 
-  // perception: depth camera and voxel map
-  const bool autonomous = s.reference == ReferenceKind::kPlanner;
-  std::unique_ptr<DepthCamera> camera;
-  DepthFrame frame;  // the latest depth frame (its storage reused frame after frame)
-  if (cfg.perception.enabled || autonomous) {
-    camera =
-        std::make_unique<DepthCamera>(mw, cfg.perception.camera, s.seed ^ 0x9e3779b97f4a7c15ULL);
-    result.map =
-        std::make_shared<planner::map::VoxelMap>(mapParams(cfg.perception), mw.state().position);
-  }
+planner::manager::ManagerParams managerParams(const Config& cfg) {
+  planner::manager::ManagerParams p = cfg.planner;
+  p.local.optimizer.max_velocity = cfg.reference.waypoint_max_speed_mps;
+  p.local.optimizer.max_acceleration = cfg.reference.waypoint_max_accel_mps2;
+  return p;
+}
+
+// One flight, in stages: each physics step runs the control tick (at the control rate), the
+// ground-truth clearance, the timeline, perception, planning and the callbacks, then steps the
+// physics; finish() turns the loop's state into the outcome.
+class Flight {
+ public:
+  explicit Flight(const FlightSetup& s);
+  FlightResult run();
+
+ private:
+  using State = controllers::VehicleState;
+  // the take-off, mission and landing references, and the time limit
+  void prepareReferences();
+  // safety checks, state machine, setpoint, cascade, disturbance and metrics; false when the
+  // state is no longer finite (the physics cannot continue)
+  bool controlTick(double t, const State& st);
+  void advanceStateMachine(double t, const State& st, double tracking_error);
+  void applyDisturbance();
+  void recordControlMetrics(double t, const State& st, bool airborne);
+  void sampleClearance(double t, const State& st);
+  void recordTimeline(double t, const State& st);
+  // depth frames at the camera's rate into the voxel map
+  void perceive(double t, const State& st);
+  void countDepthReturns();
+  // the trajectory manager at 10 Hz and after each map update, during the mission
+  void plan(double t, const State& st);
+  void recordPlannerReport(double t, const State& st, const planner::manager::UpdateReport& report,
+                           double update_ms);
+  void callbacks(double t);
+  FrameContext frameContext(double t) const;
+  // a collision after the physics step ends the run
+  bool collided(long step);
+  FlightResult finish(long step, long max_steps);
+
+  void enter(FlightState to, double t, const std::string& why, const Reference* ref);
+  void enterEmergency(double t, FailureReason why, const State& st);
+
+  // the setup, the world and what flies in it
+  const FlightSetup& s_;
+  const std::chrono::steady_clock::time_point wall_start_ = std::chrono::steady_clock::now();
+  const Config& cfg_;
+  const LoopConfig& loop_;
+  const Eigen::AlignedBox3d world_bounds_, planning_bounds_;
+  MujocoWorld mw_;
+  const controllers::VehicleParams vehicle_;
+  controllers::CascadeController controller_;
+  std::unique_ptr<worlds::ClearanceQuery> clearance_;
+  controllers::FlightStateMachine fsm_;
+  FlightResult result_;
+  const bool autonomous_;
+  std::unique_ptr<DepthCamera> camera_;
+  DepthFrame frame_;  // the latest depth frame (its storage reused frame after frame)
 
   // the plan: take-off, mission, landing
-  const double dt = mw.model()->opt.timestep;
-  const int control_every =
-      static_cast<int>(std::lround(loop.physics_rate_hz / loop.control_rate_hz));
-  const double control_dt = dt * control_every;
-  const double yaw = s.world.start_yaw_deg * std::numbers::pi / 180.0;
-  const Eigen::Vector3d start = mw.state().position;
-  const Eigen::Vector3d hover_point = start + Eigen::Vector3d(0, 0, loop.takeoff_altitude_m);
-  const double ground_z = mw.restHeight() - 0.1;  // aim slightly below the ground to touch down
-  auto takeoff = makeRestToRest({start, hover_point}, yaw, loop.takeoff_speed_mps, 2.0);
-  // the autonomous mission: a minimum-snap global trajectory through the waypoints to the goal,
-  // flown by the trajectory manager, which replans what the map shows in collision
-  planner::manager::ManagerParams manager_params = cfg.planner;
-  manager_params.local.optimizer.max_velocity = cfg.reference.waypoint_max_speed_mps;
-  manager_params.local.optimizer.max_acceleration = cfg.reference.waypoint_max_accel_mps2;
-  planner::manager::TrajectoryManager manager(manager_params);
-  std::unique_ptr<Reference> mission;
-  ManagerReference* manager_reference = nullptr;
-  std::optional<planner::trajectory::PiecewisePolynomial> global;
-  if (autonomous) {
-    std::vector<Eigen::Vector3d> points{hover_point};
-    for (const auto& p : worlds::missionPoints(s.world)) points.push_back(p);
-    if (points.size() < 2)
-      throw worlds::InputError("--reference planner: world '" + s.world.name +
-                               "' has neither waypoints nor a goal");
-    const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-    global = planner::trajectory::minimumSnap(points, {hover_point, zero, zero},
-                                              manager_params.local.optimizer.max_velocity,
-                                              manager_params.local.optimizer.max_acceleration);
-    manager.setGlobal(*global, 0.0);
-    auto r = std::make_unique<ManagerReference>(manager, yaw);
-    manager_reference = r.get();
-    mission = std::move(r);
-    result.global_path = samplePiece(*manager.global());
-  } else {
-    mission = makeMission(s, hover_point, yaw);
-  }
-  std::vector<Eigen::Vector3d> planned_path = result.global_path;
-  std::string last_plan_problem;
-  double next_replan = 0;
-  std::uint64_t planned_map_version = 0;  // the map version the manager last checked
-  const Eigen::Vector3d mission_end = mission->sample(mission->duration()).position;
-  auto landing =
-      makeRestToRest({mission_end, Eigen::Vector3d(mission_end.x(), mission_end.y(), ground_z)},
-                     yaw, loop.land_speed_mps, 1.0);
-  const double planned_end = takeoff->duration() + 0.5 + 2 * loop.hover_time_s +
-                             mission->duration() + landing->duration() + 1.0;
-  const double time_limit =
-      std::min(planned_end + loop.extra_time_s, std::max(s.world.time_limit_s, planned_end + 5.0));
+  const double dt_;
+  const int control_every_;
+  const double control_dt_, yaw_;
+  const Eigen::Vector3d start_, hover_point_;
+  const double ground_z_;  // slightly below the ground, to touch down
+  std::unique_ptr<Reference> takeoff_, mission_, landing_;
+  planner::manager::TrajectoryManager manager_;
+  ManagerReference* manager_reference_ = nullptr;
+  std::optional<planner::trajectory::PiecewisePolynomial> global_;
+  Eigen::Vector3d mission_end_ = Eigen::Vector3d::Zero();
+  double planned_end_ = 0, time_limit_ = 0;
 
-  appendSamples(result.reference_path, *takeoff);
-  appendSamples(result.reference_path, *mission);
-  appendSamples(result.reference_path, *landing);
+  // planning state
+  std::vector<Eigen::Vector3d> planned_path_;
+  std::string last_plan_problem_;
+  double next_replan_ = 0;
+  std::uint64_t planned_map_version_ = 0;  // the map version the manager last checked
 
   // loop state
-  std::unique_ptr<Reference> held;  // hold or emergency references created on the way
-  const Reference* active = nullptr;
-  double phase_start = 0, hover_until = 0, slow_on_ground_since = -1, landed_time = -1;
-  double takeoff_time = -1;
-  bool mission_done = false, emergency = false;
-  FailureReason emergency_reason = FailureReason::kNone;
-  double error_sq_sum = 0;
-  long error_count = 0;
-  std::vector<double> thrusts(mw.model()->nu, 0.0);
-  controllers::Setpoint setpoint;
-  setpoint.position = start;
-  setpoint.yaw = yaw;
-  result.min_clearance_m = std::numeric_limits<double>::infinity();
-  double last_clearance = std::numeric_limits<double>::infinity();
-  std::mt19937_64 rng(s.seed);
+  std::unique_ptr<Reference> held_;  // hold or emergency references created on the way
+  const Reference* active_ = nullptr;
+  double phase_start_ = 0, hover_until_ = 0, slow_on_ground_since_ = -1, landed_time_ = -1;
+  double takeoff_time_ = -1;
+  bool mission_done_ = false, emergency_ = false;
+  FailureReason emergency_reason_ = FailureReason::kNone;
+  double error_sq_sum_ = 0;
+  long error_count_ = 0;
+  std::vector<double> thrusts_;
+  controllers::Setpoint setpoint_;
+  double last_clearance_ = std::numeric_limits<double>::infinity();
+  std::mt19937_64 rng_;
   // lost depth frames: a stream of their own, so that the other random draws stay the same
-  std::mt19937_64 frame_loss_rng(s.seed ^ 0x6a09e667f3bcc909ULL);
-  const auto frame_lost = [&] {
-    const double p = cfg.perception.camera.frame_loss;
-    return p > 0 && std::uniform_real_distribution<double>(0, 1)(frame_loss_rng) < p;
-  };
-  std::normal_distribution<double> normal(0.0, 1.0);
-  Eigen::Vector3d disturbance = Eigen::Vector3d::Zero();
-  Eigen::Vector3d last_position = start;
+  std::mt19937_64 frame_loss_rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  Eigen::Vector3d disturbance_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last_position_;
+  double next_timeline_ = 0, next_clearance_ = 0, next_frame_ = 0, next_progress_ = 0;
+  double next_depth_ = 0;
+};
 
-  auto enter = [&](FlightState to, double t, const std::string& why, const Reference* ref) {
-    if (fsm.request(to, t, why)) {
-      active = ref;
-      phase_start = t;
-      controller.reset();
-    }
-  };
-  auto enterEmergency = [&](double t, FailureReason why, const controllers::VehicleState& st) {
-    emergency = true;
-    emergency_reason = why;
-    const Eigen::Vector3d p = st.position.allFinite() ? st.position : setpoint.position;
-    if (loop.emergency_action == "hover") {
-      held = makeHold(p, yaw, loop.hover_time_s);
-    } else {
-      held = makeRestToRest({p, Eigen::Vector3d(p.x(), p.y(), ground_z)}, yaw, loop.land_speed_mps,
-                            1.0);
-    }
-    // the event names the cause: the reason without its "emergency_" prefix
-    enter(FlightState::kEmergency, t, std::string(toString(why)).substr(10), held.get());
-  };
+Flight::Flight(const FlightSetup& s)
+    : s_(s),
+      cfg_(validated(s.config)),
+      loop_(cfg_.loop),
+      world_bounds_(s.world.bounds_min, s.world.bounds_max),
+      planning_bounds_(s.world.bounds_min + Eigen::Vector3d::Constant(loop_.bounds_margin_m),
+                       s.world.bounds_max - Eigen::Vector3d::Constant(loop_.bounds_margin_m)),
+      mw_(s.world, s.model_path, loop_.physics_rate_hz),
+      vehicle_(mw_.vehicleParams()),
+      controller_(vehicle_, cfg_.controller, controllers::Mixer(mw_.rotors())),
+      autonomous_(s.reference == ReferenceKind::kPlanner),
+      dt_(mw_.model()->opt.timestep),
+      control_every_(static_cast<int>(std::lround(loop_.physics_rate_hz / loop_.control_rate_hz))),
+      control_dt_(dt_ * control_every_),
+      yaw_(s.world.start_yaw_deg * std::numbers::pi / 180.0),
+      start_(mw_.state().position),
+      hover_point_(start_ + Eigen::Vector3d(0, 0, loop_.takeoff_altitude_m)),
+      ground_z_(mw_.restHeight() - 0.1),
+      manager_(managerParams(cfg_)),
+      thrusts_(static_cast<size_t>(mw_.model()->nu), 0.0),
+      rng_(s.seed),
+      frame_loss_rng_(s.seed ^ 0x6a09e667f3bcc909ULL),
+      last_position_(start_) {
+  if (s.measure_clearance) clearance_ = std::make_unique<worlds::ClearanceQuery>(s.world);
+  // perception: depth camera and voxel map
+  if (cfg_.perception.enabled || autonomous_) {
+    camera_ =
+        std::make_unique<DepthCamera>(mw_, cfg_.perception.camera, s.seed ^ 0x9e3779b97f4a7c15ULL);
+    result_.map =
+        std::make_shared<planner::map::VoxelMap>(mapParams(cfg_.perception), mw_.state().position);
+  }
+  prepareReferences();
+  setpoint_.position = start_;
+  setpoint_.yaw = yaw_;
+  result_.min_clearance_m = std::numeric_limits<double>::infinity();
+}
 
-  const long max_steps = static_cast<long>(std::ceil(time_limit / dt));
-  double next_timeline = 0, next_clearance = 0, next_frame = 0, next_progress = 0, next_depth = 0;
+void Flight::prepareReferences() {
+  takeoff_ = makeRestToRest({start_, hover_point_}, yaw_, loop_.takeoff_speed_mps, 2.0);
+  // the autonomous mission: a minimum-snap global trajectory through the waypoints to the goal,
+  // flown by the trajectory manager, which replans what the map shows in collision
+  if (autonomous_) {
+    std::vector<Eigen::Vector3d> points{hover_point_};
+    for (const auto& p : worlds::missionPoints(s_.world)) points.push_back(p);
+    if (points.size() < 2)
+      throw worlds::InputError("--reference planner: world '" + s_.world.name +
+                               "' has neither waypoints nor a goal");
+    const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+    global_ = planner::trajectory::minimumSnap(points, {hover_point_, zero, zero},
+                                               cfg_.reference.waypoint_max_speed_mps,
+                                               cfg_.reference.waypoint_max_accel_mps2);
+    manager_.setGlobal(*global_, 0.0);
+    auto r = std::make_unique<ManagerReference>(manager_, yaw_);
+    manager_reference_ = r.get();
+    mission_ = std::move(r);
+    result_.global_path = samplePiece(*manager_.global());
+  } else {
+    mission_ = makeMission(s_, hover_point_, yaw_);
+  }
+  planned_path_ = result_.global_path;
+  mission_end_ = mission_->sample(mission_->duration()).position;
+  landing_ =
+      makeRestToRest({mission_end_, Eigen::Vector3d(mission_end_.x(), mission_end_.y(), ground_z_)},
+                     yaw_, loop_.land_speed_mps, 1.0);
+  planned_end_ = takeoff_->duration() + 0.5 + 2 * loop_.hover_time_s + mission_->duration() +
+                 landing_->duration() + 1.0;
+  time_limit_ = std::min(planned_end_ + loop_.extra_time_s,
+                         std::max(s_.world.time_limit_s, planned_end_ + 5.0));
+  appendSamples(result_.reference_path, *takeoff_);
+  appendSamples(result_.reference_path, *mission_);
+  appendSamples(result_.reference_path, *landing_);
+}
+
+FlightResult Flight::run() {
+  const long max_steps = static_cast<long>(std::ceil(time_limit_ / dt_));
   long step = 0;
   for (; step <= max_steps; ++step) {
-    const double t = step * dt;
-    const controllers::VehicleState st = mw.state();
+    const double t = step * dt_;
+    const State st = mw_.state();
+    if (step % control_every_ == 0 && !controlTick(t, st)) break;
+    sampleClearance(t, st);
+    recordTimeline(t, st);
+    perceive(t, st);
+    plan(t, st);
+    callbacks(t);
+    // end of the run: landed, or a failure found by the state machine
+    if (landed_time_ >= 0 && t >= landed_time_ + 0.5) break;
+    if (result_.failure_reason != FailureReason::kNone) break;
+    mj_step(mw_.model(), mw_.data());
+    if (collided(step)) break;
+  }
+  if (s_.on_finish) s_.on_finish(frameContext(std::min(step, max_steps) * dt_));
+  return finish(step, max_steps);
+}
 
-    // control tick: state machine, setpoint, cascade
-    if (step % control_every == 0) {
-      const FlightState state = fsm.state();
-      const bool airborne = state == FlightState::kTakeOff || state == FlightState::kHover ||
-                            state == FlightState::kMission || state == FlightState::kLand;
-      const double tracking_error = (setpoint.position - st.position).norm();
-      const double tilt =
-          std::acos(std::clamp(st.attitude.toRotationMatrix()(2, 2), -1.0, 1.0)) * kRadToDeg;
-      if (!finite(st)) {
-        if (airborne) enterEmergency(t, FailureReason::kEmergencyNonfiniteState, st);
-        break;  // the physics cannot continue from a non-finite state
-      } else if (airborne && tilt > loop.safety.max_tilt_deg) {
-        enterEmergency(t, FailureReason::kEmergencyTilt, st);
-      } else if (airborne && state != FlightState::kLand &&
-                 tracking_error > loop.safety.max_tracking_error_m) {
-        enterEmergency(t, FailureReason::kEmergencyTrackingError, st);
-      }
+void Flight::enter(FlightState to, double t, const std::string& why, const Reference* ref) {
+  if (fsm_.request(to, t, why)) {
+    active_ = ref;
+    phase_start_ = t;
+    controller_.reset();
+  }
+}
 
-      const double speed = st.velocity.norm();
-      const bool slow_on_ground = mw.legsOnGround() && speed < loop.landed_speed_mps;
-      switch (fsm.state()) {
-        case FlightState::kStart: {
-          const double hover_fraction =
-              vehicle.mass * vehicle.gravity /
-              (controller.mixer().rotors().size() * controller.mixer().rotors()[0].max_thrust);
-          const std::string problem =
-              controllers::selfCheck(finite(st), vehicle.mass, hover_fraction);
-          if (problem.empty()) {
-            enter(FlightState::kTakeOff, t, "self-check passed", takeoff.get());
-            takeoff_time = t;
-          } else {
-            result.failure_reason = FailureReason::kSelfCheckFailed;
-            fsm.request(FlightState::kTakeOff, t, "self-check failed: " + problem);
-          }
-          break;
-        }
-        case FlightState::kTakeOff:
-          if (t - phase_start >= takeoff->duration() + 0.5 && tracking_error < 0.15) {
-            held = makeHold(hover_point, yaw, loop.hover_time_s);
-            enter(FlightState::kHover, t, "take-off altitude reached", held.get());
-            hover_until = t + loop.hover_time_s;
-          }
-          break;
-        case FlightState::kHover:
-          if (t >= hover_until && !mission_done) {
-            if (manager_reference) {
-              manager.setGlobal(*global, t);
-              manager_reference->setStart(t);
-            }
-            enter(FlightState::kMission, t, std::string("start ") + toString(s.reference),
-                  mission.get());
-          } else if (t >= hover_until && mission_done) {
-            enter(FlightState::kLand, t, "mission complete", landing.get());
-          }
-          break;
-        case FlightState::kMission:
-          if (t - phase_start >= mission->duration() && !manager.braking()) {
-            mission_done = true;
-            held = makeHold(mission_end, yaw, loop.hover_time_s);
-            enter(FlightState::kHover, t, "reference finished", held.get());
-            hover_until = t + loop.hover_time_s;
-          }
-          break;
-        case FlightState::kLand:
-        case FlightState::kEmergency:
-          if (fsm.state() == FlightState::kEmergency && loop.emergency_action == "hover" &&
-              t - phase_start >= loop.hover_time_s && !mw.legsOnGround()) {
-            // emergency hover done: land where we are
-            held = makeRestToRest(
-                {st.position, Eigen::Vector3d(st.position.x(), st.position.y(), ground_z)}, yaw,
-                loop.land_speed_mps, 1.0);
-            enter(FlightState::kLand, t, "emergency hover finished", held.get());
-            break;
-          }
-          if (slow_on_ground) {
-            if (slow_on_ground_since < 0) slow_on_ground_since = t;
-            if (t - slow_on_ground_since >= 0.3) {
-              enter(FlightState::kLanded, t, "touched down", nullptr);
-              landed_time = t;
-            }
-          } else {
-            slow_on_ground_since = -1;
-          }
-          break;
-        case FlightState::kLanded:
-          break;
-      }
+void Flight::enterEmergency(double t, FailureReason why, const State& st) {
+  emergency_ = true;
+  emergency_reason_ = why;
+  const Eigen::Vector3d p = st.position.allFinite() ? st.position : setpoint_.position;
+  if (loop_.emergency_action == "hover") {
+    held_ = makeHold(p, yaw_, loop_.hover_time_s);
+  } else {
+    held_ = makeRestToRest({p, Eigen::Vector3d(p.x(), p.y(), ground_z_)}, yaw_,
+                           loop_.land_speed_mps, 1.0);
+  }
+  // the event names the cause: the reason without its "emergency_" prefix
+  enter(FlightState::kEmergency, t, std::string(toString(why)).substr(10), held_.get());
+}
 
-      // setpoint and control
-      if (active) setpoint = active->sample(t - phase_start);
-      if (fsm.state() == FlightState::kStart || fsm.state() == FlightState::kLanded) {
-        std::fill(thrusts.begin(), thrusts.end(), 0.0);
+bool Flight::controlTick(double t, const State& st) {
+  // safety checks
+  const FlightState state = fsm_.state();
+  const bool airborne = state == FlightState::kTakeOff || state == FlightState::kHover ||
+                        state == FlightState::kMission || state == FlightState::kLand;
+  const double tracking_error = (setpoint_.position - st.position).norm();
+  const double tilt =
+      std::acos(std::clamp(st.attitude.toRotationMatrix()(2, 2), -1.0, 1.0)) * kRadToDeg;
+  if (!finite(st)) {
+    if (airborne) enterEmergency(t, FailureReason::kEmergencyNonfiniteState, st);
+    return false;
+  } else if (airborne && tilt > loop_.safety.max_tilt_deg) {
+    enterEmergency(t, FailureReason::kEmergencyTilt, st);
+  } else if (airborne && state != FlightState::kLand &&
+             tracking_error > loop_.safety.max_tracking_error_m) {
+    enterEmergency(t, FailureReason::kEmergencyTrackingError, st);
+  }
+  advanceStateMachine(t, st, tracking_error);
+
+  // setpoint and control
+  if (active_) setpoint_ = active_->sample(t - phase_start_);
+  if (fsm_.state() == FlightState::kStart || fsm_.state() == FlightState::kLanded) {
+    std::fill(thrusts_.begin(), thrusts_.end(), 0.0);
+  } else {
+    thrusts_ = controller_.update(st, setpoint_, control_dt_).rotor_thrusts;
+  }
+  mw_.setThrusts(thrusts_);
+  applyDisturbance();
+  recordControlMetrics(t, st, airborne);
+  return true;
+}
+
+void Flight::advanceStateMachine(double t, const State& st, double tracking_error) {
+  const bool slow_on_ground = mw_.legsOnGround() && st.velocity.norm() < loop_.landed_speed_mps;
+  switch (fsm_.state()) {
+    case FlightState::kStart: {
+      const double hover_fraction =
+          vehicle_.mass * vehicle_.gravity /
+          (controller_.mixer().rotors().size() * controller_.mixer().rotors()[0].max_thrust);
+      const std::string problem = controllers::selfCheck(finite(st), vehicle_.mass, hover_fraction);
+      if (problem.empty()) {
+        enter(FlightState::kTakeOff, t, "self-check passed", takeoff_.get());
+        takeoff_time_ = t;
       } else {
-        thrusts = controller.update(st, setpoint, control_dt).rotor_thrusts;
+        result_.failure_reason = FailureReason::kSelfCheckFailed;
+        fsm_.request(FlightState::kTakeOff, t, "self-check failed: " + problem);
       }
-      mw.setThrusts(thrusts);
-
-      // seeded random disturbance force (Ornstein-Uhlenbeck), acting once off the ground (on the
-      // ground, friction and the legs would hold the vehicle against it)
-      if (loop.disturbance_force_std_n > 0) {
-        const double decay = std::exp(-control_dt / loop.disturbance_time_constant_s);
-        const double kick = loop.disturbance_force_std_n * std::sqrt(1 - decay * decay);
-        for (int i = 0; i < 3; ++i) disturbance[i] = decay * disturbance[i] + kick * normal(rng);
-        mw.setExternalForce(mw.legsOnGround() ? Eigen::Vector3d::Zero() : disturbance);
-      }
-
-      // metrics
-      if (fsm.state() == FlightState::kMission) {
-        const double e = (setpoint.position - st.position).norm();
-        error_sq_sum += e * e;
-        ++error_count;
-        result.tracking_max_m = std::max(result.tracking_max_m, e);
-      }
-      if (airborne && result.out_of_bounds_time_s < 0 && !world_bounds.contains(st.position)) {
-        result.out_of_bounds_time_s = t;
-        result.out_of_bounds_position = st.position;
-      }
-      if (airborne) {
-        result.path_length_m += (st.position - last_position).norm();
-        result.max_speed_mps = std::max(result.max_speed_mps, speed);
-      }
-      last_position = st.position;
-    }
-
-    // ground-truth clearance, timeline, frames, progress
-    if (clearance && t >= next_clearance) {
-      const worlds::ClearanceResult c = clearance->vehicle(st.position, st.attitude);
-      last_clearance = c.distance;
-      // vehicle-obstacle contacts only while an obstacle could be reached before the next sample
-      // (the envelope moves at most speed x sample period plus its rotation); this keeps MuJoCo
-      // from testing every obstacle geom against every vehicle geom at every step
-      const double reach =
-          (st.velocity.norm() + 0.2 * st.body_rates.norm()) / loop.clearance_rate_hz;
-      mw.setObstacleContacts(c.distance < kContactActivationDistance + 2 * reach);
-      if (c.distance < result.min_clearance_m) {
-        result.min_clearance_m = c.distance;
-        result.min_clearance_obstacle = c.nearest;
-      }
-      // sample at the configured rate near obstacles; farther away, wait as long as the clearance
-      // cannot drop below kDenseClearance (speed bound: current speed and rotation of the
-      // envelope plus 5 m/s of margin for acceleration, at most 0.5 s)
-      double wait = 1.0 / loop.clearance_rate_hz;
-      if (c.distance > kDenseClearance) {
-        const double bound = st.velocity.norm() + 0.2 * st.body_rates.norm() + 5.0;
-        wait = std::max(wait, std::min(0.5, (c.distance - kDenseClearance) / bound));
-      }
-      next_clearance = t + wait;
-    }
-    if (t >= next_timeline) {
-      TimelineRow row;
-      row.time = t;
-      row.state = fsm.state();
-      row.position = st.position;
-      row.velocity = st.velocity;
-      row.reference = setpoint.position;
-      row.rpy_deg = rollPitchYawDeg(st.attitude);
-      row.tracking_error = (setpoint.position - st.position).norm();
-      row.clearance = last_clearance;
-      row.thrusts = thrusts;
-      result.timeline.push_back(row);
-      if (fsm.state() != FlightState::kStart && fsm.state() != FlightState::kLanded)
-        result.flown_path.push_back(st.position);
-      next_timeline += 1.0 / loop.timeline_rate_hz;
-    }
-    if (camera && t >= next_depth && frame_lost()) {
-      ++result.depth_frames_lost;
-      next_depth += 1.0 / cfg.perception.camera.rate_hz;
-    } else if (camera && t >= next_depth) {
-      camera->capture(frame);
-      result.map->recenter(st.position);
-      const auto integrate_start = std::chrono::steady_clock::now();
-      result.map->integrate(frame.image, frame.intrinsics, frame.world_from_optical);
-      result.map_integrate_ms.push_back(std::chrono::duration<double, std::milli>(
-                                            std::chrono::steady_clock::now() - integrate_start)
-                                            .count());
-      result.depth_render_ms.push_back(frame.render_ms);
-      if (s.record_depth_returns) {
-        // the voxels that returns of this frame fall in, each counted once per frame
-        std::unordered_set<std::uint64_t> seen;
-        const auto& k = frame.intrinsics;
-        for (int v = 0; v < frame.image.height; ++v)
-          for (int u = 0; u < frame.image.width; ++u) {
-            const float z = frame.image.at(u, v);
-            if (!(z >= cfg.perception.camera.min_range_m)) continue;
-            const Eigen::Vector3d p =
-                frame.world_from_optical *
-                Eigen::Vector3d((u - k.cx) / k.fx * z, (v - k.cy) / k.fy * z, z);
-            const std::uint64_t key = packIndex(result.map->toIndex(p));
-            if (seen.insert(key).second) ++result.depth_return_frames[key];
-          }
-      }
-      ++result.depth_frames;
-      next_depth += 1.0 / cfg.perception.camera.rate_hz;
-    }
-    // the trajectory manager: at 10 Hz and after each map update, during the mission
-    if (autonomous && fsm.state() == FlightState::kMission && result.map &&
-        (t >= next_replan || result.map->version() != planned_map_version)) {
-      planned_map_version = result.map->version();
-      // unknown space counts as free (optimistic) except near the vehicle (ManagerParams::
-      // unknown_near_m): the check at 10 Hz replans it once seen
-      // ... and the world's bounds, less the vehicle's radius, are blocked
-      const planner::manager::MapView view =
-          planner::manager::voxelMapView(*result.map, planning_bounds);
-      const auto update_start = std::chrono::steady_clock::now();
-      const auto report = manager.update(t, view);
-      using planner::manager::UpdateOutcome;
-      // the distance field of eni / ei: rebuilt after each map update (mapping time)
-      if (report.esdf_built) result.esdf_ms.push_back(report.esdf_ms);
-      if (report.plan) {
-        result.frontend_ms.push_back(report.plan->frontend_ms);
-        result.optimizer_ms.push_back(report.plan->optimizer_ms);
-        // the whole step: the check, the local grids read from the map, front and back end
-        result.replan_ms.push_back(std::chrono::duration<double, std::milli>(
-                                       std::chrono::steady_clock::now() - update_start)
-                                       .count());
-      }
-      if (report.outcome == UpdateOutcome::kReplanned ||
-          report.outcome == UpdateOutcome::kResumed ||
-          report.outcome == UpdateOutcome::kRepositioned) {
-        // the part just spliced in (earlier ones are drawn already)
-        result.local_paths.push_back(
-            samplePiece(*planner::manager::makePiece(*report.plan->spline)));
-        result.guide_paths.push_back(report.plan->guide);
-        ++result.replans;
-        last_plan_problem.clear();
-      } else if (report.outcome == UpdateOutcome::kEmergencyStop) {
-        ++result.emergency_stops;
-        last_plan_problem = report.detailText();
-      } else if (report.outcome != UpdateOutcome::kClear) {
-        last_plan_problem = report.detailText();
-      }
-      if (s.on_plan_failure && report.plan &&
-          report.plan->status != planner::manager::LocalPlanStatus::kSuccess &&
-          manager.lastProblem())
-        s.on_plan_failure(t, *manager.lastProblem());
-      if (report.outcome != UpdateOutcome::kClear) {
-        result.planner_events.push_back({t, toString(report.outcome), report.detailText(),
-                                         report.collision_time, st.position,
-                                         report.plan ? report.plan->attempts : 0});
-        planned_path.clear();
-        for (double u = t; u < std::min(manager.endTime(), t + 60.0); u += 0.05)
-          planned_path.push_back(manager.evaluate(u, 0));
-      }
-      next_replan = t + 0.1;
-    }
-    if (s.on_frame && s.frame_rate_hz > 0 && t >= next_frame) {
-      FrameContext frame{
-          &mw, t, fsm.state(), &result.reference_path, &result.flown_path, result.map.get()};
-      if (autonomous) {
-        frame.planned_path = &planned_path;
-        frame.local_paths = &result.local_paths;
-        frame.guide_paths = &result.guide_paths;
-      }
-      s.on_frame(frame);
-      next_frame += 1.0 / s.frame_rate_hz;
-    }
-    if (s.on_progress && t >= next_progress) {
-      s.on_progress(t, planned_end, fsm.state());
-      next_progress += 1.0;
-    }
-
-    // end of the run: landed, or a collision
-    if (landed_time >= 0 && t >= landed_time + 0.5) break;
-    if (result.failure_reason != FailureReason::kNone) break;
-
-    mj_step(mw.model(), mw.data());
-
-    if (auto c = mw.collision()) {
-      result.collided = true;
-      result.collision_with = c->obstacle;
-      result.collision_time_s = (step + 1) * dt;
-      fsm.request(FlightState::kEmergency, result.collision_time_s,
-                  "collision of " + c->vehicle_geom + " with " + c->obstacle);
       break;
     }
+    case FlightState::kTakeOff:
+      if (t - phase_start_ >= takeoff_->duration() + 0.5 && tracking_error < 0.15) {
+        held_ = makeHold(hover_point_, yaw_, loop_.hover_time_s);
+        enter(FlightState::kHover, t, "take-off altitude reached", held_.get());
+        hover_until_ = t + loop_.hover_time_s;
+      }
+      break;
+    case FlightState::kHover:
+      if (t >= hover_until_ && !mission_done_) {
+        if (manager_reference_) {
+          manager_.setGlobal(*global_, t);
+          manager_reference_->setStart(t);
+        }
+        enter(FlightState::kMission, t, std::string("start ") + toString(s_.reference),
+              mission_.get());
+      } else if (t >= hover_until_ && mission_done_) {
+        enter(FlightState::kLand, t, "mission complete", landing_.get());
+      }
+      break;
+    case FlightState::kMission:
+      if (t - phase_start_ >= mission_->duration() && !manager_.braking()) {
+        mission_done_ = true;
+        held_ = makeHold(mission_end_, yaw_, loop_.hover_time_s);
+        enter(FlightState::kHover, t, "reference finished", held_.get());
+        hover_until_ = t + loop_.hover_time_s;
+      }
+      break;
+    case FlightState::kLand:
+    case FlightState::kEmergency:
+      if (fsm_.state() == FlightState::kEmergency && loop_.emergency_action == "hover" &&
+          t - phase_start_ >= loop_.hover_time_s && !mw_.legsOnGround()) {
+        // emergency hover done: land where we are
+        held_ = makeRestToRest(
+            {st.position, Eigen::Vector3d(st.position.x(), st.position.y(), ground_z_)}, yaw_,
+            loop_.land_speed_mps, 1.0);
+        enter(FlightState::kLand, t, "emergency hover finished", held_.get());
+        break;
+      }
+      if (slow_on_ground) {
+        if (slow_on_ground_since_ < 0) slow_on_ground_since_ = t;
+        if (t - slow_on_ground_since_ >= 0.3) {
+          enter(FlightState::kLanded, t, "touched down", nullptr);
+          landed_time_ = t;
+        }
+      } else {
+        slow_on_ground_since_ = -1;
+      }
+      break;
+    case FlightState::kLanded:
+      break;
   }
+}
 
-  if (s.on_finish) {
-    FrameContext frame{&mw,
-                       std::min(step, max_steps) * dt,
-                       fsm.state(),
-                       &result.reference_path,
-                       &result.flown_path,
-                       result.map.get()};
-    if (autonomous) {
-      frame.planned_path = &planned_path;
-      frame.local_paths = &result.local_paths;
-      frame.guide_paths = &result.guide_paths;
+void Flight::applyDisturbance() {
+  // seeded random disturbance force (Ornstein-Uhlenbeck), acting once off the ground (on the
+  // ground, friction and the legs would hold the vehicle against it)
+  if (loop_.disturbance_force_std_n <= 0) return;
+  const double decay = std::exp(-control_dt_ / loop_.disturbance_time_constant_s);
+  const double kick = loop_.disturbance_force_std_n * std::sqrt(1 - decay * decay);
+  for (int i = 0; i < 3; ++i) disturbance_[i] = decay * disturbance_[i] + kick * normal_(rng_);
+  mw_.setExternalForce(mw_.legsOnGround() ? Eigen::Vector3d::Zero() : disturbance_);
+}
+
+void Flight::recordControlMetrics(double t, const State& st, bool airborne) {
+  if (fsm_.state() == FlightState::kMission) {
+    const double e = (setpoint_.position - st.position).norm();
+    error_sq_sum_ += e * e;
+    ++error_count_;
+    result_.tracking_max_m = std::max(result_.tracking_max_m, e);
+  }
+  if (airborne && result_.out_of_bounds_time_s < 0 && !world_bounds_.contains(st.position)) {
+    result_.out_of_bounds_time_s = t;
+    result_.out_of_bounds_position = st.position;
+  }
+  if (airborne) {
+    result_.path_length_m += (st.position - last_position_).norm();
+    result_.max_speed_mps = std::max(result_.max_speed_mps, st.velocity.norm());
+  }
+  last_position_ = st.position;
+}
+
+void Flight::sampleClearance(double t, const State& st) {
+  if (!clearance_ || t < next_clearance_) return;
+  const worlds::ClearanceResult c = clearance_->vehicle(st.position, st.attitude);
+  last_clearance_ = c.distance;
+  // vehicle-obstacle contacts only while an obstacle could be reached before the next sample
+  // (the envelope moves at most speed x sample period plus its rotation); this keeps MuJoCo
+  // from testing every obstacle geom against every vehicle geom at every step
+  const double reach = (st.velocity.norm() + 0.2 * st.body_rates.norm()) / loop_.clearance_rate_hz;
+  mw_.setObstacleContacts(c.distance < kContactActivationDistance + 2 * reach);
+  if (c.distance < result_.min_clearance_m) {
+    result_.min_clearance_m = c.distance;
+    result_.min_clearance_obstacle = c.nearest;
+  }
+  // sample at the configured rate near obstacles; farther away, wait as long as the clearance
+  // cannot drop below kDenseClearance (speed bound: current speed and rotation of the
+  // envelope plus 5 m/s of margin for acceleration, at most 0.5 s)
+  double wait = 1.0 / loop_.clearance_rate_hz;
+  if (c.distance > kDenseClearance) {
+    const double bound = st.velocity.norm() + 0.2 * st.body_rates.norm() + 5.0;
+    wait = std::max(wait, std::min(0.5, (c.distance - kDenseClearance) / bound));
+  }
+  next_clearance_ = t + wait;
+}
+
+void Flight::recordTimeline(double t, const State& st) {
+  if (t < next_timeline_) return;
+  TimelineRow row;
+  row.time = t;
+  row.state = fsm_.state();
+  row.position = st.position;
+  row.velocity = st.velocity;
+  row.reference = setpoint_.position;
+  row.rpy_deg = rollPitchYawDeg(st.attitude);
+  row.tracking_error = (setpoint_.position - st.position).norm();
+  row.clearance = last_clearance_;
+  row.thrusts = thrusts_;
+  result_.timeline.push_back(row);
+  if (fsm_.state() != FlightState::kStart && fsm_.state() != FlightState::kLanded)
+    result_.flown_path.push_back(st.position);
+  next_timeline_ += 1.0 / loop_.timeline_rate_hz;
+}
+
+void Flight::perceive(double t, const State& st) {
+  if (!camera_ || t < next_depth_) return;
+  next_depth_ += 1.0 / cfg_.perception.camera.rate_hz;
+  const double p_lost = cfg_.perception.camera.frame_loss;
+  if (p_lost > 0 && std::uniform_real_distribution<double>(0, 1)(frame_loss_rng_) < p_lost) {
+    ++result_.depth_frames_lost;
+    return;
+  }
+  camera_->capture(frame_);
+  result_.map->recenter(st.position);
+  const auto integrate_start = std::chrono::steady_clock::now();
+  result_.map->integrate(frame_.image, frame_.intrinsics, frame_.world_from_optical);
+  result_.map_integrate_ms.push_back(
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - integrate_start)
+          .count());
+  result_.depth_render_ms.push_back(frame_.render_ms);
+  if (s_.record_depth_returns) countDepthReturns();
+  ++result_.depth_frames;
+}
+
+void Flight::countDepthReturns() {
+  // the voxels that returns of this frame fall in, each counted once per frame
+  std::unordered_set<std::uint64_t> seen;
+  const auto& k = frame_.intrinsics;
+  for (int v = 0; v < frame_.image.height; ++v)
+    for (int u = 0; u < frame_.image.width; ++u) {
+      const float z = frame_.image.at(u, v);
+      if (!(z >= cfg_.perception.camera.min_range_m)) continue;
+      const Eigen::Vector3d p = frame_.world_from_optical *
+                                Eigen::Vector3d((u - k.cx) / k.fx * z, (v - k.cy) / k.fy * z, z);
+      const std::uint64_t key = packIndex(result_.map->toIndex(p));
+      if (seen.insert(key).second) ++result_.depth_return_frames[key];
     }
-    s.on_finish(frame);
-  }
+}
 
-  // outcome
-  const controllers::VehicleState final_state = mw.state();
-  result.sim_time_s = std::min(step, max_steps) * dt;
-  result.final_position = final_state.position;
-  result.events = fsm.events();
-  result.tracking_rms_m = error_count ? std::sqrt(error_sq_sum / error_count) : 0.0;
-  if (takeoff_time >= 0)
-    result.flight_time_s = (landed_time >= 0 ? landed_time : result.sim_time_s) - takeoff_time;
-  result.avg_speed_mps = result.flight_time_s > 0 ? result.path_length_m / result.flight_time_s : 0;
-  const bool failed_before = result.failure_reason != FailureReason::kNone;
-  if (result.collided) {
-    result.failure_reason = FailureReason::kCollision;
-  } else if (result.out_of_bounds_time_s >= 0) {
-    result.failure_reason = FailureReason::kOutOfBounds;
-  } else if (emergency) {
-    result.failure_reason = emergency_reason;
-  } else if (!failed_before && fsm.state() != FlightState::kLanded) {
+void Flight::plan(double t, const State& st) {
+  if (!autonomous_ || fsm_.state() != FlightState::kMission || !result_.map ||
+      (t < next_replan_ && result_.map->version() == planned_map_version_))
+    return;
+  planned_map_version_ = result_.map->version();
+  // unknown space counts as free (optimistic) except near the vehicle (ManagerParams::
+  // unknown_near_m): the check at 10 Hz replans it once seen
+  // ... and the world's bounds, less the vehicle's radius, are blocked
+  const planner::manager::MapView view =
+      planner::manager::voxelMapView(*result_.map, planning_bounds_);
+  const auto update_start = std::chrono::steady_clock::now();
+  const auto report = manager_.update(t, view);
+  const double update_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - update_start)
+          .count();
+  recordPlannerReport(t, st, report, update_ms);
+  next_replan_ = t + 0.1;
+}
+
+void Flight::recordPlannerReport(double t, const State& st,
+                                 const planner::manager::UpdateReport& report, double update_ms) {
+  using planner::manager::UpdateOutcome;
+  // the distance field of eni / ei: rebuilt after each map update (mapping time)
+  if (report.esdf_built) result_.esdf_ms.push_back(report.esdf_ms);
+  if (report.plan) {
+    result_.frontend_ms.push_back(report.plan->frontend_ms);
+    result_.optimizer_ms.push_back(report.plan->optimizer_ms);
+    // the whole step: the check, the local grids read from the map, front and back end
+    result_.replan_ms.push_back(update_ms);
+  }
+  if (report.outcome == UpdateOutcome::kReplanned || report.outcome == UpdateOutcome::kResumed ||
+      report.outcome == UpdateOutcome::kRepositioned) {
+    // the part just spliced in (earlier ones are drawn already)
+    result_.local_paths.push_back(samplePiece(*planner::manager::makePiece(*report.plan->spline)));
+    result_.guide_paths.push_back(report.plan->guide);
+    ++result_.replans;
+    last_plan_problem_.clear();
+  } else if (report.outcome == UpdateOutcome::kEmergencyStop) {
+    ++result_.emergency_stops;
+    last_plan_problem_ = report.detailText();
+  } else if (report.outcome != UpdateOutcome::kClear) {
+    last_plan_problem_ = report.detailText();
+  }
+  if (s_.on_plan_failure && report.plan &&
+      report.plan->status != planner::manager::LocalPlanStatus::kSuccess && manager_.lastProblem())
+    s_.on_plan_failure(t, *manager_.lastProblem());
+  if (report.outcome != UpdateOutcome::kClear) {
+    result_.planner_events.push_back({t, toString(report.outcome), report.detailText(),
+                                      report.collision_time, st.position,
+                                      report.plan ? report.plan->attempts : 0});
+    planned_path_.clear();
+    for (double u = t; u < std::min(manager_.endTime(), t + 60.0); u += 0.05)
+      planned_path_.push_back(manager_.evaluate(u, 0));
+  }
+}
+
+FrameContext Flight::frameContext(double t) const {
+  FrameContext frame{
+      &mw_, t, fsm_.state(), &result_.reference_path, &result_.flown_path, result_.map.get()};
+  if (autonomous_) {
+    frame.planned_path = &planned_path_;
+    frame.local_paths = &result_.local_paths;
+    frame.guide_paths = &result_.guide_paths;
+  }
+  return frame;
+}
+
+void Flight::callbacks(double t) {
+  if (s_.on_frame && s_.frame_rate_hz > 0 && t >= next_frame_) {
+    s_.on_frame(frameContext(t));
+    next_frame_ += 1.0 / s_.frame_rate_hz;
+  }
+  if (s_.on_progress && t >= next_progress_) {
+    s_.on_progress(t, planned_end_, fsm_.state());
+    next_progress_ += 1.0;
+  }
+}
+
+bool Flight::collided(long step) {
+  const auto c = mw_.collision();
+  if (!c) return false;
+  result_.collided = true;
+  result_.collision_with = c->obstacle;
+  result_.collision_time_s = (step + 1) * dt_;
+  fsm_.request(FlightState::kEmergency, result_.collision_time_s,
+               "collision of " + c->vehicle_geom + " with " + c->obstacle);
+  return true;
+}
+
+FlightResult Flight::finish(long step, long max_steps) {
+  const State final_state = mw_.state();
+  FlightResult& r = result_;
+  r.sim_time_s = std::min(step, max_steps) * dt_;
+  r.final_position = final_state.position;
+  r.events = fsm_.events();
+  r.tracking_rms_m = error_count_ ? std::sqrt(error_sq_sum_ / error_count_) : 0.0;
+  if (takeoff_time_ >= 0)
+    r.flight_time_s = (landed_time_ >= 0 ? landed_time_ : r.sim_time_s) - takeoff_time_;
+  r.avg_speed_mps = r.flight_time_s > 0 ? r.path_length_m / r.flight_time_s : 0;
+  const bool failed_before = r.failure_reason != FailureReason::kNone;
+  if (r.collided) {
+    r.failure_reason = FailureReason::kCollision;
+  } else if (r.out_of_bounds_time_s >= 0) {
+    r.failure_reason = FailureReason::kOutOfBounds;
+  } else if (emergency_) {
+    r.failure_reason = emergency_reason_;
+  } else if (!failed_before && fsm_.state() != FlightState::kLanded) {
     // an autonomous mission stopped for want of a plan ends as no_plan
-    result.failure_reason =
-        autonomous && manager.braking() ? FailureReason::kNoPlan : FailureReason::kTimeout;
-    if (autonomous && !last_plan_problem.empty()) result.failure_detail = last_plan_problem;
+    r.failure_reason =
+        autonomous_ && manager_.braking() ? FailureReason::kNoPlan : FailureReason::kTimeout;
+    if (autonomous_ && !last_plan_problem_.empty()) r.failure_detail = last_plan_problem_;
   } else if (!failed_before) {
     const Eigen::Vector2d landed_xy = final_state.position.head<2>();
-    if ((landed_xy - mission_end.head<2>()).norm() > 0.5)
-      result.failure_reason = FailureReason::kNotAtGoal;
+    if ((landed_xy - mission_end_.head<2>()).norm() > 0.5)
+      r.failure_reason = FailureReason::kNotAtGoal;
   }
-  result.success = result.failure_reason == FailureReason::kNone;
-  result.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return result;
+  r.success = r.failure_reason == FailureReason::kNone;
+  r.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+  return std::move(result_);
 }
+
+}  // namespace
+
+FlightResult fly(const FlightSetup& s) { return Flight(s).run(); }
 
 }  // namespace quadsim::sim

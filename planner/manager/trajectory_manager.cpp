@@ -1,8 +1,7 @@
 #include "planner/manager/trajectory_manager.hpp"
 
-#include <chrono>
-
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -339,8 +338,7 @@ UpdateReport TrajectoryManager::update(double now, const MapView& map) {
   if (timeline_.pieces().empty()) return {};
   // planners with a distance field: rebuilt when the map changed (or may have)
   double esdf_ms = -1;
-  if (local_->usesDistanceField() &&
-      (!field_built_ || map.version == 0 || map.version != field_version_))
+  if (local_->usesDistanceField() && (!field_ || map.version == 0 || map.version != field_version_))
     esdf_ms = rebuildDistanceField(now, map);
   UpdateReport r = check(now, map);
   if (esdf_ms >= 0) {
@@ -362,17 +360,12 @@ double TrajectoryManager::rebuildDistanceField(double now, const MapView& map) {
   lo.z() = std::min(lo.z(), at.z() - res);
   hi.z() = std::max(hi.z(), at.z() + res);
   GridFrame frame;
-  frame.resolution = res;
-  frame.origin = map.origin + ((lo - map.origin) / res).array().floor().matrix() * res;
-  const search::Index size =
-      (((hi - frame.origin) / res).array().ceil().matrix()).cast<int>().cwiseMax(1);
+  search::Grid3 grid = localGrid(map, lo, hi, frame);
   // the map itself, without the rules the manager adds near the vehicle
-  search::Grid3 grid(size);
   readGrid(map, frame, grid);
   if (!field_) field_ = std::make_shared<map::Esdf>();
   field_->build(grid.data(), grid.size(), frame.origin, frame.resolution);
   field_version_ = map.version;
-  field_built_ = true;
   local_->useDistanceField(field_);
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -534,6 +527,15 @@ void TrajectoryManager::readGrid(const MapView& m, const GridFrame& frame, searc
     if (cells_[static_cast<size_t>(k)]) grid.setBlocked(grid.fromLinear(k), true);
 }
 
+search::Grid3 TrajectoryManager::localGrid(const MapView& map, const Eigen::Vector3d& lo,
+                                           const Eigen::Vector3d& hi, GridFrame& frame) {
+  const double res = map.resolution;
+  frame.resolution = res;
+  frame.origin = map.origin + ((lo - map.origin) / res).array().floor().matrix() * res;
+  return search::Grid3(
+      (((hi - frame.origin) / res).array().ceil().matrix()).cast<int>().cwiseMax(1));
+}
+
 LocalPlanResult TrajectoryManager::planInBox(const trajectory::BoundaryState& a,
                                              const trajectory::BoundaryState& b,
                                              const std::vector<Eigen::Vector3d>& through,
@@ -556,17 +558,12 @@ LocalPlanResult TrajectoryManager::planInBox(const trajectory::BoundaryState& a,
   hi.z() = std::max(std::min(global_z_max_ + params_.vertical_margin_m, params_.z_max),
                     std::max(a.position.z(), b.position.z()) + res);
   GridFrame frame;
-  frame.resolution = res;
-  frame.origin = map.origin + ((lo - map.origin) / res).array().floor().matrix() * res;
-  const search::Index size =
-      (((hi - frame.origin) / res).array().ceil().matrix()).cast<int>().cwiseMax(1);
+  search::Grid3 grid = localGrid(map, lo, hi, frame);
   // a start within the inflated map (after braking near an obstacle, or a map that grew around
   // the vehicle) may lead out of it: see escapeView()
   const bool escape = map.blocked(a.position);
   const MapView view = escape ? escapeView(map, a.position) : MapView{};
-  const MapView& m = escape ? view : map;
-  search::Grid3 grid(size);
-  readGrid(m, frame, grid);
+  readGrid(escape ? view : map, frame, grid);
   // initial trajectory: the current one between the joints (`through` is uniform in time over
   // through_duration), re-fitted with the ends' states kept (eq. 6-8)
   std::optional<trajectory::UniformBspline> initial;

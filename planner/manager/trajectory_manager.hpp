@@ -260,6 +260,10 @@ class TrajectoryManager {
   LocalPlanResult planInBox(const trajectory::BoundaryState& a, const trajectory::BoundaryState& b,
                             const std::vector<Eigen::Vector3d>& through, double through_duration,
                             const MapView& map, double box_margin);
+  // an empty grid over [lo, hi] on the map's voxels (its origin on the map's lattice, its size
+  // rounded up); `frame` set to it
+  static search::Grid3 localGrid(const MapView& map, const Eigen::Vector3d& lo,
+                                 const Eigen::Vector3d& hi, GridFrame& frame);
   // the search grid of `frame` from the map: in bulk with MapView::blocked_box, else voxel by
   // voxel; the same grid either way
   void readGrid(const MapView& m, const GridFrame& frame, search::Grid3& grid);
@@ -277,7 +281,6 @@ class TrajectoryManager {
   std::vector<std::uint8_t> cells_;   // readGrid's scratch
   std::shared_ptr<map::Esdf> field_;  // the planner's distance field, if it uses one
   std::uint64_t field_version_ = 0;   // the map version it was built from
-  bool field_built_ = false;
 };
 
 /// Adapters.
