@@ -1,4 +1,4 @@
-add_library(quadsim_sim cli_args.cpp child_jobs.cpp progress.cpp sweep.cpp tables.cpp config.cpp reference.cpp mujoco_world.cpp depth_camera.cpp flight.cpp outputs.cpp
+add_library(quadsim_sim cli_args.cpp faults.cpp child_jobs.cpp progress.cpp sweep.cpp tables.cpp config.cpp reference.cpp mujoco_world.cpp depth_camera.cpp flight.cpp outputs.cpp
             flight_video.cpp map_evaluation.cpp)
 target_include_directories(quadsim_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(quadsim_sim PRIVATE QUADSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -341,6 +341,47 @@ std::vector<Field> fields(Config& c) {
                       "eni/ei: restarts with the distance weight doubled"));
   f.push_back(integer("planner.esdf.max_iterations", &esdf.max_iterations, 1, 100000,
                       "eni/ei: L-BFGS iterations per solve"));
+  FaultConfig& fc = c.faults;
+  EstimateFaults& est = fc.estimate;
+  f.push_back(number("faults.estimate.position_noise_m", &est.position_noise_m, 0, 10,
+                     "m, std per axis of the position estimate's error (fault model)"));
+  f.push_back(number("faults.estimate.velocity_noise_mps", &est.velocity_noise_mps, 0, 10,
+                     "m/s, std per axis of the velocity estimate's error"));
+  f.push_back(number("faults.estimate.attitude_noise_deg", &est.attitude_noise_deg, 0, 30,
+                     "deg, std per axis of the attitude estimate's error"));
+  f.push_back(number("faults.estimate.gyro_noise_dps", &est.gyro_noise_dps, 0, 100,
+                     "deg/s, std per axis of the body rates' error"));
+  f.push_back(number("faults.estimate.noise_time_constant_s", &est.noise_time_constant_s, 0, 100,
+                     "s, correlation time of those errors (0: white)"));
+  f.push_back(number("faults.estimate.position_bias_m", &est.position_bias_m, 0, 10,
+                     "m, std of a constant position bias per axis, drawn per flight"));
+  f.push_back(number("faults.estimate.velocity_bias_mps", &est.velocity_bias_mps, 0, 10,
+                     "m/s, std of a constant velocity bias per axis"));
+  f.push_back(number("faults.estimate.attitude_bias_deg", &est.attitude_bias_deg, 0, 30,
+                     "deg, std of a constant attitude bias per axis"));
+  f.push_back(number("faults.estimate.gyro_bias_dps", &est.gyro_bias_dps, 0, 100,
+                     "deg/s, std of a constant gyro bias per axis"));
+  f.push_back(number("faults.odometry.drift_per_m", &est.drift_per_m, 0, 1,
+                     "position drift per metre flown (0.01: 1 %), slowly wandering direction"));
+  f.push_back(number("faults.odometry.jump_rate_hz", &est.jump_rate_hz, 0, 10,
+                     "1/s, rate of odometry jumps (Poisson)"));
+  f.push_back(number("faults.odometry.jump_m", &est.jump_m, 0, 10, "m, size of each jump"));
+  f.push_back(number("faults.camera.latency_s", &fc.camera_latency_s, 0, 1,
+                     "s from a depth frame's capture to its integration into the map"));
+  f.push_back(number("faults.planner.latency_s", &fc.planner_latency_s, 0, 2,
+                     "s from a planner update to its plan taking effect (planner busy meanwhile)"));
+  f.push_back(boolean("faults.planner.measured_latency", &fc.planner_measured_latency,
+                      "add each update's measured wall time (not repeatable)"));
+  f.push_back(integer("faults.motor.index", &fc.motor_index, 0, 3, "rotor that degrades, 0-based"));
+  f.push_back(number("faults.motor.thrust_factor", &fc.motor_thrust_factor, 0, 1,
+                     "its share of the commanded thrust once degraded (1: off)"));
+  f.push_back(
+      number("faults.motor.at_s", &fc.motor_at_s, 0, 1e5, "s of sim time at which it degrades"));
+  f.push_back(number("faults.wind.speed_mps", &fc.wind_speed_mps, 0, 20, "m/s, steady wind"));
+  f.push_back(number("faults.wind.direction_deg", &fc.wind_direction_deg, -360, 360,
+                     "deg, where the wind blows to, from +x towards +y"));
+  f.push_back(number("faults.wind.drag_n_per_mps", &fc.wind_drag_n_per_mps, 0, 10,
+                     "N per m/s, linear drag: the wind's force is this times its speed"));
   return f;
 }
 

@@ -12,6 +12,7 @@
 #include "planner/manager/trajectory_manager.hpp"
 #include "planner/map/voxel_map.hpp"
 #include "sim/depth_camera.hpp"
+#include "sim/faults.hpp"
 
 namespace quadsim::sim {
 
@@ -79,6 +80,7 @@ struct Config {
   PerceptionConfig perception;
   /// the autonomous mission's planner (velocity and acceleration limits: reference.waypoint_*)
   planner::manager::ManagerParams planner;
+  FaultConfig faults;  ///< fault models, all off by default
 };
 
 /// One configurable field, for listing and documentation.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -13,6 +14,7 @@
 #include "planner/manager/trajectory_manager.hpp"
 #include "planner/manager/voxel_map_view.hpp"
 #include "sim/depth_camera.hpp"
+#include "sim/faults.hpp"
 #include "sim/reference.hpp"
 #include "worlds/clearance.hpp"
 #include "worlds/yaml_util.hpp"
@@ -67,28 +69,45 @@ bool finite(const controllers::VehicleState& s) {
          s.body_rates.allFinite();
 }
 
-// the autonomous mission's setpoints: the manager's trajectory, in sim time from t0
+// the autonomous mission's setpoints: the manager's trajectory, in sim time from t0; with a
+// planner latency (faults.planner.*), the trajectory the manager had when its last update's plan
+// took effect
 class ManagerReference final : public Reference {
  public:
-  ManagerReference(const planner::manager::TrajectoryManager& m, double yaw)
-      : m_(m), yaw0_(yaw), yaw_(yaw) {}
+  ManagerReference(const planner::manager::TrajectoryManager& m, double yaw, bool delayed)
+      : m_(m), delayed_(delayed), published_{m.timeline(), m.braking()}, yaw0_(yaw), yaw_(yaw) {}
   /// The mission starts at sim time t0; the yaw profile starts again (sampling for drawing may
   /// have run it before).
   void setStart(double t0) {
     t0_ = t0;
     yaw_ = yaw0_;
     last_t_ = 0;
+    pending_.clear();
+    published_ = {m_.timeline(), m_.braking()};
   }
+  /// After a manager update at sim time t that changed the trajectory: with a delay, it takes
+  /// effect at `ready` (sim time).
+  void updated(double ready) {
+    if (delayed_) pending_.push_back({ready, {m_.timeline(), m_.braking()}});
+  }
+  /// Sim time t: the plans ready by then take effect.
+  void advance(double t) {
+    for (; !pending_.empty() && pending_.front().first <= t; pending_.pop_front())
+      published_ = std::move(pending_.front().second);
+  }
+  /// Braking or holding after an emergency stop.
+  bool braking() const { return delayed_ ? published_.braking : m_.braking(); }
   controllers::Setpoint sample(double t) const override {
+    const planner::manager::Timeline& m = timeline();
     controllers::Setpoint sp;
-    sp.position = m_.evaluate(t0_ + t, 0);
-    sp.velocity = m_.evaluate(t0_ + t, 1);
-    sp.acceleration = m_.evaluate(t0_ + t, 2);
-    sp.jerk = m_.evaluate(t0_ + t, 3);
+    sp.position = m.evaluate(t0_ + t, 0);
+    sp.velocity = m.evaluate(t0_ + t, 1);
+    sp.acceleration = m.evaluate(t0_ + t, 2);
+    sp.jerk = m.evaluate(t0_ + t, 3);
     // face where the trajectory goes 0.5 s from now, so that the depth camera (fixed to the
     // body) sees the space the vehicle is about to fly through; unwrapped, turning at most
     // kYawRate from the last sample
-    const Eigen::Vector3d ahead = m_.evaluate(t0_ + t + 0.5, 1);
+    const Eigen::Vector3d ahead = m.evaluate(t0_ + t + 0.5, 1);
     const double dt = std::clamp(t - last_t_, 0.0, 0.1);
     last_t_ = t;
     if (ahead.head<2>().norm() > 0.3) {
@@ -96,7 +115,7 @@ class ManagerReference final : public Reference {
       while (target - yaw_ > std::numbers::pi) target -= 2 * std::numbers::pi;
       while (target - yaw_ < -std::numbers::pi) target += 2 * std::numbers::pi;
       yaw_ += std::clamp(target - yaw_, -kYawRate * dt, kYawRate * dt);
-    } else if (m_.braking()) {
+    } else if (braking()) {
       // held after an emergency stop: turn slowly to map the space around (unknown space near
       // the vehicle counts as blocked, so a vehicle that only looked ahead can be boxed in)
       yaw_ += kScanRate * dt;
@@ -104,12 +123,22 @@ class ManagerReference final : public Reference {
     sp.yaw = yaw_;
     return sp;
   }
-  double duration() const override { return m_.endTime() - t0_; }
+  double duration() const override { return timeline().endTime() - t0_; }
 
  private:
+  struct Published {
+    planner::manager::Timeline timeline;
+    bool braking = false;
+  };
+  const planner::manager::Timeline& timeline() const {
+    return delayed_ ? published_.timeline : m_.timeline();
+  }
   static constexpr double kYawRate = 2.5;   // rad/s
   static constexpr double kScanRate = 0.8;  // rad/s, while held
   const planner::manager::TrajectoryManager& m_;
+  const bool delayed_;
+  Published published_;                               // what the controller flies (delayed)
+  std::deque<std::pair<double, Published>> pending_;  // ... and what it will, from when
   double yaw0_;
   mutable double yaw_, last_t_ = 0;  // sampled forward in time by the control loop
   double t0_ = 0;
@@ -204,13 +233,18 @@ class Flight {
   // state is no longer finite (the physics cannot continue)
   bool controlTick(double t, const State& st);
   void advanceStateMachine(double t, const State& st, double tracking_error);
-  void applyDisturbance();
+  // the rotors' thrusts as the motors deliver them (faults.motor.*)
+  const std::vector<double>& deliveredThrusts(double t);
+  // gusts (loop.disturbance_*) and steady wind (faults.wind.*)
+  void applyExternalForce();
   void recordControlMetrics(double t, const State& st, bool airborne);
   void sampleClearance(double t, const State& st);
   void recordTimeline(double t, const State& st);
-  // depth frames at the camera's rate into the voxel map
+  // depth frames at the camera's rate, registered with the estimated pose, into the voxel map
+  // after faults.camera.latency_s
   void perceive(double t, const State& st);
-  void countDepthReturns();
+  void integrate(DepthFrame& frame, const State& st);
+  void countDepthReturns(const DepthFrame& frame);
   // the trajectory manager at 10 Hz and after each map update, during the mission
   void plan(double t, const State& st);
   void recordPlannerReport(double t, const State& st, const planner::manager::UpdateReport& report,
@@ -238,7 +272,11 @@ class Flight {
   FlightResult result_;
   const bool autonomous_;
   std::unique_ptr<DepthCamera> camera_;
-  DepthFrame frame_;  // the latest depth frame (its storage reused frame after frame)
+  std::deque<std::pair<double, DepthFrame>> frames_;  // captured, integrated from the time given
+  std::vector<DepthFrame> spare_frames_;  // integrated (their storage reused frame after frame)
+  StateEstimator estimator_;
+  State estimate_;  // the last control tick's state estimate
+  const Eigen::Vector3d wind_force_;
 
   // the plan: take-off, mission, landing
   const double dt_;
@@ -257,6 +295,7 @@ class Flight {
   std::vector<Eigen::Vector3d> planned_path_;
   std::string last_plan_problem_;
   double next_replan_ = 0;
+  double planner_busy_until_ = 0;          // faults.planner.latency_s: no update before then
   std::uint64_t planned_map_version_ = 0;  // the map version the manager last checked
 
   // loop state
@@ -268,7 +307,8 @@ class Flight {
   FailureReason emergency_reason_ = FailureReason::kNone;
   double error_sq_sum_ = 0;
   long error_count_ = 0;
-  std::vector<double> thrusts_;
+  std::vector<double> thrusts_, delivered_;  // commanded, and as the motors deliver them
+  const std::vector<double>* delivered_now_ = &thrusts_;  // one of them
   controllers::Setpoint setpoint_;
   double last_clearance_ = std::numeric_limits<double>::infinity();
   std::mt19937_64 rng_;
@@ -292,6 +332,8 @@ Flight::Flight(const FlightSetup& s)
       vehicle_(mw_.vehicleParams()),
       controller_(vehicle_, cfg_.controller, controllers::Mixer(mw_.rotors())),
       autonomous_(s.reference == ReferenceKind::kPlanner),
+      estimator_(cfg_.faults.estimate, s.seed ^ 0x3c6ef372fe94f82bULL),
+      wind_force_(windForce(cfg_.faults)),
       dt_(mw_.model()->opt.timestep),
       control_every_(static_cast<int>(std::lround(loop_.physics_rate_hz / loop_.control_rate_hz))),
       control_dt_(dt_ * control_every_),
@@ -333,7 +375,8 @@ void Flight::prepareReferences() {
                                                cfg_.reference.waypoint_max_speed_mps,
                                                cfg_.reference.waypoint_max_accel_mps2);
     manager_.setGlobal(*global_, 0.0);
-    auto r = std::make_unique<ManagerReference>(manager_, yaw_);
+    const bool delayed = cfg_.faults.planner_latency_s > 0 || cfg_.faults.planner_measured_latency;
+    auto r = std::make_unique<ManagerReference>(manager_, yaw_, delayed);
     manager_reference_ = r.get();
     mission_ = std::move(r);
     result_.global_path = samplePiece(*manager_.global());
@@ -399,35 +442,51 @@ void Flight::enterEmergency(double t, FailureReason why, const State& st) {
 }
 
 bool Flight::controlTick(double t, const State& st) {
+  // what the vehicle knows of its state: the estimate (the true state without estimate faults)
+  estimate_ = estimator_.estimate(st, control_dt_);
+  const State& est = estimate_;
   // safety checks
   const FlightState state = fsm_.state();
   const bool airborne = state == FlightState::kTakeOff || state == FlightState::kHover ||
                         state == FlightState::kMission || state == FlightState::kLand;
-  const double tracking_error = (setpoint_.position - st.position).norm();
+  const double tracking_error = (setpoint_.position - est.position).norm();
   const double tilt =
-      std::acos(std::clamp(st.attitude.toRotationMatrix()(2, 2), -1.0, 1.0)) * kRadToDeg;
+      std::acos(std::clamp(est.attitude.toRotationMatrix()(2, 2), -1.0, 1.0)) * kRadToDeg;
   if (!finite(st)) {
     if (airborne) enterEmergency(t, FailureReason::kEmergencyNonfiniteState, st);
     return false;
   } else if (airborne && tilt > loop_.safety.max_tilt_deg) {
-    enterEmergency(t, FailureReason::kEmergencyTilt, st);
+    enterEmergency(t, FailureReason::kEmergencyTilt, est);
   } else if (airborne && state != FlightState::kLand &&
              tracking_error > loop_.safety.max_tracking_error_m) {
-    enterEmergency(t, FailureReason::kEmergencyTrackingError, st);
+    enterEmergency(t, FailureReason::kEmergencyTrackingError, est);
   }
-  advanceStateMachine(t, st, tracking_error);
+  if (airborne && estimator_.active())
+    result_.estimate_error_max_m =
+        std::max(result_.estimate_error_max_m, (est.position - st.position).norm());
+  advanceStateMachine(t, est, tracking_error);
 
   // setpoint and control
+  if (manager_reference_) manager_reference_->advance(t);
   if (active_) setpoint_ = active_->sample(t - phase_start_);
   if (fsm_.state() == FlightState::kStart || fsm_.state() == FlightState::kLanded) {
     std::fill(thrusts_.begin(), thrusts_.end(), 0.0);
   } else {
-    thrusts_ = controller_.update(st, setpoint_, control_dt_).rotor_thrusts;
+    thrusts_ = controller_.update(est, setpoint_, control_dt_).rotor_thrusts;
   }
-  mw_.setThrusts(thrusts_);
-  applyDisturbance();
+  delivered_now_ = &deliveredThrusts(t);
+  mw_.setThrusts(*delivered_now_);
+  applyExternalForce();
   recordControlMetrics(t, st, airborne);
   return true;
+}
+
+const std::vector<double>& Flight::deliveredThrusts(double t) {
+  const FaultConfig& f = cfg_.faults;
+  if (f.motor_thrust_factor >= 1 || t < f.motor_at_s) return thrusts_;
+  delivered_ = thrusts_;
+  delivered_[static_cast<size_t>(f.motor_index)] *= f.motor_thrust_factor;
+  return delivered_;
 }
 
 void Flight::advanceStateMachine(double t, const State& st, double tracking_error) {
@@ -467,7 +526,8 @@ void Flight::advanceStateMachine(double t, const State& st, double tracking_erro
       }
       break;
     case FlightState::kMission:
-      if (t - phase_start_ >= mission_->duration() && !manager_.braking()) {
+      if (t - phase_start_ >= mission_->duration() &&
+          !(manager_reference_ && manager_reference_->braking())) {
         mission_done_ = true;
         held_ = makeHold(mission_end_, yaw_, loop_.hover_time_s);
         enter(FlightState::kHover, t, "reference finished", held_.get());
@@ -500,14 +560,18 @@ void Flight::advanceStateMachine(double t, const State& st, double tracking_erro
   }
 }
 
-void Flight::applyDisturbance() {
-  // seeded random disturbance force (Ornstein-Uhlenbeck), acting once off the ground (on the
-  // ground, friction and the legs would hold the vehicle against it)
-  if (loop_.disturbance_force_std_n <= 0) return;
-  const double decay = std::exp(-control_dt_ / loop_.disturbance_time_constant_s);
-  const double kick = loop_.disturbance_force_std_n * std::sqrt(1 - decay * decay);
-  for (int i = 0; i < 3; ++i) disturbance_[i] = decay * disturbance_[i] + kick * normal_(rng_);
-  mw_.setExternalForce(mw_.legsOnGround() ? Eigen::Vector3d::Zero() : disturbance_);
+void Flight::applyExternalForce() {
+  // seeded random disturbance force (Ornstein-Uhlenbeck) and the steady wind's, acting once off
+  // the ground (on the ground, friction and the legs would hold the vehicle against them)
+  const bool gusts = loop_.disturbance_force_std_n > 0;
+  if (!gusts && wind_force_.isZero()) return;
+  if (gusts) {
+    const double decay = std::exp(-control_dt_ / loop_.disturbance_time_constant_s);
+    const double kick = loop_.disturbance_force_std_n * std::sqrt(1 - decay * decay);
+    for (int i = 0; i < 3; ++i) disturbance_[i] = decay * disturbance_[i] + kick * normal_(rng_);
+  }
+  mw_.setExternalForce(mw_.legsOnGround() ? Eigen::Vector3d::Zero()
+                                          : Eigen::Vector3d(disturbance_ + wind_force_));
 }
 
 void Flight::recordControlMetrics(double t, const State& st, bool airborne) {
@@ -563,7 +627,7 @@ void Flight::recordTimeline(double t, const State& st) {
   row.rpy_deg = rollPitchYawDeg(st.attitude);
   row.tracking_error = (setpoint_.position - st.position).norm();
   row.clearance = last_clearance_;
-  row.thrusts = thrusts_;
+  row.thrusts = *delivered_now_;
   result_.timeline.push_back(row);
   if (fsm_.state() != FlightState::kStart && fsm_.state() != FlightState::kLanded)
     result_.flown_path.push_back(st.position);
@@ -571,34 +635,51 @@ void Flight::recordTimeline(double t, const State& st) {
 }
 
 void Flight::perceive(double t, const State& st) {
-  if (!camera_ || t < next_depth_) return;
-  next_depth_ += 1.0 / cfg_.perception.camera.rate_hz;
-  const double p_lost = cfg_.perception.camera.frame_loss;
-  if (p_lost > 0 && std::uniform_real_distribution<double>(0, 1)(frame_loss_rng_) < p_lost) {
-    ++result_.depth_frames_lost;
-    return;
+  if (!camera_) return;
+  if (t >= next_depth_) {
+    next_depth_ += 1.0 / cfg_.perception.camera.rate_hz;
+    const double p_lost = cfg_.perception.camera.frame_loss;
+    if (p_lost > 0 && std::uniform_real_distribution<double>(0, 1)(frame_loss_rng_) < p_lost) {
+      ++result_.depth_frames_lost;
+    } else {
+      DepthFrame frame;
+      if (!spare_frames_.empty()) {
+        frame = std::move(spare_frames_.back());
+        spare_frames_.pop_back();
+      }
+      camera_->capture(frame);
+      // registered with the estimated pose (the true one without estimate faults)
+      frame.world_from_optical = estimator_.poseError() * frame.world_from_optical;
+      frames_.emplace_back(t + cfg_.faults.camera_latency_s, std::move(frame));
+    }
   }
-  camera_->capture(frame_);
-  result_.map->recenter(st.position);
+  for (; !frames_.empty() && frames_.front().first <= t; frames_.pop_front()) {
+    integrate(frames_.front().second, st);
+    spare_frames_.push_back(std::move(frames_.front().second));
+  }
+}
+
+void Flight::integrate(DepthFrame& frame, const State& st) {
+  result_.map->recenter(estimator_.poseError() * st.position);
   const auto integrate_start = std::chrono::steady_clock::now();
-  result_.map->integrate(frame_.image, frame_.intrinsics, frame_.world_from_optical);
+  result_.map->integrate(frame.image, frame.intrinsics, frame.world_from_optical);
   result_.map_integrate_ms.push_back(
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - integrate_start)
           .count());
-  result_.depth_render_ms.push_back(frame_.render_ms);
-  if (s_.record_depth_returns) countDepthReturns();
+  result_.depth_render_ms.push_back(frame.render_ms);
+  if (s_.record_depth_returns) countDepthReturns(frame);
   ++result_.depth_frames;
 }
 
-void Flight::countDepthReturns() {
+void Flight::countDepthReturns(const DepthFrame& frame) {
   // the voxels that returns of this frame fall in, each counted once per frame
   std::unordered_set<std::uint64_t> seen;
-  const auto& k = frame_.intrinsics;
-  for (int v = 0; v < frame_.image.height; ++v)
-    for (int u = 0; u < frame_.image.width; ++u) {
-      const float z = frame_.image.at(u, v);
+  const auto& k = frame.intrinsics;
+  for (int v = 0; v < frame.image.height; ++v)
+    for (int u = 0; u < frame.image.width; ++u) {
+      const float z = frame.image.at(u, v);
       if (!(z >= cfg_.perception.camera.min_range_m)) continue;
-      const Eigen::Vector3d p = frame_.world_from_optical *
+      const Eigen::Vector3d p = frame.world_from_optical *
                                 Eigen::Vector3d((u - k.cx) / k.fx * z, (v - k.cy) / k.fy * z, z);
       const std::uint64_t key = packIndex(result_.map->toIndex(p));
       if (seen.insert(key).second) ++result_.depth_return_frames[key];
@@ -607,7 +688,8 @@ void Flight::countDepthReturns() {
 
 void Flight::plan(double t, const State& st) {
   if (!autonomous_ || fsm_.state() != FlightState::kMission || !result_.map ||
-      (t < next_replan_ && result_.map->version() == planned_map_version_))
+      (t < next_replan_ && result_.map->version() == planned_map_version_) ||
+      t < planner_busy_until_)
     return;
   planned_map_version_ = result_.map->version();
   // unknown space counts as free (optimistic) except near the vehicle (ManagerParams::
@@ -622,6 +704,14 @@ void Flight::plan(double t, const State& st) {
           .count();
   recordPlannerReport(t, st, report, update_ms);
   next_replan_ = t + 0.1;
+  // faults.planner.*: a changed plan takes effect when it would have been ready
+  if (report.outcome != planner::manager::UpdateOutcome::kClear) {
+    const FaultConfig& f = cfg_.faults;
+    const double latency =
+        f.planner_latency_s + (f.planner_measured_latency ? update_ms / 1000 : 0.0);
+    manager_reference_->updated(t + latency);
+    planner_busy_until_ = t + latency;
+  }
 }
 
 void Flight::recordPlannerReport(double t, const State& st,
@@ -700,6 +790,7 @@ FlightResult Flight::finish(long step, long max_steps) {
   r.sim_time_s = std::min(step, max_steps) * dt_;
   r.final_position = final_state.position;
   r.events = fsm_.events();
+  r.odometry_jumps = estimator_.jumps();
   r.tracking_rms_m = error_count_ ? std::sqrt(error_sq_sum_ / error_count_) : 0.0;
   if (takeoff_time_ >= 0)
     r.flight_time_s = (landed_time_ >= 0 ? landed_time_ : r.sim_time_s) - takeoff_time_;
@@ -713,8 +804,8 @@ FlightResult Flight::finish(long step, long max_steps) {
     r.failure_reason = emergency_reason_;
   } else if (!failed_before && fsm_.state() != FlightState::kLanded) {
     // an autonomous mission stopped for want of a plan ends as no_plan
-    r.failure_reason =
-        autonomous_ && manager_.braking() ? FailureReason::kNoPlan : FailureReason::kTimeout;
+    r.failure_reason = autonomous_ && manager_reference_->braking() ? FailureReason::kNoPlan
+                                                                    : FailureReason::kTimeout;
     if (autonomous_ && !last_plan_problem_.empty()) r.failure_detail = last_plan_problem_;
   } else if (!failed_before) {
     const Eigen::Vector2d landed_xy = final_state.position.head<2>();

@@ -119,8 +119,12 @@ struct FlightResult {
   std::vector<Eigen::Vector3d> reference_path;
   std::vector<Eigen::Vector3d> flown_path;
   // perception (when enabled): wall times per frame and the final map
-  long depth_frames = 0;                 ///< depth frames captured and integrated
-  long depth_frames_lost = 0;            ///< depth frames lost (perception.camera.frame_loss)
+  long depth_frames = 0;       ///< depth frames captured and integrated
+  long depth_frames_lost = 0;  ///< depth frames lost (perception.camera.frame_loss)
+  /// faults.estimate / faults.odometry: the largest distance of the position estimate from the
+  /// true position while airborne (m), and the odometry jumps
+  double estimate_error_max_m = 0;
+  int odometry_jumps = 0;
   std::vector<double> depth_render_ms;   ///< rendering + readback (+ noise) per frame
   std::vector<double> map_integrate_ms;  ///< ray casting + log-odds + inflation per frame
   std::shared_ptr<planner::map::VoxelMap> map;

@@ -56,6 +56,9 @@ nlohmann::json summaryJson(const FlightResult& r, const RunInfo& info) {
                                    r.out_of_bounds_position.z()};
   }
   j["events"] = r.events.size();
+  // fault models (faults.*): how far the position estimate strayed, odometry jumps
+  j["estimate_error_max_m"] = r.estimate_error_max_m;
+  j["odometry_jumps"] = r.odometry_jumps;
   // the columns of the paper's Table I (planner figures are 0 without the autonomous mission)
   j["failure_detail"] = r.failure_detail;
   j["replans"] = r.replans;
