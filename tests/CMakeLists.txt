@@ -17,6 +17,7 @@ quadsim_test(planner_map_tests
   LIBS quadsim_planner_map)
 quadsim_test(planner_search_tests
   SOURCES planner/search/astar_test.cpp planner/search/jps_test.cpp planner/search/mjps_test.cpp
+          planner/search/front_end_contract_test.cpp
           planner/search/path_postprocess_test.cpp
   LIBS quadsim_planner_search)
 quadsim_test(planner_trajectory_tests

@@ -1,4 +1,4 @@
-add_library(quadsim_planner_search grid.cpp arena.cpp astar.cpp jps.cpp obstacle_table.cpp mjps.cpp path_postprocess.cpp
+add_library(quadsim_planner_search grid.cpp arena.cpp astar.cpp jps.cpp front_end.cpp obstacle_table.cpp mjps.cpp path_postprocess.cpp
             movingai.cpp)
 target_include_directories(quadsim_planner_search PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/quadsim>)

@@ -1,6 +1,6 @@
 #pragma once
 // The parts A* and JPS share: the node arena reset by generation stamps, the open list's
-// entries, path reconstruction and the budget checks.
+// entries, path reconstruction, the budget checks and the best-first loop.
 
 #include <algorithm>
 #include <chrono>
@@ -161,5 +161,48 @@ class SearchClock {
  private:
   std::chrono::steady_clock::time_point start_;
 };
+
+/// The best-first loop A* and JPS share: the start and goal checks, the arena's new generation,
+/// then `prepare()`, the open list seeded with the start (priority `h_start()`), stale entries
+/// skipped, the goal's path, the budgets; `expand(node_linear, node)` pushes the successors of
+/// each node taken from the open list.
+template <class Prepare, class StartPriority, class Expand>
+SearchResult bestFirstSearch(const Grid3& grid, const Index& start, const Index& goal,
+                             const SearchParams& params, SearchArena& arena, OpenList& open,
+                             Prepare&& prepare, StartPriority&& h_start, Expand&& expand) {
+  const SearchClock clock;
+  SearchResult result;
+  const auto finish = [&](SearchStatus s) {
+    result.status = s;
+    result.time_ms = clock.elapsedMs();
+    return result;
+  };
+  if (grid.blocked(start)) return finish(SearchStatus::kStartOccupied);
+  if (grid.blocked(goal)) return finish(SearchStatus::kGoalOccupied);
+  arena.prepare(grid.cellCount());
+  prepare();
+
+  open.clear();
+  const long s = grid.linear(start), goal_linear = grid.linear(goal);
+  arena.touch(s).g = 0.0;
+  open.push({h_start(), 0.0f, static_cast<std::int32_t>(s)});
+  while (!open.empty()) {
+    const OpenEntry top = open.top();
+    open.pop();
+    SearchArena::Node& node = arena[top.node];
+    if (node.closed || top.g > static_cast<float>(node.g)) continue;  // stale entry
+    node.closed = 1;
+    ++result.expansions;
+    if (top.node == goal_linear) {
+      result.path = arena.path(grid, top.node);
+      result.cost = node.g;
+      return finish(SearchStatus::kFound);
+    }
+    if (const SearchStatus b = clock.budget(result, params); b != SearchStatus::kFound)
+      return finish(b);
+    expand(top.node, node);
+  }
+  return finish(SearchStatus::kNoPath);
+}
 
 }  // namespace quadsim::planner::search

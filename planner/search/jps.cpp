@@ -444,20 +444,16 @@ bool Jps::jump(const Grid3& grid, Index x, const Index& d, const Index& goal, In
 }
 
 SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goal,
-                         const SearchParams& params, Heuristic* heuristic) {
-  auto h = [&](const Index& p) {
-    return heuristic ? (*heuristic)(p, goal) : octileDistance(p, goal);
-  };
-  const SearchClock clock;
-  SearchResult result;
-  auto finish = [&](SearchStatus s) {
-    result.status = s;
-    result.time_ms = clock.elapsedMs();
-    return result;
-  };
-  if (grid.blocked(start)) return finish(SearchStatus::kStartOccupied);
-  if (grid.blocked(goal)) return finish(SearchStatus::kGoalOccupied);
-  arena_.prepare(grid.cellCount());
+                         const SearchParams& params) {
+  return search(grid, start, goal, params, nullptr);
+}
+
+void Jps::mapChanged(const Grid3& grid, const Index& lo, const Index& hi) {
+  invalidate(grid, lo, hi);
+  adoptVersion(grid);
+}
+
+void Jps::prepareTables(const Grid3& grid) {
   for (int code = 0; code < 27; ++code) {
     const Index& o = neighbourOffset(code);
     neighbour_linear_[static_cast<size_t>(code)] =
@@ -479,77 +475,71 @@ SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goa
     table_version_ = grid.version();
     computeOpenness(grid);
   }
+}
 
-  OpenList& open = open_;
-  open.clear();
-  const long s = grid.linear(start), goal_linear = grid.linear(goal);
-  arena_.touch(s).g = 0.0;
-  open.push({h(start), 0.0f, static_cast<std::int32_t>(s)});
-  std::vector<Index> successors;
-  while (!open.empty()) {
-    const OpenEntry top = open.top();
-    open.pop();
-    SearchArena::Node& node = arena_[top.node];
-    if (node.closed || top.g > static_cast<float>(node.g)) continue;
-    node.closed = 1;
-    ++result.expansions;
-    if (top.node == goal_linear) {
-      result.path = arena_.path(grid, top.node);
-      result.cost = node.g;
-      return finish(SearchStatus::kFound);
-    }
-    if (const SearchStatus b = clock.budget(result, params); b != SearchStatus::kFound)
-      return finish(b);
+SearchResult Jps::search(const Grid3& grid, const Index& start, const Index& goal,
+                         const SearchParams& params, Heuristic* heuristic) {
+  const auto h = [&](const Index& p) {
+    return heuristic ? (*heuristic)(p, goal) : octileDistance(p, goal);
+  };
+  return bestFirstSearch(
+      grid, start, goal, params, arena_, open_, [&] { prepareTables(grid); },
+      [&] { return h(start); },
+      [&](long x_linear, const SearchArena::Node& node) {
+        expand(grid, x_linear, node, goal, heuristic);
+      });
+}
 
-    // successors: all directions at the start; otherwise the natural ones (sub-directions of
-    // the arrival direction d) and, on each forced lateral side l, l plus a sub-offset of d
-    const Index x = grid.fromLinear(top.node);
-    successors.clear();
-    if (node.parent < 0) {
-      for (const Index& dir : directions26()) successors.push_back(dir);
-    } else {
-      const Index d = signOf(x - grid.fromLinear(node.parent));
-      const DirectionTable& t = directionTable(d);
-      successors.insert(successors.end(), t.natural.begin(), t.natural.begin() + t.natural_count);
-      const std::uint32_t mask = forcedLaterals(grid, x - d, d);
-      for (std::uint32_t m = mask; m; m &= m - 1) {  // the forced sides, in order
-        const int k = __builtin_ctz(m);
-        successors.insert(successors.end(), t.forced[k].begin(),
-                          t.forced[k].begin() + t.forced_count);
-      }
-    }
-    // the jumps first, their arena nodes fetched meanwhile (touched at random: cache misses),
-    // then the nodes in the same order as the jumps
-    jumps_.clear();
-    for (const Index& dir : successors) {
-      Index y;
-      if (!jump(grid, x, dir, goal, y)) continue;
-      arena_.prefetch(grid.linear(y));
-      jumps_.push_back({y, dir});
-    }
-    for (const auto& [y, dir] : jumps_) {
-      const long yi = grid.linear(y);
-      SearchArena::Node& n = arena_.touch(yi);
-      const int steps = (y - x).cwiseAbs().maxCoeff();
-      const double g = node.g + steps * moveCost(dir);
-      if (n.closed) {
-        // a heuristic that is not consistent (M-JPS's) can close a jump point reached the long
-        // way, from another direction: its successors follow that direction and may prune the
-        // only runs on to the goal (a goal in plain sight was reported unreachable). Such a
-        // node is opened again when a shorter way to it turns up. The octile heuristic is
-        // consistent: closed nodes have their shortest way, and nothing is reopened.
-        if (!heuristic || !(g < n.g - 1e-9)) continue;
-        n.closed = 0;
-      }
-      if (g < n.g) {
-        n.g = g;
-        n.parent = top.node;
-        if (heuristic) heuristic->onEdge(x, y, g - node.g, goal);
-        open.push({g + h(y), static_cast<float>(g), static_cast<std::int32_t>(yi)});
-      }
+void Jps::expand(const Grid3& grid, long x_linear, const SearchArena::Node& node, const Index& goal,
+                 Heuristic* heuristic) {
+  // successors: all directions at the start; otherwise the natural ones (sub-directions of
+  // the arrival direction d) and, on each forced lateral side l, l plus a sub-offset of d
+  const Index x = grid.fromLinear(x_linear);
+  successors_.clear();
+  if (node.parent < 0) {
+    for (const Index& dir : directions26()) successors_.push_back(dir);
+  } else {
+    const Index d = signOf(x - grid.fromLinear(node.parent));
+    const DirectionTable& t = directionTable(d);
+    successors_.insert(successors_.end(), t.natural.begin(), t.natural.begin() + t.natural_count);
+    const std::uint32_t mask = forcedLaterals(grid, x - d, d);
+    for (std::uint32_t m = mask; m; m &= m - 1) {  // the forced sides, in order
+      const int k = __builtin_ctz(m);
+      successors_.insert(successors_.end(), t.forced[k].begin(),
+                         t.forced[k].begin() + t.forced_count);
     }
   }
-  return finish(SearchStatus::kNoPath);
+  // the jumps first, their arena nodes fetched meanwhile (touched at random: cache misses),
+  // then the nodes in the same order as the jumps
+  jumps_.clear();
+  for (const Index& dir : successors_) {
+    Index y;
+    if (!jump(grid, x, dir, goal, y)) continue;
+    arena_.prefetch(grid.linear(y));
+    jumps_.push_back({y, dir});
+  }
+  for (const auto& [y, dir] : jumps_) {
+    const long yi = grid.linear(y);
+    SearchArena::Node& n = arena_.touch(yi);
+    const int steps = (y - x).cwiseAbs().maxCoeff();
+    const double g = node.g + steps * moveCost(dir);
+    if (n.closed) {
+      // a heuristic that is not consistent (M-JPS's) can close a jump point reached the long
+      // way, from another direction: its successors follow that direction and may prune the
+      // only runs on to the goal (a goal in plain sight was reported unreachable). Such a
+      // node is opened again when a shorter way to it turns up. The octile heuristic is
+      // consistent: closed nodes have their shortest way, and nothing is reopened.
+      if (!heuristic || !(g < n.g - 1e-9)) continue;
+      n.closed = 0;
+    }
+    if (g < n.g) {
+      n.g = g;
+      n.parent = static_cast<std::int32_t>(x_linear);
+      if (heuristic) heuristic->onEdge(x, y, g - node.g, goal);
+      open_.push({g + (heuristic ? (*heuristic)(y, goal) : octileDistance(y, goal)),
+                  static_cast<float>(g), static_cast<std::int32_t>(yi)});
+    }
+  }
 }
 
 }  // namespace quadsim::planner::search

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "planner/search/arena.hpp"
+#include "planner/search/front_end.hpp"
 #include "planner/search/search.hpp"
 
 namespace quadsim::planner::search {
@@ -31,7 +32,7 @@ namespace quadsim::planner::search {
 /// table is filled in lazily (a generation stamp per voxel, as the search arena): a search on a
 /// new grid costs the voxels it touches, plus three vectorized passes over the grid for the
 /// open-neighbourhood flags; see jps.cpp.
-class Jps {
+class Jps final : public FrontEnd {
  public:
   /// A heuristic other than the octile distance (M-JPS). `onEdge` sees every generated edge,
   /// from a node to a jump point of cost `cost`, before the jump point's priority is computed.
@@ -54,8 +55,16 @@ class Jps {
     return lattice >= 2 && lattice <= kMaxLattice && (lattice & (lattice - 1)) == 0;
   }
 
+  const char* name() const override { return "jps"; }
+  bool optimal() const override { return true; }
+  /// With the octile heuristic: cheapest paths (jump points from start to goal).
   SearchResult search(const Grid3& grid, const Index& start, const Index& goal,
-                      const SearchParams& params = {}, Heuristic* heuristic = nullptr);
+                      const SearchParams& params = {}) override;
+  /// With `heuristic` (nullptr: octile); paths are then as good as the heuristic makes them.
+  SearchResult search(const Grid3& grid, const Index& start, const Index& goal,
+                      const SearchParams& params, Heuristic* heuristic);
+  /// invalidate() then adoptVersion().
+  void mapChanged(const Grid3& grid, const Index& lo, const Index& hi) override;
 
   /// Runs computed (not found in the run table) since construction: the work the table saves.
   long runsComputed() const { return runs_computed_; }
@@ -69,6 +78,11 @@ class Jps {
   void adoptVersion(const Grid3& grid);
 
  private:
+  // search(): the neighbour offsets of `grid` and the run table for it
+  void prepareTables(const Grid3& grid);
+  // search(): pushes the jump points reached from the node `x_linear`
+  void expand(const Grid3& grid, long x_linear, const SearchArena::Node& node, const Index& goal,
+              Heuristic* heuristic);
   bool forced(const Grid3& grid, const Index& p, const Index& d);
   /// Bit mask of the forced lateral sides of x = p + d reached from p by d (see the class
   /// comment).
@@ -118,7 +132,8 @@ class Jps {
   std::vector<std::uint8_t> openness_;            // per voxel: open (1) or not
   std::vector<std::uint8_t> along_x_, along_xy_;  // computeOpenness()'s passes (scratch)
   std::uint32_t generation_ = 0;
-  std::vector<std::pair<Index, Index>> jumps_;  // one expansion's jump points and directions
+  std::vector<Index> successors_;               // one expansion's directions to run along
+  std::vector<std::pair<Index, Index>> jumps_;  // ... and the jump points they reached
   // linear offsets of the 26 neighbours (and the voxel) on the grid being searched
   std::array<long, 27> neighbour_linear_{};
   std::array<long, 3> axis_stride_{};  // linear offsets of a step along x, y and z

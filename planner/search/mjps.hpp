@@ -32,19 +32,23 @@ struct MJpsParams {
 };
 
 /// M-JPS. Not thread-safe; one instance per planner.
-class MJps {
+class MJps final : public FrontEnd {
  public:
   /// Throws std::invalid_argument for out-of-range parameters.
   explicit MJps(const MJpsParams& params = {});
 
+  const char* name() const override { return "mjps"; }
+  /// With λ = 0 and λ_Heur >= 2 the heuristic is admissible and the paths cheapest ones.
+  bool optimal() const override { return lambda_ == 0 && lambda_heur_ >= 2; }
+
   /// Plans from `start` to `goal` with the current λ. The first call on a grid builds the
   /// obstacle table; after that, tell the planner what changed with mapChanged().
   SearchResult search(const Grid3& grid, const Index& start, const Index& goal,
-                      const SearchParams& params = {});
+                      const SearchParams& params = {}) override;
 
   /// The voxels in [lo, hi] changed: the obstacle table and the jump point table are updated
   /// there only, so the next search reuses the rest.
-  void mapChanged(const Grid3& grid, const Index& lo, const Index& hi);
+  void mapChanged(const Grid3& grid, const Index& lo, const Index& hi) override;
 
   /// Back-end feedback (Alg. 1 line 11, the paper's local re-partitioning): the optimizer
   /// could not make the path from `from` to `to` feasible, so λ rises by lambda_step (up to

@@ -6,37 +6,12 @@
 
 #include "planner/search/astar.hpp"
 #include "tests/planner/search/movingai_fixture.hpp"
+#include "tests/planner/search/random_grids.hpp"
 
 namespace quadsim::planner::search {
 namespace {
 
-// seeded random grids: uniform clutter of 0-45 %, pillars (forests) and near-empty maps
-Grid3 randomGrid(std::mt19937_64& rng, int kind) {
-  const Index size(10 + rng() % 25, 10 + rng() % 25, 3 + rng() % 10);
-  Grid3 g(size);
-  std::uniform_real_distribution<double> u(0, 1);
-  if (kind == 0) {
-    const double density = 0.45 * u(rng);
-    for (int z = 0; z < size.z(); ++z)
-      for (int y = 0; y < size.y(); ++y)
-        for (int x = 0; x < size.x(); ++x)
-          if (u(rng) < density) g.setBlocked(Index(x, y, z), true);
-  } else if (kind == 1) {
-    const int pillars = static_cast<int>(rng() % 30);
-    for (int k = 0; k < pillars; ++k) {
-      const int cx = rng() % size.x(), cy = rng() % size.y(), r = rng() % 3;
-      for (int x = cx - r; x <= cx + r; ++x)
-        for (int y = cy - r; y <= cy + r; ++y)
-          for (int z = 0; z < size.z(); ++z)
-            if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r)
-              g.setBlocked(Index(x, y, z), true);
-    }
-  } else {
-    for (int k = 0; k < 3; ++k)
-      g.setBlocked(Index(rng() % size.x(), rng() % size.y(), rng() % size.z()), true);
-  }
-  return g;
-}
+using test::randomGrid;
 
 TEST(Jps, CostEqualsAStarOn1000RandomMaps) {
   std::mt19937_64 rng(2024);

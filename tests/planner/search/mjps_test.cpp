@@ -8,20 +8,12 @@
 #include <stdexcept>
 
 #include "planner/search/astar.hpp"
+#include "tests/planner/search/random_grids.hpp"
 
 namespace quadsim::planner::search {
 namespace {
 
-Grid3 clutter(std::mt19937_64& rng, double density) {
-  const Index size(15 + rng() % 20, 15 + rng() % 20, 3 + rng() % 8);
-  Grid3 g(size);
-  std::uniform_real_distribution<double> u(0, 1);
-  for (int z = 0; z < size.z(); ++z)
-    for (int y = 0; y < size.y(); ++y)
-      for (int x = 0; x < size.x(); ++x)
-        if (u(rng) < density) g.setBlocked(Index(x, y, z), true);
-  return g;
-}
+using test::clutter;
 
 TEST(ObstacleTable, DensityEqualsBruteForceAndFollowsUpdates) {
   std::mt19937_64 rng(11);

@@ -1,0 +1,20 @@
+#include "planner/search/front_end.hpp"
+
+#include <stdexcept>
+
+#include "planner/search/astar.hpp"
+#include "planner/search/jps.hpp"
+#include "planner/search/mjps.hpp"
+
+namespace quadsim::planner::search {
+
+std::vector<std::string> frontEndNames() { return {"astar", "jps", "mjps"}; }
+
+std::unique_ptr<FrontEnd> makeFrontEnd(const std::string& name) {
+  if (name == "astar") return std::make_unique<AStar>();
+  if (name == "jps") return std::make_unique<Jps>();
+  if (name == "mjps") return std::make_unique<MJps>();
+  throw std::invalid_argument("front end '" + name + "': must be astar, jps or mjps");
+}
+
+}  // namespace quadsim::planner::search
