@@ -305,7 +305,7 @@ class Flight {
   double takeoff_time_ = -1;
   bool mission_done_ = false, emergency_ = false;
   FailureReason emergency_reason_ = FailureReason::kNone;
-  double error_sq_sum_ = 0;
+  double error_sq_sum_ = 0, mission_path_m_ = 0;
   long error_count_ = 0;
   std::vector<double> thrusts_, delivered_;  // commanded, and as the motors deliver them
   const std::vector<double>* delivered_now_ = &thrusts_;  // one of them
@@ -580,6 +580,14 @@ void Flight::recordControlMetrics(double t, const State& st, bool airborne) {
     error_sq_sum_ += e * e;
     ++error_count_;
     result_.tracking_max_m = std::max(result_.tracking_max_m, e);
+    // where the mission's time goes
+    const double speed = st.velocity.norm();
+    result_.mission_time_s += control_dt_;
+    mission_path_m_ += (st.position - last_position_).norm();
+    if (manager_reference_ && manager_reference_->braking())
+      (speed >= 0.1 ? result_.time_braking_s : result_.time_holding_s) += control_dt_;
+    if (speed < 0.5 * cfg_.reference.waypoint_max_speed_mps)
+      result_.time_below_half_speed_s += control_dt_;
   }
   if (airborne && result_.out_of_bounds_time_s < 0 && !world_bounds_.contains(st.position)) {
     result_.out_of_bounds_time_s = t;
@@ -744,7 +752,7 @@ void Flight::recordPlannerReport(double t, const State& st,
   if (report.outcome != UpdateOutcome::kClear) {
     result_.planner_events.push_back({t, toString(report.outcome), report.detailText(),
                                       report.collision_time, st.position,
-                                      report.plan ? report.plan->attempts : 0});
+                                      report.plan ? report.plan->attempts : 0, update_ms});
     planned_path_.clear();
     for (double u = t; u < std::min(manager_.endTime(), t + 60.0); u += 0.05)
       planned_path_.push_back(manager_.evaluate(u, 0));
@@ -795,6 +803,7 @@ FlightResult Flight::finish(long step, long max_steps) {
   if (takeoff_time_ >= 0)
     r.flight_time_s = (landed_time_ >= 0 ? landed_time_ : r.sim_time_s) - takeoff_time_;
   r.avg_speed_mps = r.flight_time_s > 0 ? r.path_length_m / r.flight_time_s : 0;
+  r.avg_mission_speed_mps = r.mission_time_s > 0 ? mission_path_m_ / r.mission_time_s : 0;
   const bool failed_before = r.failure_reason != FailureReason::kNone;
   if (r.collided) {
     r.failure_reason = FailureReason::kCollision;

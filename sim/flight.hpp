@@ -112,6 +112,14 @@ struct FlightResult {
   double max_speed_mps = 0;
   double path_length_m = 0;  ///< flown while airborne
   double avg_speed_mps = 0;  ///< path length / flight time
+  /// where the Mission's time goes: its duration, path length / duration, and the time the
+  /// vehicle spent braking (the manager stopped, speed >= 0.1 m/s), holding (stopped, slower)
+  /// and below half the speed limit (reference.waypoint_max_speed_mps), s
+  double mission_time_s = 0;
+  double avg_mission_speed_mps = 0;
+  double time_braking_s = 0;
+  double time_holding_s = 0;
+  double time_below_half_speed_s = 0;
   Eigen::Vector3d final_position = Eigen::Vector3d::Zero();
   double wall_time_s = 0;  ///< wall-clock time of the run (not part of summary.json)
   std::vector<TimelineRow> timeline;
@@ -138,6 +146,7 @@ struct FlightResult {
     double collision_time = -1;  ///< s, sim time of the collision found ahead (-1: none)
     Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< vehicle position
     int attempts = 0;                                    ///< back-end attempts of the local plan
+    double update_ms = 0;  ///< wall time of the manager's update (check and plans)
   };
   std::vector<PlannerEvent> planner_events;
   // autonomous missions: replans (local parts spliced in) and wall times per local plan

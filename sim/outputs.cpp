@@ -49,6 +49,11 @@ nlohmann::json summaryJson(const FlightResult& r, const RunInfo& info) {
   j["max_speed_mps"] = r.max_speed_mps;
   j["avg_speed_mps"] = r.avg_speed_mps;
   j["path_length_m"] = r.path_length_m;
+  j["mission_time_s"] = r.mission_time_s;
+  j["avg_mission_speed_mps"] = r.avg_mission_speed_mps;
+  j["time_braking_s"] = r.time_braking_s;
+  j["time_holding_s"] = r.time_holding_s;
+  j["time_below_half_speed_s"] = r.time_below_half_speed_s;
   j["final_position"] = {r.final_position.x(), r.final_position.y(), r.final_position.z()};
   if (r.out_of_bounds_time_s >= 0) {
     j["out_of_bounds_time_s"] = r.out_of_bounds_time_s;
@@ -152,7 +157,8 @@ void writeEvents(const std::string& path, const FlightResult& r) {
                           {"detail", e.detail},
                           {"collision_ahead_t", e.collision_time},
                           {"position", {e.position.x(), e.position.y(), e.position.z()}},
-                          {"attempts", e.attempts}}
+                          {"attempts", e.attempts},
+                          {"update_ms", e.update_ms}}
                .dump()
         << "\n";
   }

@@ -33,7 +33,8 @@ using nlohmann::json;
 const char* const kColumns[] = {
     "path_length_m",      "avg_speed_mps",     "max_speed_mps",   "optimize_ms_median",
     "frontend_ms_median", "mapping_ms_median", "esdf_ms_median",  "replans",
-    "min_clearance_m",    "tracking_rms_m",    "replan_ms_median"};
+    "min_clearance_m",    "tracking_rms_m",    "replan_ms_median", "mission_time_s",
+    "avg_mission_speed_mps", "time_braking_s", "time_holding_s", "time_below_half_speed_s"};
 
 using RunKey = std::pair<long, std::string>;  // seed, planner
 RunKey keyOf(const json& run) { return {run.at("seed").get<long>(), run.at("planner")}; }

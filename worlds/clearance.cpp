@@ -109,7 +109,15 @@ std::string startGoalProblem(const World& world, const VehicleEnvelope& envelope
   const double yaw = world.start_yaw_deg * M_PI / 180.0;
   const ClearanceResult s =
       q.vehicle(body, Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())));
-  if (s.distance <= 0) return "the start pose overlaps obstacle " + s.nearest;
+  // "(start: line 3, obstacle: line 6)" for the parts of a loaded file
+  const auto lines = [&world](const std::string& part, const std::string& obstacle) {
+    const auto a = world.source_lines.find(part), b = world.source_lines.find(obstacle);
+    if (a == world.source_lines.end() || b == world.source_lines.end()) return std::string();
+    return " (" + part + ": line " + std::to_string(a->second) + ", obstacle: line " +
+           std::to_string(b->second) + ")";
+  };
+  if (s.distance <= 0)
+    return "the start pose overlaps obstacle " + s.nearest + lines("start", s.nearest);
   auto fmt = [](const Eigen::Vector3d& p) {
     char buf[96];
     std::snprintf(buf, sizeof(buf), "(%.2f, %.2f, %.2f)", p.x(), p.y(), p.z());
@@ -126,10 +134,10 @@ std::string startGoalProblem(const World& world, const VehicleEnvelope& envelope
   for (size_t i = 0; i < world.waypoints.size(); ++i)
     if (const std::string o = inside(world.waypoints[i]); !o.empty())
       return "waypoint " + std::to_string(i) + " " + fmt(world.waypoints[i]) +
-             " lies inside obstacle " + o;
+             " lies inside obstacle " + o + lines("waypoints[" + std::to_string(i) + "]", o);
   if (world.goal)
     if (const std::string o = inside(*world.goal); !o.empty())
-      return "the goal " + fmt(*world.goal) + " lies inside obstacle " + o;
+      return "the goal " + fmt(*world.goal) + " lies inside obstacle " + o + lines("goal", o);
   return "";
 }
 

@@ -51,7 +51,8 @@ namespace quadsim::worlds {
 
 /// Checks that the start pose (vehicle envelope, level, at rest on the start position) and the
 /// goal and waypoints (points) are outside every obstacle. Returns "" when all are free,
-/// otherwise a sentence naming the point and the obstacle.
+/// otherwise a sentence naming the point and the obstacle (and, for a world loaded from a file,
+/// their lines: World::source_lines).
 std::string startGoalProblem(const World& world, const VehicleEnvelope& envelope = {});
 
 }  // namespace quadsim::worlds

@@ -142,8 +142,16 @@ World parseWorld(const std::string& text, const std::string& file) {
   }
 
   // start pose and mission
+  // the 1-based line of a part, for messages about it after loading
+  const auto mark = [&w](const std::string& key, const YAML::Node& n) {
+    w.source_lines[key] = n.Mark().line + 1;
+  };
+  const auto item = [](const char* list, size_t i) {
+    return std::string(list) + "[" + std::to_string(i) + "]";
+  };
   if (const YAML::Node s = root["start"]) {
     const YamlContext c = top.child("start");
+    mark("start", s);
     requireMap(s, c, {"position", "yaw_deg"});
     if (!s["position"]) c.fail(s, "missing key 'position'");
     w.start_position = readPoint(s["position"], c.child("position"));
@@ -155,6 +163,7 @@ World parseWorld(const std::string& text, const std::string& file) {
   }
   if (const YAML::Node g = root["goal"]) {
     w.goal = readPoint(g, top.child("goal"));
+    mark("goal", g);
     if (!inside(*w.goal, w)) top.child("goal").fail(g, "goal lies outside the world bounds");
   }
   if (const YAML::Node list = root["waypoints"]) {
@@ -163,6 +172,7 @@ World parseWorld(const std::string& text, const std::string& file) {
           .fail(list, "at most " + std::to_string(kMaxWaypoints) + " waypoints, got " +
                           std::to_string(list.size()));
     forEachItem(list, top.child("waypoints"), [&](const YAML::Node& n, const YamlContext& c) {
+      mark(item("waypoints", w.waypoints.size()), n);
       w.waypoints.push_back(readPoint(n, c));
       if (!inside(w.waypoints.back(), w)) c.fail(n, "waypoint lies outside the world bounds");
     });
@@ -180,27 +190,34 @@ World parseWorld(const std::string& text, const std::string& file) {
                        std::to_string(kMaxPrimitives));
   if (root["boxes"])
     forEachItem(root["boxes"], top.child("boxes"), [&](const YAML::Node& n, const YamlContext& c) {
+      mark(item("boxes", w.boxes.size()), n);
       w.boxes.push_back(readBox(n, c));
     });
   if (root["cylinders"])
     forEachItem(root["cylinders"], top.child("cylinders"),
                 [&](const YAML::Node& n, const YamlContext& c) {
+                  mark(item("cylinders", w.cylinders.size()), n);
                   w.cylinders.push_back(readCylinder(n, c));
                 });
   if (root["spheres"])
-    forEachItem(
-        root["spheres"], top.child("spheres"),
-        [&](const YAML::Node& n, const YamlContext& c) { w.spheres.push_back(readSphere(n, c)); });
+    forEachItem(root["spheres"], top.child("spheres"),
+                [&](const YAML::Node& n, const YamlContext& c) {
+                  mark(item("spheres", w.spheres.size()), n);
+                  w.spheres.push_back(readSphere(n, c));
+                });
   if (root["rings"])
     forEachItem(root["rings"], top.child("rings"), [&](const YAML::Node& n, const YamlContext& c) {
+      mark(item("rings", w.rings.size()), n);
       w.rings.push_back(readRing(n, c));
     });
   if (root["gates"])
     forEachItem(root["gates"], top.child("gates"), [&](const YAML::Node& n, const YamlContext& c) {
+      mark(item("gates", w.gates.size()), n);
       w.gates.push_back(readGate(n, c));
     });
   if (root["walls"])
     forEachItem(root["walls"], top.child("walls"), [&](const YAML::Node& n, const YamlContext& c) {
+      mark(item("walls", w.walls.size()), n);
       w.walls.push_back(readWall(n, c));
     });
   if (const size_t n = primitives(w).size(); n > kMaxPrimitives)

@@ -2,6 +2,7 @@
 // The world description: ground, obstacles, start pose and mission goal. Immutable during a run.
 
 #include <Eigen/Dense>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -86,6 +87,11 @@ struct World {
   std::vector<Ring> rings;
   std::vector<Gate> gates;
   std::vector<Wall> walls;
+
+  /// Where the parts came from: the 1-based line of "start", "goal", "waypoints[i]" and each
+  /// obstacle ("cylinders[3]") in the file the world was loaded from; empty for worlds built in
+  /// code (random forests).
+  std::map<std::string, int> source_lines;
 };
 
 /// All obstacles (not the ground) as primitives.

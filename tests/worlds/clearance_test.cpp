@@ -65,5 +65,26 @@ TEST(Clearance, AGoalAtASpheresCentreIsInsideIt) {
             std::string::npos);
 }
 
+// a world loaded from a file: the message names the lines of the point and the obstacle
+TEST(Clearance, ProblemsOfALoadedWorldNameTheirLines) {
+  const std::string text =
+      "name: lines\n"
+      "bounds: {min: [-5, -5, 0], max: [5, 5, 4]}\n"
+      "start: {position: [0, -3, 0.1]}\n"
+      "waypoints:\n"
+      "  - [3, 3, 1]\n"
+      "  - [0.1, 0.2, 1.2]\n"
+      "cylinders:\n"
+      "  - {center: [3, -3], radius: 0.3, z_max: 3}\n"
+      "  - {center: [0.1, 0], radius: 0.5, z_max: 3}\n";
+  const World w = parseWorld(text, "lines.yaml");
+  EXPECT_EQ(w.source_lines.at("waypoints[1]"), 6);
+  EXPECT_EQ(w.source_lines.at("cylinders[1]"), 9);
+  EXPECT_NE(startGoalProblem(w).find("waypoint 1 (0.10, 0.20, 1.20) lies inside obstacle "
+                                     "cylinders[1] (waypoints[1]: line 6, obstacle: line 9)"),
+            std::string::npos)
+      << startGoalProblem(w);
+}
+
 }  // namespace
 }  // namespace quadsim::worlds
