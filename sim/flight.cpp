@@ -233,6 +233,8 @@ class Flight {
   // state is no longer finite (the physics cannot continue)
   bool controlTick(double t, const State& st);
   void advanceStateMachine(double t, const State& st, double tracking_error);
+  // a landing or emergency descent that ended in the air goes on until touchdown
+  void continueDescent(double t);
   // the rotors' thrusts as the motors deliver them (faults.motor.*)
   const std::vector<double>& deliveredThrusts(double t);
   // gusts (loop.disturbance_*) and steady wind (faults.wind.*)
@@ -469,6 +471,7 @@ bool Flight::controlTick(double t, const State& st) {
   // setpoint and control
   if (manager_reference_) manager_reference_->advance(t);
   if (active_) setpoint_ = active_->sample(t - phase_start_);
+  continueDescent(t);
   if (fsm_.state() == FlightState::kStart || fsm_.state() == FlightState::kLanded) {
     std::fill(thrusts_.begin(), thrusts_.end(), 0.0);
   } else {
@@ -479,6 +482,20 @@ bool Flight::controlTick(double t, const State& st) {
   applyExternalForce();
   recordControlMetrics(t, st, airborne);
   return true;
+}
+
+void Flight::continueDescent(double t) {
+  // a descent that ended above the ground (an estimate whose height is off) goes on at half the
+  // landing speed until the legs touch
+  const FlightState state = fsm_.state();
+  const bool descending = state == FlightState::kLand ||
+                          (state == FlightState::kEmergency && loop_.emergency_action == "descend");
+  if (!descending || !active_ || mw_.legsOnGround()) return;
+  const double over = t - phase_start_ - active_->duration();
+  if (over <= 0) return;
+  setpoint_.position.z() -= 0.5 * loop_.land_speed_mps * over;
+  setpoint_.velocity.z() = -0.5 * loop_.land_speed_mps;
+  setpoint_.acceleration.z() = 0;
 }
 
 const std::vector<double>& Flight::deliveredThrusts(double t) {
@@ -703,8 +720,7 @@ void Flight::plan(double t, const State& st) {
   // unknown space counts as free (optimistic) except near the vehicle (ManagerParams::
   // unknown_near_m): the check at 10 Hz replans it once seen
   // ... and the world's bounds, less the vehicle's radius, are blocked
-  const planner::manager::MapView view =
-      planner::manager::voxelMapView(*result_.map, planning_bounds_);
+  const planner::manager::VoxelMapView view(*result_.map, planning_bounds_);
   const auto update_start = std::chrono::steady_clock::now();
   const auto report = manager_.update(t, view);
   const double update_ms =

@@ -1,4 +1,4 @@
-add_library(quadsim_planner_manager planner.cpp mjps_planner.cpp ego_planner.cpp esdf_planner.cpp
+add_library(quadsim_planner_manager planner.cpp map_view.cpp mjps_planner.cpp ego_planner.cpp esdf_planner.cpp
             trajectory_manager.cpp voxel_map_view.cpp)
 target_include_directories(quadsim_planner_manager PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/quadsim>)

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <vector>
 
 namespace quadsim::planner::manager {
 
@@ -71,6 +73,117 @@ class HoldPiece final : public TrajectoryPiece {
  private:
   Eigen::Vector3d p_;
   double d_;
+};
+
+// unknown space near the vehicle counts as blocked: in the shell between unknown_clear_m and
+// unknown_near_m of `at` (the space the camera should have seen), where unknown space lies
+// within unknown_radius_m (in whole voxels along every axis) of a point's voxel
+class UnknownNearVehicleView final : public NearPointView {
+ public:
+  UnknownNearVehicleView(const MapView& raw, const Eigen::Vector3d& at, const ManagerParams& p)
+      : NearPointView(raw, at, p.unknown_near_m),
+        at_(at),
+        near2_(p.unknown_near_m * p.unknown_near_m),
+        clear2_(p.unknown_clear_m * p.unknown_clear_m),
+        reach_(p.unknown_radius_m > 0
+                   ? static_cast<int>(std::ceil(p.unknown_radius_m / raw.resolution() - 1e-9))
+                   : 0),
+        voxels_{raw.origin(), raw.resolution()} {}
+
+  bool blocked(const Eigen::Vector3d& p) const override {
+    return inner().blocked(p) || (inShell(p) && unknownNear(p));
+  }
+
+ protected:
+  // the rule with unknown() read in bulk (over the box grown by the reach, then dilated by a
+  // cube of that reach, one axis at a time): free voxels in the shell with unknown space near
+  bool patch(const GridFrame& frame, const search::Index& size, const search::Index& lo,
+             const search::Index& hi, std::uint8_t* cells) const override {
+    const int reach = reach_;
+    const search::Index g = search::Index::Constant(reach);
+    const search::Index n = hi - lo + search::Index::Ones() + 2 * g;
+    std::vector<std::uint8_t> unknown(static_cast<size_t>(n.prod()));
+    const search::Index first = firstVoxel(frame) + lo - g;
+    inner().unknownBox(GridFrame{origin() + first.cast<double>() * resolution(), resolution()}, n,
+                       unknown.data());
+    if (reach > 0) {
+      std::vector<std::uint8_t> line;
+      const long stride[3] = {1, n.x(), static_cast<long>(n.x()) * n.y()};
+      for (int axis = 0; axis < 3; ++axis) {
+        const int len = n[axis];
+        line.resize(static_cast<size_t>(len));
+        const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+        for (int j = 0; j < n[a2]; ++j)
+          for (int i = 0; i < n[a1]; ++i) {
+            std::uint8_t* base = unknown.data() + i * stride[a1] + j * stride[a2];
+            for (int k = 0; k < len; ++k) line[static_cast<size_t>(k)] = base[k * stride[axis]];
+            for (int k = 0; k < len; ++k) {
+              std::uint8_t any = 0;
+              for (int d = std::max(0, k - reach); d <= std::min(len - 1, k + reach); ++d)
+                any |= line[static_cast<size_t>(d)];
+              base[k * stride[axis]] = any;
+            }
+          }
+      }
+    }
+    for (int z = lo.z(); z <= hi.z(); ++z)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int x = lo.x(); x <= hi.x(); ++x) {
+          std::uint8_t& c = cells[static_cast<size_t>(x) +
+                                  static_cast<size_t>(size.x()) *
+                                      (static_cast<size_t>(y) + static_cast<size_t>(size.y()) * z)];
+          const size_t k =
+              static_cast<size_t>(x - lo.x() + reach) +
+              static_cast<size_t>(n.x()) * (static_cast<size_t>(y - lo.y() + reach) +
+                                            static_cast<size_t>(n.y()) * (z - lo.z() + reach));
+          if (!c && unknown[k] && inShell(frame.centre(search::Index(x, y, z)))) c = 1;
+        }
+    return true;
+  }
+
+ private:
+  bool inShell(const Eigen::Vector3d& p) const {
+    const double d2 = (p - at_).squaredNorm();
+    return d2 <= near2_ && d2 > clear2_;
+  }
+  bool unknownNear(const Eigen::Vector3d& p) const {
+    if (reach_ == 0) return inner().unknown(p);
+    const search::Index voxel = voxels_.toIndex(p);
+    for (int dz = -reach_; dz <= reach_; ++dz)
+      for (int dy = -reach_; dy <= reach_; ++dy)
+        for (int dx = -reach_; dx <= reach_; ++dx)
+          if (inner().unknown(voxels_.centre(voxel + search::Index(dx, dy, dz)))) return true;
+    return false;
+  }
+
+  Eigen::Vector3d at_;
+  double near2_, clear2_;
+  int reach_;
+  GridFrame voxels_;
+};
+
+// a vehicle at `at` inside the inflated map (after braking near an obstacle, or a map that grew
+// around it) may leave it: within start_clear_m of `at` only points closer to the obstacle than
+// `at` count as blocked (with clearances; without, none)
+class EscapeView final : public NearPointView {
+ public:
+  EscapeView(const MapView& inner, const Eigen::Vector3d& at, double reach)
+      : NearPointView(inner, at, reach),
+        at_(at),
+        reach_(reach),
+        // distances are between voxel centres, so that of `at` is its voxel's: points as far
+        // as that (moving along the obstacle) are free, nearer ones blocked; no slack, or
+        // successive replans could creep ever closer
+        depth_(inner.knowsClearance() ? inner.clearance(at) - 1e-9 : 0) {}
+
+  bool blocked(const Eigen::Vector3d& p) const override {
+    if (!inner().knowsClearance()) return inner().blocked(p) && (p - at_).norm() > reach_;
+    return inner().blocked(p) && ((p - at_).norm() > reach_ || inner().clearance(p) < depth_);
+  }
+
+ private:
+  Eigen::Vector3d at_;
+  double reach_, depth_;
 };
 
 }  // namespace
@@ -313,32 +426,12 @@ double TrajectoryManager::firstCollision(double from, double to, const MapView& 
   return -1;
 }
 
-MapView TrajectoryManager::escapeView(const MapView& map, const Eigen::Vector3d& at) const {
-  MapView view = map;
-  const double reach = params_.start_clear_m;
-  if (!map.clearance) {
-    view.blocked = [map, at, reach](const Eigen::Vector3d& p) {
-      return map.blocked(p) && (p - at).norm() > reach;
-    };
-    view.exceptions.push_back({at, reach, {}});
-    return view;
-  }
-  // distances are between voxel centres, so that of `at` is its voxel's: points as far as that
-  // (moving along the obstacle) are free, nearer ones blocked; no slack, or successive
-  // replans could creep ever closer
-  const double depth = map.clearance(at) - 1e-9;
-  view.blocked = [map, at, reach, depth](const Eigen::Vector3d& p) {
-    return map.blocked(p) && ((p - at).norm() > reach || map.clearance(p) < depth);
-  };
-  view.exceptions.push_back({at, reach, {}});
-  return view;
-}
-
 UpdateReport TrajectoryManager::update(double now, const MapView& map) {
   if (timeline_.pieces().empty()) return {};
   // planners with a distance field: rebuilt when the map changed (or may have)
   double esdf_ms = -1;
-  if (local_->usesDistanceField() && (!field_ || map.version == 0 || map.version != field_version_))
+  if (local_->usesDistanceField() &&
+      (!field_ || map.version() == 0 || map.version() != field_version_))
     esdf_ms = rebuildDistanceField(now, map);
   UpdateReport r = check(now, map);
   if (esdf_ms >= 0) {
@@ -352,7 +445,7 @@ double TrajectoryManager::rebuildDistanceField(double now, const MapView& map) {
   const auto t0 = std::chrono::steady_clock::now();
   // the box: the position ± esdf_half_extent_m, the local plans' altitude band (planInBox())
   const Eigen::Vector3d at = timeline_.evaluate(now, 0);
-  const double res = map.resolution, half = params_.esdf_half_extent_m;
+  const double res = map.resolution(), half = params_.esdf_half_extent_m;
   Eigen::Vector3d lo(at.x() - half, at.y() - half,
                      std::max(global_z_min_ - params_.vertical_margin_m, params_.z_min));
   Eigen::Vector3d hi(at.x() + half, at.y() + half,
@@ -365,93 +458,23 @@ double TrajectoryManager::rebuildDistanceField(double now, const MapView& map) {
   readGrid(map, frame, grid);
   if (!field_) field_ = std::make_shared<map::Esdf>();
   field_->build(grid.data(), grid.size(), frame.origin, frame.resolution);
-  field_version_ = map.version;
+  field_version_ = map.version();
   local_->useDistanceField(field_);
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 UpdateReport TrajectoryManager::check(double now, const MapView& raw) {
   // the view used for this update: unknown space near the vehicle counts as blocked
-  MapView map = raw;
-  if (raw.unknown && params_.unknown_near_m > params_.unknown_clear_m) {
-    const Eigen::Vector3d at = timeline_.evaluate(now, 0);
-    const double near2 = params_.unknown_near_m * params_.unknown_near_m;
-    const double clear2 = params_.unknown_clear_m * params_.unknown_clear_m;
-    // where unknown space counts as blocked: the shell the camera should have seen
-    const auto in_shell = [at, near2, clear2](const Eigen::Vector3d& p) {
-      const double d2 = (p - at).squaredNorm();
-      return d2 <= near2 && d2 > clear2;
-    };
-    // unknown space within `reach` voxels (along every axis) of a point's voxel counts for it
-    const int reach =
-        params_.unknown_radius_m > 0
-            ? static_cast<int>(std::ceil(params_.unknown_radius_m / raw.resolution - 1e-9))
-            : 0;
-    const GridFrame voxels{raw.origin, raw.resolution};
-    const auto unknown_near = [&raw, voxels, reach](const Eigen::Vector3d& p) {
-      if (reach == 0) return raw.unknown(p);
-      const search::Index voxel = voxels.toIndex(p);
-      for (int dz = -reach; dz <= reach; ++dz)
-        for (int dy = -reach; dy <= reach; ++dy)
-          for (int dx = -reach; dx <= reach; ++dx)
-            if (raw.unknown(voxels.centre(voxel + search::Index(dx, dy, dz)))) return true;
-      return false;
-    };
-    map.blocked = [&raw, in_shell, unknown_near](const Eigen::Vector3d& p) {
-      return raw.blocked(p) || (in_shell(p) && unknown_near(p));
-    };
-    map.exceptions.push_back({at, params_.unknown_near_m, {}});
-    if (raw.blocked_box && raw.unknown_box)
-      map.exceptions.back().apply = [&raw, in_shell, reach](
-                                        const GridFrame& frame, const search::Index& first,
-                                        const search::Index& size, const search::Index& lo,
-                                        const search::Index& hi, std::uint8_t* cells) {
-        // the rule above, with unknown() read in bulk (over the box grown by `reach`, then
-        // dilated by a cube of that reach, one axis at a time): free voxels in the shell with
-        // unknown space near them
-        const search::Index g = search::Index::Constant(reach);
-        const search::Index n = hi - lo + search::Index::Ones() + 2 * g;
-        std::vector<std::uint8_t> unknown(static_cast<size_t>(n.prod()));
-        raw.unknown_box(first + lo - g, n, unknown.data());
-        if (reach > 0) {
-          std::vector<std::uint8_t> line;
-          const long stride[3] = {1, n.x(), static_cast<long>(n.x()) * n.y()};
-          for (int axis = 0; axis < 3; ++axis) {
-            const int len = n[axis];
-            line.resize(static_cast<size_t>(len));
-            const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-            for (int j = 0; j < n[a2]; ++j)
-              for (int i = 0; i < n[a1]; ++i) {
-                std::uint8_t* base = unknown.data() + i * stride[a1] + j * stride[a2];
-                for (int k = 0; k < len; ++k) line[static_cast<size_t>(k)] = base[k * stride[axis]];
-                for (int k = 0; k < len; ++k) {
-                  std::uint8_t any = 0;
-                  for (int d = std::max(0, k - reach); d <= std::min(len - 1, k + reach); ++d)
-                    any |= line[static_cast<size_t>(d)];
-                  base[k * stride[axis]] = any;
-                }
-              }
-          }
-        }
-        for (int z = lo.z(); z <= hi.z(); ++z)
-          for (int y = lo.y(); y <= hi.y(); ++y)
-            for (int x = lo.x(); x <= hi.x(); ++x) {
-              std::uint8_t& c =
-                  cells[static_cast<size_t>(x) +
-                        static_cast<size_t>(size.x()) *
-                            (static_cast<size_t>(y) + static_cast<size_t>(size.y()) * z)];
-              const size_t k =
-                  static_cast<size_t>(x - lo.x() + reach) +
-                  static_cast<size_t>(n.x()) * (static_cast<size_t>(y - lo.y() + reach) +
-                                                static_cast<size_t>(n.y()) * (z - lo.z() + reach));
-              if (!c && unknown[k] && in_shell(frame.centre(search::Index(x, y, z)))) c = 1;
-            }
-      };
-  }
+  std::optional<UnknownNearVehicleView> unknown_rule;
+  const MapView* view = &raw;
+  if (raw.knowsUnknown() && params_.unknown_near_m > params_.unknown_clear_m)
+    view = &unknown_rule.emplace(raw, timeline_.evaluate(now, 0), params_);
   // a vehicle inside the inflated map (see start_clear_m) is leaving it: near here, only
   // points closer to the obstacle than here count as blocked
   const Eigen::Vector3d here = timeline_.evaluate(now, 0);
-  if (map.blocked(here)) map = escapeView(map, here);
+  std::optional<EscapeView> escape;
+  if (view->blocked(here)) view = &escape.emplace(*view, here, params_.start_clear_m);
+  const MapView& map = *view;
   if (stopped_) {
     // a move toward the rejoin point (see kRepositioned) may run into what the map shows now:
     // brake again from here (a brake is not braked again: it is the best there was)
@@ -486,52 +509,17 @@ LocalPlanResult TrajectoryManager::planBetween(const trajectory::BoundaryState& 
 }
 
 void TrajectoryManager::readGrid(const MapView& m, const GridFrame& frame, search::Grid3& grid) {
-  const search::Index& size = grid.size();
-  if (!m.blocked_box) {
-    for (int z = 0; z < size.z(); ++z)
-      for (int y = 0; y < size.y(); ++y)
-        for (int x = 0; x < size.x(); ++x)
-          if (m.blocked(frame.centre(search::Index(x, y, z))))
-            grid.setBlocked(search::Index(x, y, z), true);
-    return;
-  }
-  // the box in bulk (the frame's voxels are the view's, offset by a whole number), then the
-  // view's own rules voxel by voxel where they apply: the same grid as blocked() for every voxel
-  const search::Index first =
-      ((frame.origin - m.origin) / m.resolution).array().round().cast<int>().matrix();
   cells_.resize(static_cast<size_t>(grid.cellCount()));
-  m.blocked_box(first, size, cells_.data());
-  bool voxel_by_voxel = false;  // an exception was read voxel by voxel: no bulk ones after it
-  for (const MapView::Exception& e : m.exceptions) {
-    // voxels whose centre lies within the radius (and a hair: a few more cost nothing but time)
-    const double r2 = (e.radius + 1e-6) * (e.radius + 1e-6);
-    const Eigen::Vector3d reach = Eigen::Vector3d::Constant(e.radius + frame.resolution);
-    const search::Index lo = frame.toIndex(e.centre - reach).cwiseMax(search::Index::Zero()),
-                        hi = frame.toIndex(e.centre + reach).cwiseMin(size - search::Index::Ones());
-    if ((lo.array() > hi.array()).any()) continue;  // wholly outside the grid
-    if (e.apply && !voxel_by_voxel) {
-      e.apply(frame, first, size, lo, hi, cells_.data());
-      continue;
-    }
-    voxel_by_voxel = true;
-    for (int z = lo.z(); z <= hi.z(); ++z)
-      for (int y = lo.y(); y <= hi.y(); ++y)
-        for (int x = lo.x(); x <= hi.x(); ++x) {
-          const search::Index i(x, y, z);
-          const Eigen::Vector3d c = frame.centre(i);
-          if ((c - e.centre).squaredNorm() > r2) continue;
-          cells_[static_cast<size_t>(grid.linear(i))] = m.blocked(c) ? 1 : 0;
-        }
-  }
+  m.blockedBox(frame, grid.size(), cells_.data());
   for (long k = 0; k < grid.cellCount(); ++k)
     if (cells_[static_cast<size_t>(k)]) grid.setBlocked(grid.fromLinear(k), true);
 }
 
 search::Grid3 TrajectoryManager::localGrid(const MapView& map, const Eigen::Vector3d& lo,
                                            const Eigen::Vector3d& hi, GridFrame& frame) {
-  const double res = map.resolution;
+  const double res = map.resolution();
   frame.resolution = res;
-  frame.origin = map.origin + ((lo - map.origin) / res).array().floor().matrix() * res;
+  frame.origin = map.origin() + ((lo - map.origin()) / res).array().floor().matrix() * res;
   return search::Grid3(
       (((hi - frame.origin) / res).array().ceil().matrix()).cast<int>().cwiseMax(1));
 }
@@ -552,7 +540,7 @@ LocalPlanResult TrajectoryManager::planInBox(const trajectory::BoundaryState& a,
   // vertically: the global trajectory's altitudes plus the margin (not the part's, which would
   // let successive replans drift ever higher or lower), within [z_min, z_max], and both ends
   // (a brake may stop a vehicle outside the band)
-  const double res = map.resolution;
+  const double res = map.resolution();
   lo.z() = std::min(std::max(global_z_min_ - params_.vertical_margin_m, params_.z_min),
                     std::min(a.position.z(), b.position.z()) - res);
   hi.z() = std::max(std::min(global_z_max_ + params_.vertical_margin_m, params_.z_max),
@@ -561,9 +549,9 @@ LocalPlanResult TrajectoryManager::planInBox(const trajectory::BoundaryState& a,
   search::Grid3 grid = localGrid(map, lo, hi, frame);
   // a start within the inflated map (after braking near an obstacle, or a map that grew around
   // the vehicle) may lead out of it: see escapeView()
-  const bool escape = map.blocked(a.position);
-  const MapView view = escape ? escapeView(map, a.position) : MapView{};
-  readGrid(escape ? view : map, frame, grid);
+  std::optional<EscapeView> escape;
+  if (map.blocked(a.position)) escape.emplace(map, a.position, params_.start_clear_m);
+  readGrid(escape ? static_cast<const MapView&>(*escape) : map, frame, grid);
   // initial trajectory: the current one between the joints (`through` is uniform in time over
   // through_duration), re-fitted with the ends' states kept (eq. 6-8)
   std::optional<trajectory::UniformBspline> initial;
@@ -650,8 +638,9 @@ UpdateReport TrajectoryManager::replaceCollision(double now, double t_hit, const
 }
 
 void TrajectoryManager::brakeAndHold(double now, const MapView& map) {
-  auto brake = makeBrake(timeline_.state(now), params_.local.optimizer.max_acceleration,
-                         params_.z_min, params_.z_max, map.blocked);
+  auto brake =
+      makeBrake(timeline_.state(now), params_.local.optimizer.max_acceleration, params_.z_min,
+                params_.z_max, [&map](const Eigen::Vector3d& p) { return map.blocked(p); });
   const Eigen::Vector3d stop = brake->evaluate(brake->duration(), 0);
   timeline_.replace(now, kInf, brake, PieceKind::kBrake);
   timeline_.append(makeHold(stop, 1e6), PieceKind::kHold);

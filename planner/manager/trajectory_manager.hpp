@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "planner/manager/map_view.hpp"
 #include "planner/manager/planner.hpp"
 #include "planner/trajectory/min_snap.hpp"
 
@@ -63,52 +64,6 @@ class Timeline {
 
  private:
   std::vector<TimelinePiece> pieces_;
-};
-
-/// The map as the manager sees it: blocked(p) is the inflated occupancy (unknown space: see
-/// ManagerParams::unknown_is_free, decided by whoever builds the view), voxels of `resolution`
-/// aligned to `origin`.
-struct MapView {
-  double resolution = 0.1;
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-  /// changes whenever the map does (voxelMapView(): VoxelMap::version()); 0: unknown, every
-  /// update counts as a map update
-  std::uint64_t version = 0;
-  std::function<bool(const Eigen::Vector3d&)> blocked;
-  /// optional: space never observed (see ManagerParams::unknown_near_m)
-  std::function<bool(const Eigen::Vector3d&)> unknown;
-  /// optional: distance from p to the nearest occupied voxel (any value above the inflation
-  /// radius where none is within it). With it, a vehicle inside the inflated map may only move
-  /// to points at least as far from the obstacle (see ManagerParams::start_clear_m); without it,
-  /// anywhere within start_clear_m.
-  std::function<double(const Eigen::Vector3d&)> clearance;
-  /// optional: blocked() for a box of voxels at once (voxel j centred at origin + (j + 0.5)
-  /// resolution; voxels first .. first + size - 1 into `out`, 1 or 0, x fastest, then y, then
-  /// z), so that local search grids are read row by row instead of voxel by voxel. It answers
-  /// for the map without the manager's rules near the vehicle, which hold only near the points
-  /// listed in `exceptions`.
-  std::function<void(const search::Index& first, const search::Index& size, std::uint8_t* out)>
-      blocked_box;
-  /// optional: unknown() for a box of voxels at once, as blocked_box().
-  std::function<void(const search::Index& first, const search::Index& size, std::uint8_t* out)>
-      unknown_box;
-  /// Where blocked() may differ from blocked_box(): within `radius` of `centre` (the manager's
-  /// views add them in the order they wrap the view: unknown space near the vehicle, leaving
-  /// the inflated map). Local grids read blocked() voxel by voxel there, or, with `apply`, in
-  /// bulk.
-  struct Exception {
-    Eigen::Vector3d centre;
-    double radius;
-    /// optional: turns `cells` (a grid of `size` voxels of `frame`, whose voxel 0 is the view's
-    /// voxel `first`) within [lo, hi] from the view this rule wraps into the view it makes, at
-    /// the frame's voxel centres. Used only while no exception before it was read voxel by
-    /// voxel (cells then hold the wrapped view).
-    std::function<void(const GridFrame& frame, const search::Index& first,
-                       const search::Index& size, const search::Index& lo, const search::Index& hi,
-                       std::uint8_t* cells)>
-        apply;
-  };
-  std::vector<Exception> exceptions;
 };
 
 struct ManagerParams {
@@ -244,8 +199,6 @@ class TrajectoryManager {
   // the manager's rules near the vehicle); the time taken, ms
   double rebuildDistanceField(double now, const MapView& map);
   UpdateReport replaceCollision(double now, double t_hit, const MapView& map);
-  // `map` where points within start_clear_m of `at` no closer to the obstacle count as free
-  MapView escapeView(const MapView& map, const Eigen::Vector3d& at) const;
   UpdateReport resume(double now, const MapView& map);
   void brakeAndHold(double now, const MapView& map);  // from the state at `now`
   double endOfMotion() const;                         // start of the final hold (or the end)
@@ -264,8 +217,7 @@ class TrajectoryManager {
   // rounded up); `frame` set to it
   static search::Grid3 localGrid(const MapView& map, const Eigen::Vector3d& lo,
                                  const Eigen::Vector3d& hi, GridFrame& frame);
-  // the search grid of `frame` from the map: in bulk with MapView::blocked_box, else voxel by
-  // voxel; the same grid either way
+  // the search grid of `frame` from the map (MapView::blockedBox)
   void readGrid(const MapView& m, const GridFrame& frame, search::Grid3& grid);
 
   ManagerParams params_;

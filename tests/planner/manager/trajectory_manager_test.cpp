@@ -19,11 +19,8 @@ trajectory::PiecewisePolynomial straightLine() {
                                  BoundaryState{Eigen::Vector3d(0, 0, 1), Z, Z}, 2.0, 3.0);
 }
 
-MapView view(std::function<bool(const Eigen::Vector3d&)> blocked) {
-  MapView m;
-  m.resolution = 0.1;
-  m.blocked = std::move(blocked);
-  return m;
+FunctionMapView view(std::function<bool(const Eigen::Vector3d&)> blocked) {
+  return FunctionMapView(std::move(blocked), 0.1);
 }
 
 ManagerParams params() {
@@ -171,8 +168,8 @@ TEST(TrajectoryManager, DistanceFieldPlannersGetAFieldRebuiltAfterEachMapUpdate)
   const auto pillar = [](const Eigen::Vector3d& q) {
     return (q.head<2>() - Eigen::Vector2d(4.0, 0.05)).norm() < 0.5;
   };
-  MapView map = view(pillar);
-  map.version = 7;
+  FunctionMapView map = view(pillar);
+  map.version_number = 7;
   const UpdateReport first = m.update(1.0, map);
   EXPECT_TRUE(first.esdf_built);
   EXPECT_GT(first.esdf_ms, 0);
@@ -189,7 +186,7 @@ TEST(TrajectoryManager, DistanceFieldPlannersGetAFieldRebuiltAfterEachMapUpdate)
   EXPECT_NEAR(field.distance(Eigen::Vector3d(4.0, 2.05, 1.0)), 1.5, 0.1);
   // the same map version: not rebuilt; a new one: rebuilt
   EXPECT_FALSE(m.update(1.1, map).esdf_built);
-  map.version = 8;
+  map.version_number = 8;
   EXPECT_TRUE(m.update(1.2, map).esdf_built);
   // planners without a field build none
   TrajectoryManager mjps(params());
@@ -232,13 +229,13 @@ TEST(TrajectoryManager, UnknownSpaceIsBlockedOnlyNearTheVehicle) {
   const double t = 3.0;
   const double x = m.evaluate(t, 0).x();
   // a patch of unknown space on the trajectory, 3 m ahead: free for now
-  MapView far;
-  far.blocked = [](const Eigen::Vector3d&) { return false; };
-  far.unknown = [x](const Eigen::Vector3d& q) { return std::abs(q.x() - (x + 3.0)) < 0.3; };
+  FunctionMapView far;
+  far.blocked_fn = [](const Eigen::Vector3d&) { return false; };
+  far.unknown_fn = [x](const Eigen::Vector3d& q) { return std::abs(q.x() - (x + 3.0)) < 0.3; };
   EXPECT_EQ(m.update(t, far).outcome, UpdateOutcome::kClear);
   // the same patch 1 m ahead: blocked, so the manager acts (replans round it or brakes)
-  MapView near = far;
-  near.unknown = [x](const Eigen::Vector3d& q) {
+  FunctionMapView near = far;
+  near.unknown_fn = [x](const Eigen::Vector3d& q) {
     return std::abs(q.x() - (x + 1.0)) < 0.3 && std::abs(q.y()) < 0.5;
   };
   const UpdateReport r = m.update(t, near);
@@ -257,9 +254,9 @@ TEST(TrajectoryManager, UnknownSpaceWithinTheRadiusBesideThePathBlocksIt) {
     m.setGlobal(straightLine(), 0.0);
     const double t = 3.0;
     const double x = m.evaluate(t, 0).x();
-    MapView beside;
-    beside.blocked = [](const Eigen::Vector3d&) { return false; };
-    beside.unknown = [x](const Eigen::Vector3d& q) {
+    FunctionMapView beside;
+    beside.blocked_fn = [](const Eigen::Vector3d&) { return false; };
+    beside.unknown_fn = [x](const Eigen::Vector3d& q) {
       return std::abs(q.x() - (x + 1.0)) < 0.3 && q.y() > 0.12 && q.y() < 0.5;
     };
     const UpdateReport r = m.update(t, beside);
@@ -282,11 +279,10 @@ namespace quadsim::planner::manager {
 namespace {
 
 // a wall whose inflated zone is x > 4.6 (obstacle surface at x = 5, inflation 0.4)
-MapView wallAhead() {
-  MapView m;
-  m.resolution = 0.1;
-  m.blocked = [](const Eigen::Vector3d& p) { return p.x() > 4.6; };
-  m.clearance = [](const Eigen::Vector3d& p) { return std::clamp(5.0 - p.x(), 0.0, 0.5); };
+FunctionMapView wallAhead() {
+  FunctionMapView m;
+  m.blocked_fn = [](const Eigen::Vector3d& p) { return p.x() > 4.6; };
+  m.clearance_fn = [](const Eigen::Vector3d& p) { return std::clamp(5.0 - p.x(), 0.0, 0.5); };
   return m;
 }
 
@@ -332,9 +328,7 @@ TEST(TrajectoryManager, PlansFromAboveTheAltitudeBand) {
   const BoundaryState high{Eigen::Vector3d(0, 0, 2.0), Z, Z};
   m.setGlobal(trajectory::minimumSnap({{0, 0, 2.0}, {8, 0, 2.0}}, high, 2.0, 3.0), 0.0);
   const auto post = [](const Eigen::Vector3d& q) { return std::hypot(q.x() - 4.0, q.y()) < 0.6; };
-  MapView map;
-  map.resolution = 0.1;
-  map.blocked = post;
+  FunctionMapView map(post);
   const UpdateReport r = m.update(0.0, map);
   ASSERT_EQ(r.outcome, UpdateOutcome::kReplanned) << r.detailText();
   for (double t = 0; t <= m.endTime(); t += 0.01) EXPECT_FALSE(post(m.evaluate(t, 0))) << t;
@@ -428,7 +422,7 @@ TEST(TrajectoryManager, HeldVehicleGetsThroughAWallWithAHole) {
 namespace quadsim::planner::manager {
 namespace {
 
-// local grids read in bulk (MapView::blocked_box) equal the grids read voxel by voxel, with the
+// local grids read in bulk (MapView::blockedBox) equal the grids read voxel by voxel, with the
 // manager's rules near the vehicle (unknown space nearby counts as blocked) applied where its
 // views list them; without the exceptions the unknown voxels near the vehicle would read free
 TEST(TrajectoryManager, LocalGridsReadInBulkEqualThoseReadVoxelByVoxel) {
@@ -442,8 +436,8 @@ TEST(TrajectoryManager, LocalGridsReadInBulkEqualThoseReadVoxelByVoxel) {
     // a side never seen, reaching within unknown_clear_m (0.5 m) of the vehicle, where it stays
     // free
     const auto unseen = [](const Eigen::Vector3d& p) { return p.y() > 0.3; };
-    MapView slow = view(pillar);
-    slow.unknown = unseen;
+    FunctionMapView slow = view(pillar);
+    slow.unknown_fn = unseen;
     // box readers of a predicate at the view's voxel centres
     const auto box = [&slow](std::function<bool(const Eigen::Vector3d&)> f) {
       return [&slow, f](const search::Index& first, const search::Index& size, std::uint8_t* out) {
@@ -451,17 +445,17 @@ TEST(TrajectoryManager, LocalGridsReadInBulkEqualThoseReadVoxelByVoxel) {
           for (int y = 0; y < size.y(); ++y)
             for (int x = 0; x < size.x(); ++x) {
               const search::Index j = first + search::Index(x, y, z);
-              *out++ = f(slow.origin +
-                         (j.cast<double>() + Eigen::Vector3d::Constant(0.5)) * slow.resolution)
+              *out++ = f(slow.origin() +
+                         (j.cast<double>() + Eigen::Vector3d::Constant(0.5)) * slow.resolution())
                            ? 1
                            : 0;
             }
       };
     };
-    MapView blocked_only = slow;  // the rule near the vehicle read voxel by voxel
-    blocked_only.blocked_box = box(pillar);
-    MapView both = blocked_only;  // and in bulk
-    both.unknown_box = box(unseen);
+    FunctionMapView blocked_only = slow;  // the rule near the vehicle read voxel by voxel
+    blocked_only.blocked_box_fn = box(pillar);
+    FunctionMapView both = blocked_only;  // and in bulk
+    both.unknown_box_fn = box(unseen);
     TrajectoryManager a(p);
     a.setGlobal(straightLine(), 0.0);
     const UpdateReport ra = a.update(1.0, slow);

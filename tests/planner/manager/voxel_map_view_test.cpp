@@ -1,5 +1,7 @@
 #include "planner/manager/voxel_map_view.hpp"
 
+#include "planner/manager/trajectory_manager.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
@@ -31,7 +33,7 @@ map::VoxelMap pillarSeen() {
 
 TEST(VoxelMapView, AnswersAsTheMapAndReadsBoxesAsItsVoxels) {
   const map::VoxelMap m = pillarSeen();
-  const MapView view = voxelMapView(m);
+  const VoxelMapView view = voxelMapView(m);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> ux(-1, 6), uy(-3, 3), uz(0, 2);
   int blocked = 0, unknown = 0;
@@ -48,17 +50,19 @@ TEST(VoxelMapView, AnswersAsTheMapAndReadsBoxesAsItsVoxels) {
   // a box read in bulk equals the voxels read one by one at their centres
   // the voxels from (2, -1.5, 0.5) on: the pillar's front and the unknown space behind it
   const search::Index first =
-      ((Eigen::Vector3d(2, -1.5, 0.5) - view.origin) / 0.1).array().floor().cast<int>().matrix();
+      ((Eigen::Vector3d(2, -1.5, 0.5) - view.origin()) / 0.1).array().floor().cast<int>().matrix();
   const search::Index size(25, 30, 10);
   std::vector<std::uint8_t> bulk(static_cast<size_t>(size.prod())), unknown_bulk(bulk.size());
-  view.blocked_box(first, size, bulk.data());
-  view.unknown_box(first, size, unknown_bulk.data());
+  const GridFrame frame{view.origin() + first.cast<double>() * view.resolution(),
+                        view.resolution()};
+  view.blockedBox(frame, size, bulk.data());
+  view.unknownBox(frame, size, unknown_bulk.data());
   int bulk_blocked = 0;
   for (int z = 0; z < size.z(); ++z)
     for (int y = 0; y < size.y(); ++y)
       for (int x = 0; x < size.x(); ++x) {
         const search::Index j = first + search::Index(x, y, z);
-        const Eigen::Vector3d c = view.origin + (j.cast<double>().array() + 0.5).matrix() * 0.1;
+        const Eigen::Vector3d c = view.origin() + (j.cast<double>().array() + 0.5).matrix() * 0.1;
         const size_t i = static_cast<size_t>(x + size.x() * (y + size.y() * z));
         ASSERT_EQ(bulk[i] != 0, view.blocked(c)) << x << " " << y << " " << z;
         ASSERT_EQ(unknown_bulk[i] != 0, view.unknown(c)) << x << " " << y << " " << z;
@@ -70,7 +74,7 @@ TEST(VoxelMapView, AnswersAsTheMapAndReadsBoxesAsItsVoxels) {
 // the manager flies round what the voxel map shows through the view
 TEST(VoxelMapView, TheManagerReplansRoundWhatTheMapHolds) {
   const map::VoxelMap m = pillarSeen();
-  const MapView view = voxelMapView(m);
+  const VoxelMapView view = voxelMapView(m);
   ManagerParams p;
   p.local.optimizer.max_velocity = 2.0;
   p.local.optimizer.max_acceleration = 3.0;
