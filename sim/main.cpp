@@ -57,7 +57,8 @@ struct FlyOptions {
   bool quiet = false;
 };
 
-int runFly(const FlyOptions& o, bool evaluate_map = false) {
+// the flight from the options, every input checked (nothing written yet)
+sim::FlightSetup flySetup(const FlyOptions& o, bool evaluate_map) {
   sim::FlightSetup setup;
   setup.world = worlds::loadWorld(o.world);
   if (const std::string problem = worlds::startGoalProblem(setup.world); !problem.empty())
@@ -82,46 +83,36 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
   if (!o.model.empty()) setup.model_path = o.model;
   sim::checkVehicleModel(setup.model_path, !o.video.empty());
 
-  // the video first: a path it cannot write is bad input, found before anything is written
-  std::optional<sim::FlightVideo> video;
-  if (!o.video.empty()) {
-    if (fs::is_directory(o.video))
-      throw worlds::InputError("--video " + o.video + ": is a directory, not a file");
-    try {
-      if (fs::path(o.video).has_parent_path())
-        sim::makeDirectory(fs::path(o.video).parent_path().string());
-    } catch (const worlds::InputError& e) {
-      throw worlds::InputError("--video " + o.video + ": " + e.what());
-    }
-    if (FILE* f = std::fopen(o.video.c_str(), "ab"))
-      std::fclose(f);
-    else
-      throw worlds::InputError("--video " + o.video + ": cannot write: " + std::strerror(errno));
-    video.emplace(o.video, setup.config.video, setup.world);
-    setup.frame_rate_hz = setup.config.video.fps;
-    setup.on_frame = [&](const sim::FrameContext& f) { video->onFrame(f); };
-  }
-  sim::makeDirectory(o.out);
-  if (!o.quiet) {
-    setup.on_progress = [](double t, double planned, controllers::FlightState s) {
-      char line[96];
-      std::snprintf(line, sizeof(line), "[fly] t = %5.1f s of ~%.0f s  state %-9s", t, planned,
-                    controllers::toString(s));
-      sim::printProgress(line);
-    };
-  }
+  return setup;
+}
 
-  // autonomous missions: a top view of the whole flight (world, map, paths) at the end
+// the video, when asked for: a path it cannot write is bad input, found before anything is
+// written; the flight's frames go to it
+void openVideo(const FlyOptions& o, sim::FlightSetup& setup,
+               std::optional<sim::FlightVideo>& video) {
+  if (o.video.empty()) return;
+  if (fs::is_directory(o.video))
+    throw worlds::InputError("--video " + o.video + ": is a directory, not a file");
+  try {
+    if (fs::path(o.video).has_parent_path())
+      sim::makeDirectory(fs::path(o.video).parent_path().string());
+  } catch (const worlds::InputError& e) {
+    throw worlds::InputError("--video " + o.video + ": " + e.what());
+  }
+  if (FILE* f = std::fopen(o.video.c_str(), "ab"))
+    std::fclose(f);
+  else
+    throw worlds::InputError("--video " + o.video + ": cannot write: " + std::strerror(errno));
+  video.emplace(o.video, setup.config.video, setup.world);
+  setup.frame_rate_hz = setup.config.video.fps;
+  setup.on_frame = [&video](const sim::FrameContext& f) { video->onFrame(f); };
+}
+
+// summary.json, timing.json, map_eval.json (with evaluate_map), timeline.csv, events.jsonl
+void writeFlightOutputs(const FlyOptions& o, const sim::FlightSetup& setup,
+                        const sim::FlightResult& result,
+                        const std::optional<sim::FlightVideo>& video, bool evaluate_map) {
   const bool autonomous = setup.reference == sim::ReferenceKind::kPlanner;
-  if (autonomous) {
-    setup.on_finish = [&](const sim::FrameContext& f) {
-      render::writePng(o.out + "/topview.png", sim::renderTopView(setup.world, f, 1600, 900));
-    };
-  }
-  const sim::FlightResult result = sim::fly(setup);
-  if (video) video->finish();
-  sim::endProgressLine();
-
   const sim::RunInfo info{o.world, autonomous ? "planner" : o.reference, o.seed,
                           autonomous ? setup.config.planner.planner : ""};
   sim::writeJson(o.out + "/summary.json", sim::summaryJson(result, info));
@@ -166,7 +157,34 @@ int runFly(const FlyOptions& o, bool evaluate_map = false) {
   }
   sim::writeTimeline(o.out + "/timeline.csv", result);
   sim::writeEvents(o.out + "/events.jsonl", result);
+}
 
+int runFly(const FlyOptions& o, bool evaluate_map = false) {
+  sim::FlightSetup setup = flySetup(o, evaluate_map);
+  std::optional<sim::FlightVideo> video;
+  openVideo(o, setup, video);
+  sim::makeDirectory(o.out);
+  if (!o.quiet) {
+    setup.on_progress = [](double t, double planned, controllers::FlightState s) {
+      char line[96];
+      std::snprintf(line, sizeof(line), "[fly] t = %5.1f s of ~%.0f s  state %-9s", t, planned,
+                    controllers::toString(s));
+      sim::printProgress(line);
+    };
+  }
+
+  // autonomous missions: a top view of the whole flight (world, map, paths) at the end
+  const bool autonomous = setup.reference == sim::ReferenceKind::kPlanner;
+  if (autonomous) {
+    setup.on_finish = [&](const sim::FrameContext& f) {
+      render::writePng(o.out + "/topview.png", sim::renderTopView(setup.world, f, 1600, 900));
+    };
+  }
+  const sim::FlightResult result = sim::fly(setup);
+  if (video) video->finish();
+  sim::endProgressLine();
+
+  writeFlightOutputs(o, setup, result, video, evaluate_map);
   std::printf(
       "%s: %s%s  flight %.1f s  tracking rms %.3f m max %.3f m  min clearance %.2f m  "
       "max speed %.2f m/s\n",

@@ -31,10 +31,10 @@ using nlohmann::json;
 
 // the Table I columns summarized over runs in sweep.json
 const char* const kColumns[] = {
-    "path_length_m",      "avg_speed_mps",     "max_speed_mps",   "optimize_ms_median",
-    "frontend_ms_median", "mapping_ms_median", "esdf_ms_median",  "replans",
-    "min_clearance_m",    "tracking_rms_m",    "replan_ms_median", "mission_time_s",
-    "avg_mission_speed_mps", "time_braking_s", "time_holding_s", "time_below_half_speed_s"};
+    "path_length_m",         "avg_speed_mps",     "max_speed_mps",    "optimize_ms_median",
+    "frontend_ms_median",    "mapping_ms_median", "esdf_ms_median",   "replans",
+    "min_clearance_m",       "tracking_rms_m",    "replan_ms_median", "mission_time_s",
+    "avg_mission_speed_mps", "time_braking_s",    "time_holding_s",   "time_below_half_speed_s"};
 
 using RunKey = std::pair<long, std::string>;  // seed, planner
 RunKey keyOf(const json& run) { return {run.at("seed").get<long>(), run.at("planner")}; }
@@ -215,24 +215,20 @@ void copyReplays(const fs::path& from, const fs::path& to, const std::set<RunKey
 
 }  // namespace
 
-int runSweep(const SweepOptions& o, const std::string& self) {
-  // every input checked before anything is written
-  if (o.type != "forest") throw worlds::InputError("--type: only 'forest' is available");
-  const std::vector<std::string> planners = parsePlannerList(o.planner);
+// the seeds of --seeds, only those of --shard K/N when given
+std::vector<long> sweepSeeds(const SweepOptions& o) {
   std::vector<long> seeds = parseSeedList(o.seeds);
-  if (!o.shard.empty()) {
-    const auto [k, n] = parseShard(o.shard);
-    std::vector<long> mine;
-    for (size_t i = static_cast<size_t>(k - 1); i < seeds.size(); i += static_cast<size_t>(n))
-      mine.push_back(seeds[i]);
-    seeds = mine;
-  }
-  if (o.jobs < 1 || o.jobs > 64) throw worlds::InputError("--jobs: must be in [1, 64]");
-  if (o.resume && o.force) throw worlds::InputError("--resume and --force: choose one");
-  checkForestDensity(o.density);
-  Config config = loadConfig(o.config, o.sets);
-  validate(config);
-  const std::string config_yaml = configYaml(config);
+  if (o.shard.empty()) return seeds;
+  const auto [k, n] = parseShard(o.shard);
+  std::vector<long> mine;
+  for (size_t i = static_cast<size_t>(k - 1); i < seeds.size(); i += static_cast<size_t>(n))
+    mine.push_back(seeds[i]);
+  return mine;
+}
+
+// --out made ready (an earlier sweep kept, continued with --resume or replaced with --force)
+// with the configuration recorded; the earlier runs that --resume continues
+std::vector<json> prepareSweepDirectory(const SweepOptions& o, const std::string& config_yaml) {
   const fs::path out(o.out);
   std::vector<json> runs;
   if (holdsSweep(out)) {
@@ -257,6 +253,94 @@ int runSweep(const SweepOptions& o, const std::string& self) {
     cfg << config_yaml;
     if (!cfg) throw worlds::InputError(o.out + "/config.yaml: cannot write");
   }
+  return runs;
+}
+
+// child sweeps of every N-th seed left, each in DIR/jobs/job_K with the recorded config; their
+// runs (those not in runs.jsonl yet) and replay folders into DIR. Returns the failed children.
+int runChildSweeps(const SweepOptions& o, const std::string& self, const std::set<long>& todo_seeds,
+                   std::set<RunKey>& done, std::ofstream& lines) {
+  const fs::path out(o.out);
+  const int n = std::min<int>(o.jobs, static_cast<int>(todo_seeds.size()));
+  const std::vector<long> left(todo_seeds.begin(), todo_seeds.end());
+  std::vector<Job> queue;
+  for (int k = 0; k < n; ++k) {
+    std::vector<long> mine;
+    for (size_t i = static_cast<size_t>(k); i < left.size(); i += static_cast<size_t>(n))
+      mine.push_back(left[i]);
+    const fs::path dir = out / "jobs" / ("job_" + std::to_string(k + 1));
+    makeDirectory(dir.string());
+    queue.push_back(Job{"seeds " + seedListText(mine),
+                        {"sweep", "--seeds", seedListText(mine), "--planner", o.planner,
+                         "--density", std::to_string(o.density), "--out", dir.string(), "--config",
+                         (out / "config.yaml").string(), "--force", "--quiet"},
+                        (dir.string() + ".log"),
+                        true});
+  }
+  const auto progress = [&] {
+    size_t flown = 0;
+    for (int k = 0; k < n; ++k)
+      flown += readRuns(out / "jobs" / ("job_" + std::to_string(k + 1))).size();
+    return std::to_string(flown) + " flights done";
+  };
+  const std::vector<std::string> failed = runJobs(queue, n, self, o.quiet, "sweep", progress);
+  for (const std::string& f : failed) std::fprintf(stderr, "sweep: failed: %s\n", f.c_str());
+  const int failed_jobs = static_cast<int>(failed.size());
+  // the children's runs (those not in runs.jsonl yet) and replay folders into DIR
+  for (int k = 0; k < n; ++k) {
+    const fs::path dir = out / "jobs" / ("job_" + std::to_string(k + 1));
+    std::set<RunKey> added;
+    for (const json& r : readRuns(dir))
+      if (done.insert(keyOf(r)).second) {
+        lines << r.dump() << "\n";
+        added.insert(keyOf(r));
+      }
+    copyReplays(dir, out, added);
+  }
+  lines.flush();
+  if (failed_jobs == 0) {
+    std::error_code ec;
+    fs::remove_all(out / "jobs", ec);
+  }
+  return failed_jobs;
+}
+
+// the runs left, one after another in this process, each appended to runs.jsonl at once
+void flyHere(const SweepOptions& o, const std::vector<RunKey>& todo, const Config& config,
+             const std::string& commit, std::ofstream& lines) {
+  const fs::path out(o.out);
+  size_t flown = 0;
+  for (const auto& [seed, name] : todo) {
+    const json j = flyOne(seed, name, o.density, config, out, commit);
+    lines << j.dump() << "\n";
+    lines.flush();
+    if (!lines) throw std::runtime_error(o.out + "/runs.jsonl: write failed");
+    ++flown;
+    if (!o.quiet) {
+      std::ostringstream line;
+      line << "[sweep] " << flown << "/" << todo.size() << " runs  (seed " << seed << ", " << name
+           << ": "
+           << (j.value("success", false) ? "success" : j.value("failure_reason", std::string()))
+           << ")            ";
+      printProgress(line.str());
+    }
+  }
+  endProgressLine();
+}
+
+int runSweep(const SweepOptions& o, const std::string& self) {
+  // every input checked before anything is written
+  if (o.type != "forest") throw worlds::InputError("--type: only 'forest' is available");
+  const std::vector<std::string> planners = parsePlannerList(o.planner);
+  const std::vector<long> seeds = sweepSeeds(o);
+  if (o.jobs < 1 || o.jobs > 64) throw worlds::InputError("--jobs: must be in [1, 64]");
+  if (o.resume && o.force) throw worlds::InputError("--resume and --force: choose one");
+  checkForestDensity(o.density);
+  Config config = loadConfig(o.config, o.sets);
+  validate(config);
+  const std::string config_yaml = configYaml(config);
+  const fs::path out(o.out);
+  const std::vector<json> runs = prepareSweepDirectory(o, config_yaml);
   std::set<RunKey> done;
   for (const json& r : runs) done.insert(keyOf(r));
   std::vector<RunKey> todo;
@@ -270,68 +354,10 @@ int runSweep(const SweepOptions& o, const std::string& self) {
 
   std::set<long> todo_seeds;
   for (const RunKey& k : todo) todo_seeds.insert(k.first);
-  if (o.jobs > 1 && todo_seeds.size() > 1) {
-    // child sweeps of every N-th seed left, each in DIR/jobs/job_K with the recorded config
-    const int n = std::min<int>(o.jobs, static_cast<int>(todo_seeds.size()));
-    const std::vector<long> left(todo_seeds.begin(), todo_seeds.end());
-    std::vector<Job> queue;
-    for (int k = 0; k < n; ++k) {
-      std::vector<long> mine;
-      for (size_t i = static_cast<size_t>(k); i < left.size(); i += static_cast<size_t>(n))
-        mine.push_back(left[i]);
-      const fs::path dir = out / "jobs" / ("job_" + std::to_string(k + 1));
-      makeDirectory(dir.string());
-      queue.push_back(Job{"seeds " + seedListText(mine),
-                          {"sweep", "--seeds", seedListText(mine), "--planner", o.planner,
-                           "--density", std::to_string(o.density), "--out", dir.string(),
-                           "--config", (out / "config.yaml").string(), "--force", "--quiet"},
-                          (dir.string() + ".log"),
-                          true});
-    }
-    const auto progress = [&] {
-      size_t flown = 0;
-      for (int k = 0; k < n; ++k)
-        flown += readRuns(out / "jobs" / ("job_" + std::to_string(k + 1))).size();
-      return std::to_string(flown) + " flights done";
-    };
-    const std::vector<std::string> failed = runJobs(queue, n, self, o.quiet, "sweep", progress);
-    for (const std::string& f : failed) std::fprintf(stderr, "sweep: failed: %s\n", f.c_str());
-    failed_jobs = static_cast<int>(failed.size());
-    // the children's runs (those not in runs.jsonl yet) and replay folders into DIR
-    for (int k = 0; k < n; ++k) {
-      const fs::path dir = out / "jobs" / ("job_" + std::to_string(k + 1));
-      std::set<RunKey> added;
-      for (const json& r : readRuns(dir))
-        if (done.insert(keyOf(r)).second) {
-          lines << r.dump() << "\n";
-          added.insert(keyOf(r));
-        }
-      copyReplays(dir, out, added);
-    }
-    lines.flush();
-    if (failed_jobs == 0) {
-      std::error_code ec;
-      fs::remove_all(out / "jobs", ec);
-    }
-  } else {
-    size_t flown = 0;
-    for (const auto& [seed, name] : todo) {
-      const json j = flyOne(seed, name, o.density, config, out, commit);
-      lines << j.dump() << "\n";
-      lines.flush();
-      if (!lines) throw std::runtime_error(o.out + "/runs.jsonl: write failed");
-      ++flown;
-      if (!o.quiet) {
-        std::ostringstream line;
-        line << "[sweep] " << flown << "/" << todo.size() << " runs  (seed " << seed << ", " << name
-             << ": "
-             << (j.value("success", false) ? "success" : j.value("failure_reason", std::string()))
-             << ")            ";
-        printProgress(line.str());
-      }
-    }
-    endProgressLine();
-  }
+  if (o.jobs > 1 && todo_seeds.size() > 1)
+    failed_jobs = runChildSweeps(o, self, todo_seeds, done, lines);
+  else
+    flyHere(o, todo, config, commit, lines);
   lines.close();
   const std::vector<json> all = readRuns(out);
   json sets = o.sets;

@@ -68,26 +68,8 @@ struct Tally {
   std::vector<double> avg_speed, optimize_ms, replans, min_clearance, per_replan;
 };
 
-}  // namespace
-
-int runTables(const TablesOptions& options, const std::string& self) {
-  TablesOptions o = options;
-  if (o.world.empty()) o.world = std::string(QUADSIM_SOURCE_DIR) + "/worlds/table1_forest.yaml";
-  // every input checked before anything is written
-  const std::vector<std::string> planners = parsePlannerList(o.planners);
-  const auto [first, last] = parseSeedRange(o.seeds);
-  checkForestDensity(o.density);
-  const worlds::World table1_world = worlds::loadWorld(o.world);
-  if (const std::string problem = worlds::startGoalProblem(table1_world); !problem.empty())
-    throw worlds::InputError(o.world + ": " + problem);
-  if (o.jobs < 1 || o.jobs > 64) throw worlds::InputError("--jobs: must be in [1, 64]");
-  validate(loadConfig(o.config, o.sets));
-  if (std::system("gnuplot --version > /dev/null 2>&1") != 0)
-    throw worlds::InputError(
-        "tables: gnuplot not found (tables.png needs it; scripts/setup-deps.sh installs "
-        "gnuplot-nox)");
-
-  // an earlier run in the directory is kept unless --force
+// an earlier run in --out is kept unless --force; the run's folders made
+void prepareTablesDirectory(const TablesOptions& o) {
   const char* kParts[] = {"logs",        "table1",    "table2",    "plot",
                           "tables.json", "table1.md", "table2.md", "tables.png"};
   bool earlier = false;
@@ -102,11 +84,16 @@ int runTables(const TablesOptions& options, const std::string& self) {
     fs::create_directories(fs::path(o.out) / sub, ec);
     if (ec) throw worlds::InputError(o.out + ": cannot create directory: " + ec.message());
   }
+}
+
+// the jobs: Table I's missions, then Table II's sweep in shards of consecutive seeds (their
+// folders into shard_dirs)
+std::vector<Job> tablesJobs(const TablesOptions& o, const std::vector<std::string>& planners,
+                            long first, long last, std::vector<std::string>& shard_dirs) {
   std::vector<std::string> common;
   if (!o.config.empty()) common.insert(common.end(), {"--config", o.config});
   for (const std::string& s : o.sets) common.insert(common.end(), {"--set", s});
 
-  // the jobs: Table I's missions, then Table II's sweep in shards of consecutive seeds
   std::vector<Job> queue;
   for (const std::string& p : planners) {
     Job j{"table1 " + p,
@@ -120,7 +107,6 @@ int runTables(const TablesOptions& options, const std::string& self) {
   const long shards = std::min<long>(seeds, 2L * o.jobs);
   std::string planner_list;
   for (const std::string& p : planners) planner_list += (planner_list.empty() ? "" : ",") + p;
-  std::vector<std::string> shard_dirs;
   for (long k = 0; k < shards; ++k) {
     const long a = first + seeds * k / shards, b = first + seeds * (k + 1) / shards - 1;
     const std::string dir = o.out + "/table2/shard_" + std::to_string(k);
@@ -134,31 +120,11 @@ int runTables(const TablesOptions& options, const std::string& self) {
     j.args.insert(j.args.end(), common.begin(), common.end());
     queue.push_back(j);
   }
-  if (!o.quiet)
-    std::fprintf(stderr,
-                 "[tables] %zu planners: Table I (%s) and Table II (seeds %ld-%ld, density "
-                 "%.2f): %zu jobs, %d at a time\n",
-                 planners.size(), o.world.c_str(), first, last, o.density, queue.size(), o.jobs);
-  // progress: the flights finished so far (Table I's summaries, the shards' runs)
-  const long flights = static_cast<long>(planners.size()) * (1 + seeds);
-  const auto progress = [&] {
-    long finished = 0;
-    for (const std::string& p : planners)
-      finished += fs::exists(o.out + "/table1/" + p + "/summary.json") ? 1 : 0;
-    for (const std::string& dir : shard_dirs) {
-      std::ifstream runs(dir + "/runs.jsonl");
-      finished +=
-          std::count(std::istreambuf_iterator<char>(runs), std::istreambuf_iterator<char>(), '\n');
-    }
-    return std::to_string(finished) + "/" + std::to_string(flights) + " flights done";
-  };
-  const std::vector<std::string> failed = runJobs(queue, o.jobs, self, o.quiet, "tables", progress);
-  if (!failed.empty()) {
-    for (const std::string& f : failed) std::fprintf(stderr, "quadsim: error: %s\n", f.c_str());
-    return 1;
-  }
+  return queue;
+}
 
-  // Table I: one mission per planner
+// Table I: one mission per planner, its row from the mission's summary.json
+json table1Rows(const TablesOptions& o, const std::vector<std::string>& planners) {
   json table1 = json::array();
   for (const std::string& p : planners) {
     const json s = readJson(o.out + "/table1/" + p + "/summary.json");
@@ -175,7 +141,12 @@ int runTables(const TablesOptions& options, const std::string& self) {
                       {"min_clearance_m", num(s, "min_clearance_m")}});
   }
 
-  // Table II: every shard's runs, by planner
+  return table1;
+}
+
+// Table II: every shard's runs, by planner
+std::map<std::string, Tally> table2Tallies(const std::vector<std::string>& shard_dirs,
+                                           const std::vector<std::string>& planners) {
   std::map<std::string, Tally> tallies;
   for (const std::string& dir : shard_dirs) {
     std::ifstream runs(dir + "/runs.jsonl");
@@ -198,6 +169,10 @@ int runTables(const TablesOptions& options, const std::string& self) {
       for (const json& v : sweep["results"][p]["optimize_ms_per_replan"])
         tallies[p].per_replan.push_back(v.get<double>());
   }
+  return tallies;
+}
+
+json table2Rows(const std::vector<std::string>& planners, std::map<std::string, Tally>& tallies) {
   json table2 = json::array();
   for (const std::string& p : planners) {
     const Tally& t = tallies[p];
@@ -216,80 +191,67 @@ int runTables(const TablesOptions& options, const std::string& self) {
                       {"min_clearance_m_median", median(t.min_clearance)}});
   }
 
-  // the files
-  std::string cmd = "quadsim tables --out " + o.out + " --seeds " + o.seeds + " --density " +
-                    fixed(o.density, 2) + " --planner " + planner_list;
-  json paper = json::array();
-  for (const PaperRow& r : kPaper)
-    paper.push_back({{"planner", r.planner},
-                     {"path_length_m", r.path_m},
-                     {"avg_speed_mps", r.avg_speed},
-                     {"max_speed_mps", r.max_speed},
-                     {"optimize_ms", r.optimize_ms},
-                     {"mapping_ms", r.mapping_ms},
-                     {"success_rate", r.success}});
-  writeJson(o.out + "/tables.json", {{"command", cmd},
-                                     {"table1_world", o.world},
-                                     {"table2_seeds", o.seeds},
-                                     {"table2_density", o.density},
-                                     {"table1", table1},
-                                     {"table2", table2},
-                                     {"paper", paper}});
-  {
-    std::ofstream md(o.out + "/table1.md");
-    md << "# Table I: one mission per planner\n\n"
-       << "`" << cmd << "`: the mission of `" << o.world << "` (" << table1_world.name
-       << "), flown by each planner with the same camera, map, controller and limits.\n\n"
-       << "| Motion planning algorithm | Path length (m) | Average speed (m/s) | Max speed (m/s) | "
-          "Optimize time (ms) | Mapping time (ms) | Mission |\n|---|---|---|---|---|---|---|\n";
-    for (const json& r : table1)
-      md << "| " << label(r["planner"]) << " | " << fixed(r["path_length_m"], 3) << " | "
-         << fixed(r["avg_speed_mps"], 3) << " | " << fixed(r["max_speed_mps"], 3) << " | "
-         << fixed(r["optimize_ms_median"], 3) << " | " << fixed(r["mapping_ms_median"], 2) << " | "
-         << (r["success"].get<bool>() ? std::string("success")
-                                      : "failed: " + r["failure_reason"].get<std::string>())
-         << " |\n";
-    md << "\nOptimize time: median wall time of the back end per local plan. Mapping time: median "
-          "time to rebuild the ESDF per map update (the paper's definition: the planners without "
-          "an "
-          "ESDF have 0). Voxel-map integration, the same for every planner, is not in it (median "
-          "per depth frame: "
-       << fixed(table1.empty() ? 0.0 : table1[0]["map_integration_ms_median"].get<double>(), 2)
-       << " ms in the first mission). Speeds are those of the flown vehicle.\n\n"
-       << "## The paper's Table I, for reference\n\n"
-       << "| Motion planning algorithm | Path length (m) | Average speed (m/s) | Max speed (m/s) | "
-          "Optimize time (ms) | Mapping time (ms) |\n|---|---|---|---|---|---|\n";
-    for (const PaperRow& r : kPaper)
-      md << "| " << r.label << " | " << fixed(r.path_m, 3) << " | " << fixed(r.avg_speed, 3)
-         << " | " << fixed(r.max_speed, 3) << " | " << fixed(r.optimize_ms, 3) << " | "
-         << fixed(r.mapping_ms, 2) << " |\n";
-  }
-  {
-    std::ofstream md(o.out + "/table2.md");
-    md << "# Table II: success over random forests\n\n"
-       << "`" << cmd << "`: forests of seeds " << o.seeds << " at " << fixed(o.density, 2)
-       << " pillars/m², each flown by every planner.\n\n"
-       << "| Motion planning algorithm | Success rate | 95 % CI (Wilson) | Runs | Collisions | "
-          "Median average speed (m/s) | Median optimize time per replan (ms) | Failures |\n"
-          "|---|---|---|---|---|---|---|---|\n";
-    for (const json& r : table2) {
-      std::string failures;
-      for (const auto& [reason, n] : r["failures"].items())
-        failures += (failures.empty() ? "" : ", ") + reason + " " + std::to_string(n.get<int>());
-      md << "| " << label(r["planner"]) << " | " << fixed(r["success_rate"], 4) << " | "
-         << fixed(r["success_rate_ci95"][0], 3) << "-" << fixed(r["success_rate_ci95"][1], 3)
-         << " | " << r["runs"].get<int>() << " | " << r["collisions"].get<int>() << " | "
-         << fixed(r["avg_speed_mps_median"], 2) << " | "
-         << fixed(r["optimize_ms_per_replan_median"], 3) << " | "
-         << (failures.empty() ? "-" : failures) << " |\n";
-    }
-    md << "\n## The paper's Table II, for reference\n\n| Motion planning algorithm | Success rate "
-          "|\n|---|---|\n";
-    for (const PaperRow& r : kPaper)
-      md << "| " << r.label << " | " << fixed(r.success, 4) << " |\n";
-  }
+  return table2;
+}
 
-  // the figure: success rate with its interval, and optimize time per replan
+void writeTable1Md(const TablesOptions& o, const std::string& cmd,
+                   const worlds::World& table1_world, const json& table1) {
+  std::ofstream md(o.out + "/table1.md");
+  md << "# Table I: one mission per planner\n\n"
+     << "`" << cmd << "`: the mission of `" << o.world << "` (" << table1_world.name
+     << "), flown by each planner with the same camera, map, controller and limits.\n\n"
+     << "| Motion planning algorithm | Path length (m) | Average speed (m/s) | Max speed (m/s) | "
+        "Optimize time (ms) | Mapping time (ms) | Mission |\n|---|---|---|---|---|---|---|\n";
+  for (const json& r : table1)
+    md << "| " << label(r["planner"]) << " | " << fixed(r["path_length_m"], 3) << " | "
+       << fixed(r["avg_speed_mps"], 3) << " | " << fixed(r["max_speed_mps"], 3) << " | "
+       << fixed(r["optimize_ms_median"], 3) << " | " << fixed(r["mapping_ms_median"], 2) << " | "
+       << (r["success"].get<bool>() ? std::string("success")
+                                    : "failed: " + r["failure_reason"].get<std::string>())
+       << " |\n";
+  md << "\nOptimize time: median wall time of the back end per local plan. Mapping time: median "
+        "time to rebuild the ESDF per map update (the paper's definition: the planners without "
+        "an "
+        "ESDF have 0). Voxel-map integration, the same for every planner, is not in it (median "
+        "per depth frame: "
+     << fixed(table1.empty() ? 0.0 : table1[0]["map_integration_ms_median"].get<double>(), 2)
+     << " ms in the first mission). Speeds are those of the flown vehicle.\n\n"
+     << "## The paper's Table I, for reference\n\n"
+     << "| Motion planning algorithm | Path length (m) | Average speed (m/s) | Max speed (m/s) | "
+        "Optimize time (ms) | Mapping time (ms) |\n|---|---|---|---|---|---|\n";
+  for (const PaperRow& r : kPaper)
+    md << "| " << r.label << " | " << fixed(r.path_m, 3) << " | " << fixed(r.avg_speed, 3) << " | "
+       << fixed(r.max_speed, 3) << " | " << fixed(r.optimize_ms, 3) << " | "
+       << fixed(r.mapping_ms, 2) << " |\n";
+}
+
+void writeTable2Md(const TablesOptions& o, const std::string& cmd, const json& table2) {
+  std::ofstream md(o.out + "/table2.md");
+  md << "# Table II: success over random forests\n\n"
+     << "`" << cmd << "`: forests of seeds " << o.seeds << " at " << fixed(o.density, 2)
+     << " pillars/m², each flown by every planner.\n\n"
+     << "| Motion planning algorithm | Success rate | 95 % CI (Wilson) | Runs | Collisions | "
+        "Median average speed (m/s) | Median optimize time per replan (ms) | Failures |\n"
+        "|---|---|---|---|---|---|---|---|\n";
+  for (const json& r : table2) {
+    std::string failures;
+    for (const auto& [reason, n] : r["failures"].items())
+      failures += (failures.empty() ? "" : ", ") + reason + " " + std::to_string(n.get<int>());
+    md << "| " << label(r["planner"]) << " | " << fixed(r["success_rate"], 4) << " | "
+       << fixed(r["success_rate_ci95"][0], 3) << "-" << fixed(r["success_rate_ci95"][1], 3) << " | "
+       << r["runs"].get<int>() << " | " << r["collisions"].get<int>() << " | "
+       << fixed(r["avg_speed_mps_median"], 2) << " | "
+       << fixed(r["optimize_ms_per_replan_median"], 3) << " | "
+       << (failures.empty() ? "-" : failures) << " |\n";
+  }
+  md << "\n## The paper's Table II, for reference\n\n| Motion planning algorithm | Success rate "
+        "|\n|---|---|\n";
+  for (const PaperRow& r : kPaper) md << "| " << r.label << " | " << fixed(r.success, 4) << " |\n";
+}
+
+// the figure: success rate with its interval, and optimize time per replan
+void writeTablesPlot(const TablesOptions& o, const std::vector<std::string>& planners,
+                     const json& table2, std::map<std::string, Tally>& tallies) {
   const std::string plot = o.out + "/plot";
   {
     std::ofstream dat(plot + "/success.dat");
@@ -334,6 +296,82 @@ int runTables(const TablesOptions& options, const std::string& self) {
       "gnuplot '" + plot + "/tables.gp' > '" + o.out + "/logs/gnuplot.log' 2>&1";
   if (std::system(gnuplot.c_str()) != 0)
     throw std::runtime_error("gnuplot failed: see " + o.out + "/logs/gnuplot.log");
+}
+
+}  // namespace
+
+int runTables(const TablesOptions& options, const std::string& self) {
+  TablesOptions o = options;
+  if (o.world.empty()) o.world = std::string(QUADSIM_SOURCE_DIR) + "/worlds/table1_forest.yaml";
+  // every input checked before anything is written
+  const std::vector<std::string> planners = parsePlannerList(o.planners);
+  const auto [first, last] = parseSeedRange(o.seeds);
+  checkForestDensity(o.density);
+  const worlds::World table1_world = worlds::loadWorld(o.world);
+  if (const std::string problem = worlds::startGoalProblem(table1_world); !problem.empty())
+    throw worlds::InputError(o.world + ": " + problem);
+  if (o.jobs < 1 || o.jobs > 64) throw worlds::InputError("--jobs: must be in [1, 64]");
+  validate(loadConfig(o.config, o.sets));
+  if (std::system("gnuplot --version > /dev/null 2>&1") != 0)
+    throw worlds::InputError(
+        "tables: gnuplot not found (tables.png needs it; scripts/setup-deps.sh installs "
+        "gnuplot-nox)");
+
+  prepareTablesDirectory(o);
+  std::vector<std::string> shard_dirs;
+  std::vector<Job> queue = tablesJobs(o, planners, first, last, shard_dirs);
+  const long seeds = last - first + 1;
+  if (!o.quiet)
+    std::fprintf(stderr,
+                 "[tables] %zu planners: Table I (%s) and Table II (seeds %ld-%ld, density "
+                 "%.2f): %zu jobs, %d at a time\n",
+                 planners.size(), o.world.c_str(), first, last, o.density, queue.size(), o.jobs);
+  // progress: the flights finished so far (Table I's summaries, the shards' runs)
+  const long flights = static_cast<long>(planners.size()) * (1 + seeds);
+  const auto progress = [&] {
+    long finished = 0;
+    for (const std::string& p : planners)
+      finished += fs::exists(o.out + "/table1/" + p + "/summary.json") ? 1 : 0;
+    for (const std::string& dir : shard_dirs) {
+      std::ifstream runs(dir + "/runs.jsonl");
+      finished +=
+          std::count(std::istreambuf_iterator<char>(runs), std::istreambuf_iterator<char>(), '\n');
+    }
+    return std::to_string(finished) + "/" + std::to_string(flights) + " flights done";
+  };
+  const std::vector<std::string> failed = runJobs(queue, o.jobs, self, o.quiet, "tables", progress);
+  if (!failed.empty()) {
+    for (const std::string& f : failed) std::fprintf(stderr, "quadsim: error: %s\n", f.c_str());
+    return 1;
+  }
+
+  const json table1 = table1Rows(o, planners);
+  std::map<std::string, Tally> tallies = table2Tallies(shard_dirs, planners);
+  const json table2 = table2Rows(planners, tallies);
+  // the files
+  std::string planner_list;
+  for (const std::string& p : planners) planner_list += (planner_list.empty() ? "" : ",") + p;
+  std::string cmd = "quadsim tables --out " + o.out + " --seeds " + o.seeds + " --density " +
+                    fixed(o.density, 2) + " --planner " + planner_list;
+  json paper = json::array();
+  for (const PaperRow& r : kPaper)
+    paper.push_back({{"planner", r.planner},
+                     {"path_length_m", r.path_m},
+                     {"avg_speed_mps", r.avg_speed},
+                     {"max_speed_mps", r.max_speed},
+                     {"optimize_ms", r.optimize_ms},
+                     {"mapping_ms", r.mapping_ms},
+                     {"success_rate", r.success}});
+  writeJson(o.out + "/tables.json", {{"command", cmd},
+                                     {"table1_world", o.world},
+                                     {"table2_seeds", o.seeds},
+                                     {"table2_density", o.density},
+                                     {"table1", table1},
+                                     {"table2", table2},
+                                     {"paper", paper}});
+  writeTable1Md(o, cmd, table1_world, table1);
+  writeTable2Md(o, cmd, table2);
+  writeTablesPlot(o, planners, table2, tallies);
   std::printf("tables: %s/table1.md, %s/table2.md, %s/tables.json, %s/tables.png\n", o.out.c_str(),
               o.out.c_str(), o.out.c_str(), o.out.c_str());
   return 0;
