@@ -306,6 +306,7 @@ class Flight {
   double phase_start_ = 0, hover_until_ = 0, slow_on_ground_since_ = -1, landed_time_ = -1;
   double takeoff_time_ = -1;
   bool mission_done_ = false, emergency_ = false;
+  bool descent_continued_ = false;  // continueDescent() has begun in this phase
   FailureReason emergency_reason_ = FailureReason::kNone;
   double error_sq_sum_ = 0, mission_path_m_ = 0;
   long error_count_ = 0;
@@ -340,7 +341,9 @@ Flight::Flight(const FlightSetup& s)
       control_every_(static_cast<int>(std::lround(loop_.physics_rate_hz / loop_.control_rate_hz))),
       control_dt_(dt_ * control_every_),
       yaw_(s.world.start_yaw_deg * std::numbers::pi / 180.0),
-      start_(mw_.state().position),
+      // where the vehicle believes it starts (the true start without estimate faults): the
+      // references are flown in the estimate's frame
+      start_(estimator_.estimate(mw_.state(), 0).position),
       hover_point_(start_ + Eigen::Vector3d(0, 0, loop_.takeoff_altitude_m)),
       ground_z_(mw_.restHeight() - 0.1),
       manager_(managerParams(cfg_)),
@@ -425,6 +428,7 @@ void Flight::enter(FlightState to, double t, const std::string& why, const Refer
   if (fsm_.request(to, t, why)) {
     active_ = ref;
     phase_start_ = t;
+    descent_continued_ = false;
     controller_.reset();
   }
 }
@@ -490,9 +494,12 @@ void Flight::continueDescent(double t) {
   const FlightState state = fsm_.state();
   const bool descending = state == FlightState::kLand ||
                           (state == FlightState::kEmergency && loop_.emergency_action == "descend");
-  if (!descending || !active_ || mw_.legsOnGround()) return;
+  if (!descending || !active_) return;
   const double over = t - phase_start_ - active_->duration();
   if (over <= 0) return;
+  // once begun it goes on (stopping at each touch would let the vehicle hop)
+  if (!descent_continued_ && mw_.legsOnGround()) return;
+  descent_continued_ = true;
   setpoint_.position.z() -= 0.5 * loop_.land_speed_mps * over;
   setpoint_.velocity.z() = -0.5 * loop_.land_speed_mps;
   setpoint_.acceleration.z() = 0;

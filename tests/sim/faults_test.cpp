@@ -174,6 +174,25 @@ TEST(Faults, OdometryJumpsMoveTheEstimate) {
   EXPECT_GE(r.estimate_error_max_m, 0.1 - 1e-9);
 }
 
+// a position estimate off by a bias: the flight is flown in the estimate's frame from take-off
+// on, and where the height reads low the landing reference ends in the air and the descent goes
+// on to touchdown (without that, such flights hovered above the ground until the time limit)
+TEST(Faults, ABiasedPositionEstimateStillLands) {
+  int continued = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    FlightSetup s = hover(2);
+    s.seed = seed;
+    s.config.faults.estimate.position_bias_m = 0.15;
+    const FlightResult r = fly(s);
+    EXPECT_TRUE(r.success) << "seed " << seed << ": " << toString(r.failure_reason);
+    // the reference went on below the landing's end (0.1 m below the resting height)
+    double lowest = 0;
+    for (const TimelineRow& row : r.timeline) lowest = std::min(lowest, row.reference.z());
+    continued += lowest < -0.06;
+  }
+  EXPECT_GT(continued, 0);
+}
+
 TEST(Faults, AMotorAt80PercentIsCompensatedAndADeadOneIsNot) {
   FlightSetup s = hover(8);  // the mission phase: 5.0-13.0 s
   s.config.faults.motor_index = 1;
