@@ -70,24 +70,36 @@ LocalPlanResult MJpsPlanner::plan(const search::Grid3& grid, const GridFrame& fr
   const double vmax = op.max_velocity, amax = op.max_acceleration;
   // every problem starts from the configured λ; each failed attempt raises it (feedback)
   mjps_.resetLambda();
+  // the straight segment between the ends is free: that segment is the guide every search
+  // would give (the line-of-sight shortcut of any path between them keeps its two ends only),
+  // so no search runs, on any attempt
+  auto tf = Clock::now();
+  const bool straight = search::lineOfSight(grid, s, g);
+  r.frontend_ms += ms(tf);
   for (int attempt = 0; attempt < params_.max_attempts; ++attempt) {
     // front end: the first search with the current λ, later ones fed back a raised λ
-    auto tf = Clock::now();
-    const search::SearchResult sr = attempt == 0
-                                        ? mjps_.search(grid, s, g, params_.search)
-                                        : mjps_.replanWithHigherLambda(grid, s, g, params_.search);
-    r.lambda = mjps_.lastLambdaUsed();
-    if (sr.status != search::SearchStatus::kFound) {
-      r.frontend_ms += ms(tf);
-      r.status = sr.status == search::SearchStatus::kStartOccupied ? LocalPlanStatus::kStartOccupied
-                 : sr.status == search::SearchStatus::kGoalOccupied ? LocalPlanStatus::kGoalOccupied
-                                                                    : LocalPlanStatus::kNoPath;
-      break;
+    tf = Clock::now();
+    if (attempt > 0) mjps_.raiseLambda();
+    if (straight) {
+      r.lambda = mjps_.lambda();
+      r.guide = {start.position, end.position};
+    } else {
+      const search::SearchResult sr = mjps_.search(grid, s, g, params_.search);
+      r.lambda = mjps_.lastLambdaUsed();
+      if (sr.status != search::SearchStatus::kFound) {
+        r.frontend_ms += ms(tf);
+        r.status = sr.status == search::SearchStatus::kStartOccupied
+                       ? LocalPlanStatus::kStartOccupied
+                   : sr.status == search::SearchStatus::kGoalOccupied
+                       ? LocalPlanStatus::kGoalOccupied
+                       : LocalPlanStatus::kNoPath;
+        break;
+      }
+      r.guide.clear();
+      for (const Index& i : search::shortcutPath(grid, sr.path)) r.guide.push_back(frame.centre(i));
+      r.guide.front() = start.position;
+      r.guide.back() = end.position;
     }
-    r.guide.clear();
-    for (const Index& i : search::shortcutPath(grid, sr.path)) r.guide.push_back(frame.centre(i));
-    r.guide.front() = start.position;
-    r.guide.back() = end.position;
     r.frontend_ms += ms(tf);
 
     // back end: optimize, then reallocate time and re-optimize while beyond the limits

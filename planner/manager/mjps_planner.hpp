@@ -2,7 +2,9 @@
 // The paper's local planner, front end + back end (Alg. 1, Fig. 3): M-JPS finds the guide path,
 // the B-spline optimizer takes the initial trajectory out of the obstacles along it, the
 // feasibility check and time reallocation bring it within the limits, and a back-end failure
-// is fed back to M-JPS (λ raised, the segment re-partitioned) before the next attempt.
+// is fed back to M-JPS (λ raised, the segment re-partitioned) before the next attempt. When the
+// straight segment between the ends is free on the grid, it is the guide and no search runs:
+// the line-of-sight shortcut of any M-JPS path between them is that segment.
 
 #include <optional>
 #include <string>

@@ -118,10 +118,14 @@ void MJps::mapChanged(const Grid3& grid, const Index& lo, const Index& hi) {
 
 SearchResult MJps::replanWithHigherLambda(const Grid3& grid, const Index& from, const Index& to,
                                           const SearchParams& params) {
+  raiseLambda();
+  return search(grid, from, to, params);
+}
+
+void MJps::raiseLambda() {
   lambda_ = std::min(params_.lambda_max, lambda_ + params_.lambda_step);
   // feedback never makes the search greedier than configured
   lambda_heur_ = std::max(params_.lambda_heur, params_.lambda_heur_feedback);
-  return search(grid, from, to, params);
 }
 
 }  // namespace quadsim::planner::search

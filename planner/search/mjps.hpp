@@ -58,6 +58,9 @@ class MJps final : public FrontEnd {
   /// start of every problem.
   SearchResult replanWithHigherLambda(const Grid3& grid, const Index& from, const Index& to,
                                       const SearchParams& params = {});
+  /// The feedback of replanWithHigherLambda() without the search: λ and λ_Heur raised as it
+  /// raises them, for a caller that knows the path already.
+  void raiseLambda();
   /// Back to the configured initial λ and λ_Heur.
   void resetLambda() {
     lambda_ = params_.lambda;

@@ -1,5 +1,6 @@
 #include "planner/manager/mjps_planner.hpp"
 #include "planner/manager/planner_tools.hpp"
+#include "planner/search/path_postprocess.hpp"
 #include "tests/planner/manager/planner_test_util.hpp"
 
 #include <gtest/gtest.h>
@@ -139,6 +140,40 @@ TEST(MJpsPlanner, OccupiedEndsAndUnreachableGoalsAreReported) {
   const LocalPlanResult r = planner.plan(grid, kFrame, a, b, std::nullopt);
   EXPECT_EQ(r.status, LocalPlanStatus::kNoPath);
   EXPECT_FALSE(r.spline);
+}
+
+// the guide is the line-of-sight shortcut of the M-JPS path, whether the planner searched or
+// saw the straight segment free and skipped the search: over forests with the ends in the
+// open, some seen straight and some not, the first attempt's guide equals the shortcut of a
+// fresh M-JPS search on the same grid
+TEST(MJpsPlanner, TheGuideIsTheShortcutMJpsPathWithOrWithoutASearch) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> uy(-2.5, 2.5), uz(0.3, 2.2);
+  LocalPlannerParams p = limits(2.0, 3.0);
+  p.max_attempts = 1;
+  int straight = 0, searched = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    const Grid3 grid = forest(static_cast<int>(seed % 8), seed);
+    const trajectory::BoundaryState a{Eigen::Vector3d(-0.5, uy(rng), uz(rng)), Z, Z},
+        b{Eigen::Vector3d(6.5, uy(rng), uz(rng)), Z, Z};
+    const Index s = kFrame.toIndex(a.position), g = kFrame.toIndex(b.position);
+    if (grid.blocked(s) || grid.blocked(g)) continue;
+    search::MJps fresh(p.frontend);
+    const search::SearchResult sr = fresh.search(grid, s, g, p.search);
+    ASSERT_EQ(sr.status, search::SearchStatus::kFound) << "seed " << seed;
+    std::vector<Eigen::Vector3d> expected;
+    for (const Index& i : search::shortcutPath(grid, sr.path)) expected.push_back(kFrame.centre(i));
+    expected.front() = a.position;
+    expected.back() = b.position;
+    (expected.size() == 2 ? straight : searched) += 1;
+    MJpsPlanner planner(p);
+    const LocalPlanResult r = planner.plan(grid, kFrame, a, b, std::nullopt);
+    ASSERT_EQ(r.guide.size(), expected.size()) << "seed " << seed;
+    for (size_t k = 0; k < expected.size(); ++k)
+      EXPECT_EQ(r.guide[k], expected[k]) << "seed " << seed << " point " << k;
+  }
+  EXPECT_GE(straight, 5);
+  EXPECT_GE(searched, 5);
 }
 
 TEST(MJpsPlanner, RejectsBadParameters) {
