@@ -28,6 +28,9 @@ struct LoopConfig {
   double hover_time_s = 1.5;         ///< s, hover before and after the mission
   double landed_speed_mps = 0.1;     ///< m/s: on the ground and slower than this = landed
   double extra_time_s = 30.0;        ///< s beyond the planned flight before a timeout
+  /// s: an autonomous mission held this long in one stop, with no plan found to go on, ends
+  /// there as no_plan (0: it holds until the time limit)
+  double max_hold_s = 20.0;
   /// m: the autonomous mission's planner keeps the vehicle's centre this far inside the world's
   /// bounds (the vehicle's radius), and a flight whose centre leaves the bounds fails
   double bounds_margin_m = 0.19;

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <optional>
 #include <random>
+#include <sstream>
 
 #include "controllers/cascade.hpp"
 #include "planner/manager/trajectory_manager.hpp"
@@ -249,6 +250,8 @@ class Flight {
   void countDepthReturns(const DepthFrame& frame);
   // the trajectory manager at 10 Hz and after each map update, during the mission
   void plan(double t, const State& st);
+  // loop.max_hold_s: a stop with no plan to go on that lasts this long ends the mission
+  void giveUpAfterLongHold(double t);
   void recordPlannerReport(double t, const State& st, const planner::manager::UpdateReport& report,
                            double update_ms);
   void callbacks(double t);
@@ -305,6 +308,7 @@ class Flight {
   const Reference* active_ = nullptr;
   double phase_start_ = 0, hover_until_ = 0, slow_on_ground_since_ = -1, landed_time_ = -1;
   double takeoff_time_ = -1;
+  double held_since_ = -1;  // s: start of the current stop of the autonomous mission, -1: none
   bool mission_done_ = false, emergency_ = false;
   bool descent_continued_ = false;  // continueDescent() has begun in this phase
   FailureReason emergency_reason_ = FailureReason::kNone;
@@ -735,6 +739,7 @@ void Flight::plan(double t, const State& st) {
           .count();
   recordPlannerReport(t, st, report, update_ms);
   next_replan_ = t + 0.1;
+  giveUpAfterLongHold(t);
   // faults.planner.*: a changed plan takes effect when it would have been ready
   if (report.outcome != planner::manager::UpdateOutcome::kClear) {
     const FaultConfig& f = cfg_.faults;
@@ -742,6 +747,22 @@ void Flight::plan(double t, const State& st) {
         f.planner_latency_s + (f.planner_measured_latency ? update_ms / 1000 : 0.0);
     manager_reference_->updated(t + latency);
     planner_busy_until_ = t + latency;
+  }
+}
+
+void Flight::giveUpAfterLongHold(double t) {
+  if (!manager_.braking()) {
+    held_since_ = -1;
+    return;
+  }
+  if (held_since_ < 0) held_since_ = t;
+  result_.longest_hold_s = std::max(result_.longest_hold_s, t - held_since_);
+  if (loop_.max_hold_s > 0 && t - held_since_ >= loop_.max_hold_s) {
+    std::ostringstream why;
+    why << "held " << loop_.max_hold_s << " s with no plan to go on";
+    if (!last_plan_problem_.empty()) why << " (last: " << last_plan_problem_ << ")";
+    result_.failure_reason = FailureReason::kNoPlan;
+    result_.failure_detail = why.str();
   }
 }
 

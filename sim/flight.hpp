@@ -120,6 +120,9 @@ struct FlightResult {
   double time_braking_s = 0;
   double time_holding_s = 0;
   double time_below_half_speed_s = 0;
+  /// s: the longest single stop of the autonomous mission (the manager braking and holding
+  /// until it goes on); loop.max_hold_s ends the mission there
+  double longest_hold_s = 0;
   Eigen::Vector3d final_position = Eigen::Vector3d::Zero();
   double wall_time_s = 0;  ///< wall-clock time of the run (not part of summary.json)
   std::vector<TimelineRow> timeline;

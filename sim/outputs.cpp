@@ -54,6 +54,7 @@ nlohmann::json summaryJson(const FlightResult& r, const RunInfo& info) {
   j["time_braking_s"] = r.time_braking_s;
   j["time_holding_s"] = r.time_holding_s;
   j["time_below_half_speed_s"] = r.time_below_half_speed_s;
+  j["longest_hold_s"] = r.longest_hold_s;
   j["final_position"] = {r.final_position.x(), r.final_position.y(), r.final_position.z()};
   if (r.out_of_bounds_time_s >= 0) {
     j["out_of_bounds_time_s"] = r.out_of_bounds_time_s;

@@ -88,6 +88,28 @@ TEST(Flight, TrackingErrorBeyondTheLimitIsAnEmergencyThatLands) {
   EXPECT_FALSE(r.collided);
 }
 
+// a wall from bound to bound and up to the planner's ceiling: the autonomous mission stops
+// before it, finds no plan, and ends as no_plan once it has held for loop.max_hold_s
+TEST(Flight, AMissionHeldWithNoPlanEndsAfterTheHoldLimit) {
+  FlightSetup s;
+  s.world = world("wall");
+  s.world.walls[0].from = Eigen::Vector2d(4, -7);
+  s.world.walls[0].to = Eigen::Vector2d(4, 7);
+  s.world.walls[0].height = 4.0;
+  s.reference = ReferenceKind::kPlanner;
+  s.config.loop.max_hold_s = 3.0;
+  const FlightResult r = fly(s);
+  EXPECT_FALSE(r.success);
+  EXPECT_FALSE(r.collided);
+  EXPECT_EQ(r.failure_reason, FailureReason::kNoPlan);
+  EXPECT_NE(r.failure_detail.find("held 3 s"), std::string::npos) << r.failure_detail;
+  EXPECT_GE(r.longest_hold_s, 3.0);
+  EXPECT_LT(r.longest_hold_s, 3.2);
+  EXPECT_LT(r.final_position.x(), 4.0);
+  // it ended at the limit, long before the time limit of the world
+  EXPECT_LT(r.sim_time_s, 30.0);
+}
+
 TEST(Flight, WaypointsNeedAMission) {
   FlightSetup s;
   s.world = worlds::World{};
