@@ -116,6 +116,15 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double rank = std::clamp(p, 0.0, 100.0) / 100.0 * static_cast<double>(v.size() - 1);
+  const size_t below = static_cast<size_t>(std::floor(rank));
+  const size_t above = std::min(below + 1, v.size() - 1);
+  return v[below] + (rank - static_cast<double>(below)) * (v[above] - v[below]);
+}
+
 void writeJson(const std::string& path, const nlohmann::json& json) {
   std::ofstream out = openOut(path);
   out << json.dump(2) << "\n";

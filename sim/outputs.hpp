@@ -32,6 +32,9 @@ void makeDirectory(const std::string& dir);
 
 /// Median of `values` (0 for none).
 double median(std::vector<double> values);
+/// The p-th percentile (p in [0, 100]) of `values`, interpolated linearly between order
+/// statistics (numpy's default); 0 for none.
+double percentile(std::vector<double> values, double p);
 
 /// Writes `json` to `path` (pretty-printed). Throws std::runtime_error on I/O failure.
 void writeJson(const std::string& path, const nlohmann::json& json);

@@ -34,7 +34,10 @@ const char* const kColumns[] = {
     "path_length_m",         "avg_speed_mps",     "max_speed_mps",    "optimize_ms_median",
     "frontend_ms_median",    "mapping_ms_median", "esdf_ms_median",   "replans",
     "min_clearance_m",       "tracking_rms_m",    "replan_ms_median", "mission_time_s",
-    "avg_mission_speed_mps", "time_braking_s",    "time_holding_s",   "time_below_half_speed_s"};
+    "avg_mission_speed_mps", "time_braking_s",    "time_holding_s",   "time_below_half_speed_s",
+    "emergency_stops"};
+// m: a flight whose envelope came nearer an obstacle than this is a close pass (sweep.json)
+constexpr double kClosePassM = 0.10;
 
 using RunKey = std::pair<long, std::string>;  // seed, planner
 RunKey keyOf(const json& run) { return {run.at("seed").get<long>(), run.at("planner")}; }
@@ -114,6 +117,12 @@ json statistics(const std::vector<json>& runs, const std::vector<std::string>& p
                {"collisions", collisions},
                {"envelope_touches", envelope_touches}};
     for (const char* c : kColumns) block[std::string(c) + "_median_of_runs"] = median(values[c]);
+    // safety beside the medians: the close passes and the low tail of the minimum clearance
+    const std::vector<double>& clearance = values["min_clearance_m"];
+    block["close_passes"] = std::count_if(clearance.begin(), clearance.end(),
+                                          [](double c) { return c < kClosePassM; });
+    block["close_pass_m"] = kClosePassM;
+    block["min_clearance_m_p5_of_runs"] = percentile(clearance, 5);
     block["optimize_ms_per_replan"] = per_replan;
     results[name] = block;
   }

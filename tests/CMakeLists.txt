@@ -46,6 +46,7 @@ quadsim_test(render_tests SOURCES render/video_encoder_test.cpp LIBS quadsim_sim
 quadsim_test(sim_tests
   SOURCES sim/config_test.cpp sim/reference_test.cpp sim/flight_test.cpp sim/step_response_test.cpp
           sim/cli_test.cpp sim/faults_test.cpp sim/flight_video_test.cpp sim/depth_camera_test.cpp sim/map_accuracy_test.cpp
+          sim/outputs_test.cpp
   LIBS quadsim_sim PkgConfig::FFMPEG)
 add_dependencies(sim_tests quadsim)
 quadsim_test(fuzz_tests

@@ -204,7 +204,11 @@ TEST_F(Cli, SweepRejectsBadInputAndWritesItsOutputs) {
   const CliRun m =
       quadsim("sweep merge " + touched.string() + " --out " + merged.string() + " --quiet");
   ASSERT_EQ(m.code, 0) << m.output;
-  EXPECT_NE(readFile(merged / "sweep.json").find("\"envelope_touches\": 1"), std::string::npos);
+  const std::string merged_sweep = readFile(merged / "sweep.json");
+  EXPECT_NE(merged_sweep.find("\"envelope_touches\": 1"), std::string::npos);
+  // ... and is a close pass, the low tail of the clearance
+  EXPECT_NE(merged_sweep.find("\"close_passes\": 1"), std::string::npos) << merged_sweep;
+  EXPECT_NE(merged_sweep.find("\"min_clearance_m_p5_of_runs\": -0.01"), std::string::npos);
 }
 
 // seed lists, shards, refusing to overwrite, resuming, merging: every bad value is exit 2 before

@@ -1,0 +1,31 @@
+// Statistics written to the sweep and tables outputs.
+
+#include "sim/outputs.hpp"
+
+#include <gtest/gtest.h>
+
+namespace quadsim::sim {
+namespace {
+
+TEST(Outputs, MedianAndPercentilesInterpolateBetweenOrderStatistics) {
+  EXPECT_EQ(median({}), 0.0);
+  EXPECT_EQ(median({3, 1, 2}), 2.0);
+  EXPECT_EQ(median({4, 1, 3, 2}), 2.5);
+  EXPECT_EQ(percentile({}, 5), 0.0);
+  EXPECT_EQ(percentile({7}, 5), 7.0);
+  // 0..100: the p-th percentile is p
+  std::vector<double> v;
+  for (int i = 100; i >= 0; --i) v.push_back(i);
+  EXPECT_DOUBLE_EQ(percentile(v, 5), 5.0);
+  EXPECT_DOUBLE_EQ(percentile(v, 50), median(v));
+  EXPECT_DOUBLE_EQ(percentile(v, 0), 0.0);
+  EXPECT_DOUBLE_EQ(percentile(v, 100), 100.0);
+  // between two values, linearly: numpy.percentile([0, 10], 25) is 2.5
+  EXPECT_DOUBLE_EQ(percentile({10, 0}, 25), 2.5);
+  // out of [0, 100]: the ends
+  EXPECT_DOUBLE_EQ(percentile({1, 2, 3}, -5), 1.0);
+  EXPECT_DOUBLE_EQ(percentile({1, 2, 3}, 150), 3.0);
+}
+
+}  // namespace
+}  // namespace quadsim::sim
