@@ -280,7 +280,6 @@ class Flight {
   std::deque<std::pair<double, DepthFrame>> frames_;  // captured, integrated from the time given
   std::vector<DepthFrame> spare_frames_;  // integrated (their storage reused frame after frame)
   StateEstimator estimator_;
-  State estimate_;  // the last control tick's state estimate
   const Eigen::Vector3d wind_force_;
 
   // the plan: take-off, mission, landing
@@ -453,8 +452,7 @@ void Flight::enterEmergency(double t, FailureReason why, const State& st) {
 
 bool Flight::controlTick(double t, const State& st) {
   // what the vehicle knows of its state: the estimate (the true state without estimate faults)
-  estimate_ = estimator_.estimate(st, control_dt_);
-  const State& est = estimate_;
+  const State est = estimator_.estimate(st, control_dt_);
   // safety checks
   const FlightState state = fsm_.state();
   const bool airborne = state == FlightState::kTakeOff || state == FlightState::kHover ||

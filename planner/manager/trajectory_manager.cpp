@@ -465,13 +465,13 @@ double TrajectoryManager::rebuildDistanceField(double now, const MapView& map) {
 
 UpdateReport TrajectoryManager::check(double now, const MapView& raw) {
   // the view used for this update: unknown space near the vehicle counts as blocked
+  const Eigen::Vector3d here = timeline_.evaluate(now, 0);
   std::optional<UnknownNearVehicleView> unknown_rule;
   const MapView* view = &raw;
   if (raw.knowsUnknown() && params_.unknown_near_m > params_.unknown_clear_m)
-    view = &unknown_rule.emplace(raw, timeline_.evaluate(now, 0), params_);
+    view = &unknown_rule.emplace(raw, here, params_);
   // a vehicle inside the inflated map (see start_clear_m) is leaving it: near here, only
   // points closer to the obstacle than here count as blocked
-  const Eigen::Vector3d here = timeline_.evaluate(now, 0);
   std::optional<EscapeView> escape;
   if (view->blocked(here)) view = &escape.emplace(*view, here, params_.start_clear_m);
   const MapView& map = *view;

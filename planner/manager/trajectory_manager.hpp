@@ -73,8 +73,11 @@ struct ManagerParams {
   double horizon_s = 3.0;           ///< s of trajectory ahead of t_cur checked at each replan
   double check_step_s = 0.02;       ///< s between collision-check samples
   double lead_s = 0.25;             ///< s: a replaced part starts at least this far ahead (latency)
-  double margin_before_s = 0.6;     ///< s of free trajectory kept before a collision
-  double margin_after_s = 0.6;      ///< s of free trajectory required after it
+  /// s of free trajectory kept before a collision, and required after it: the local part
+  /// spans them, so they are its room to turn away and back at speed (README.md, "What
+  /// limits the pace")
+  double margin_before_s = 1.0;
+  double margin_after_s = 1.2;
   double emergency_time_s = 2.0;    ///< s: a collision this close with no plan brakes to a stop
   double box_margin_m = 3.5;        ///< m: the search grid spans the colliding part plus this
                                     ///< (and twice this when no path lies within)

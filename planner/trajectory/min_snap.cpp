@@ -9,6 +9,11 @@ namespace quadsim::planner::trajectory {
 namespace {
 
 constexpr double kMaxSegmentLength = 1.5;  // m: longer segments are split
+constexpr int kSegmentRounds = 30;         // rounds of per-segment stretching
+constexpr int kSamplesPerSegment = 50;     // limit samples per segment and round
+// share of the acceleration limit the speed profiles use: the polynomial through their points
+// accelerates a little more than they do
+constexpr double kProfileAccel = 0.9;
 
 // d-th derivative of τ^j: j!/(j-d)! τ^(j-d)
 double powerDerivative(int j, int d, double tau) {
@@ -97,9 +102,9 @@ PiecewisePolynomial minimumSnap(const std::vector<Eigen::Vector3d>& waypoints,
   if (!(vmax > 0 && amax > 0)) throw std::invalid_argument("minimum snap: limits must be positive");
   if (!start.velocity.allFinite() || !start.acceleration.allFinite())
     throw std::invalid_argument("minimum snap: start state must be finite");
-  // long segments are split at points of their trapezoidal profile (distance along the segment
-  // at equal times), so that the polynomial cruises instead of spending the whole segment
-  // speeding up and slowing down
+  // long segments are split at points of their speed profile (distance along the segment at
+  // equal times), so that the polynomial cruises instead of spending the whole segment speeding
+  // up and slowing down
   std::vector<Eigen::Vector3d> points{waypoints.front()};
   std::vector<double> T;
   for (size_t k = 0; k + 1 < waypoints.size(); ++k) {
@@ -108,13 +113,20 @@ PiecewisePolynomial minimumSnap(const std::vector<Eigen::Vector3d>& waypoints,
     const Eigen::Vector3d a = waypoints[k], ab = waypoints[k + 1] - a;
     const double d = ab.norm();
     if (d < 1e-6) throw std::invalid_argument("minimum snap: consecutive waypoints coincide");
-    const bool cruise = d >= vmax * vmax / amax;
-    const double total = cruise ? d / vmax + vmax / amax : 2 * std::sqrt(d / amax);
-    const double ramp = cruise ? vmax / amax : total / 2, peak = amax * ramp;
-    const auto distance = [&](double t) {  // along the trapezoid (or triangle) at time t
-      if (t <= ramp) return 0.5 * amax * t * t;
-      if (t >= total - ramp) return d - 0.5 * amax * (total - t) * (total - t);
-      return 0.5 * amax * ramp * ramp + peak * (t - ramp);
+    // the profile: speed up along a smootherstep (6x^5 - 15x^4 + 10x^3 of the peak speed:
+    // acceleration and jerk start and end at zero, so a degree-7 polynomial can follow it;
+    // its peak acceleration is 1.875 peak / ramp), cruise, slow down the same way
+    const double peak = std::min(vmax, std::sqrt(d * kProfileAccel * amax / 1.875));
+    const double ramp = 1.875 * peak / (kProfileAccel * amax);
+    const double total = 2 * ramp + std::max(0.0, d - peak * ramp) / peak;
+    const auto rampDistance = [&](double t) {  // from rest, t in [0, ramp]
+      const double x = t / ramp;
+      return peak * ramp * x * x * x * x * (x * x - 3 * x + 2.5);
+    };
+    const auto distance = [&](double t) {  // along the profile at time t
+      if (t <= ramp) return rampDistance(t);
+      if (t >= total - ramp) return d - rampDistance(total - t);
+      return 0.5 * peak * ramp + peak * (t - ramp);
     };
     const int pieces = std::max(1, static_cast<int>(std::ceil(d / kMaxSegmentLength)));
     for (int i = 1; i <= pieces; ++i) {
@@ -124,8 +136,33 @@ PiecewisePolynomial minimumSnap(const std::vector<Eigen::Vector3d>& waypoints,
     }
   }
   PiecewisePolynomial p = solve(points, start, T);
-  // scale the times until the sampled limits hold (a pure rescale divides speed by the factor
-  // and acceleration by its square; a non-zero start state makes it approximate, hence the loop)
+  // stretch the segments that exceed the limits, each by its own factor, so that the cruise
+  // stays at the speed limit where the ramps' polynomials overshoot: the ramps of a trapezoid
+  // start and end with a jump in acceleration, which a smooth polynomial can only follow with
+  // more acceleration than the profile's
+  for (int round = 0; round < kSegmentRounds; ++round) {
+    bool within = true;
+    std::vector<double> factors(T.size(), 1.0);
+    double t0 = 0;
+    for (size_t k = 0; k < T.size(); t0 += T[k], ++k) {
+      double v = 0, a = 0;
+      for (int i = 0; i <= kSamplesPerSegment; ++i) {
+        const double t = t0 + T[k] * i / kSamplesPerSegment;
+        v = std::max(v, p.evaluate(t, 1).norm());
+        a = std::max(a, p.evaluate(t, 2).norm());
+      }
+      factors[k] = std::max(v / vmax, std::sqrt(a / amax));
+      within = within && factors[k] <= 1.0;
+    }
+    if (within || !std::all_of(factors.begin(), factors.end(), [](double f) { return f < 100; }))
+      break;
+    for (size_t k = 0; k < T.size(); ++k)
+      if (factors[k] > 1.0) T[k] *= std::min(factors[k], 1.5) * 1.01;
+    p = solve(points, start, T);
+  }
+  // then scale all times until the sampled limits hold (a pure rescale divides speed by the
+  // factor and acceleration by its square; a non-zero start state makes it approximate, hence
+  // the loop)
   for (int round = 0; round < 8; ++round) {
     double v = 0, a = 0;
     for (double t = 0; t <= p.duration(); t += 0.01) {

@@ -67,6 +67,27 @@ TEST(MinimumSnap, PassesTheWaypointsWithinLimitsAndIsSmooth) {
                std::invalid_argument);
 }
 
+// a long straight segment cruises at the speed limit: its duration is within 10 % of the
+// trapezoidal profile's (d / vmax + vmax / amax), the sampled limits hold, and it spends most of
+// its time (70 % or more) above 95 % of the limit
+TEST(MinimumSnap, ALongStraightSegmentCruisesAtTheSpeedLimit) {
+  for (const double vmax : {2.0, 3.0}) {
+    const double amax = vmax == 2.0 ? 3.0 : 4.0;
+    const std::vector<Eigen::Vector3d> w{{0, 0, 1.2}, {30, 0, 1.2}};
+    const auto p = trajectory::minimumSnap(w, BoundaryState{w[0], Z, Z}, vmax, amax);
+    const double profile = 30 / vmax + vmax / amax;
+    EXPECT_LE(p.duration(), 1.1 * profile) << vmax;
+    EXPECT_GE(p.duration(), profile) << vmax;
+    double cruising = 0;
+    for (double s = 0; s <= p.duration(); s += 0.01) {
+      EXPECT_LE(p.evaluate(s, 1).norm(), vmax + 1e-6);
+      EXPECT_LE(p.evaluate(s, 2).norm(), amax + 1e-6);
+      if (p.evaluate(s, 1).norm() >= 0.95 * vmax) cruising += 0.01;
+    }
+    EXPECT_GE(cruising, 0.7 * p.duration()) << vmax;
+  }
+}
+
 // a pillar on the global trajectory after take-off: only the colliding part changes, and the
 // joints keep position, velocity and acceleration
 TEST(TrajectoryManager, ObstacleOnTheTrajectoryIsAvoidedAndOnlyThatPartChanges) {
