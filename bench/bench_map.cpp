@@ -1,16 +1,20 @@
 // quadsim bench map: depth rendering and voxel-map integration on 640x480 frames in a
-// 200-pillar forest.
+// 200-pillar forest, and on the frames of an autonomous flight through a forest of the sweeps'
+// density.
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <numbers>
 #include <vector>
 
 #include "bench/bench.hpp"
 #include "planner/map/voxel_map.hpp"
 #include "sim/config.hpp"
 #include "sim/depth_camera.hpp"
+#include "sim/flight.hpp"
 #include "sim/mujoco_world.hpp"
 #include "sim/outputs.hpp"
 #include "worlds/forest.hpp"
@@ -22,9 +26,68 @@ double ms(std::chrono::steady_clock::time_point a) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count();
 }
 
+// Frames as a flight delivers them: forest seed 1 at the sweeps' density (0.28 pillars/m²)
+// flown by the autonomous mission; its own integration times per frame (in flight: rendering
+// and physics between frames), then depth frames rendered again at its poses at the camera's
+// rate and integrated back to back into one map that follows the vehicle.
+void flightFrames(nlohmann::json& j) {
+  worlds::ForestParams forest;
+  forest.seed = 1;
+  sim::FlightSetup s;
+  s.world = worlds::randomForest(forest);
+  s.reference = sim::ReferenceKind::kPlanner;
+  s.measure_clearance = false;
+  std::fprintf(stderr, "[bench map] an autonomous flight through forest seed 1 (0.28 pillars/m2)\n");
+  const sim::FlightResult flight = sim::fly(s);
+  // the poses of the Mission phase at the camera's rate (nearest timeline rows)
+  const double rate = s.config.perception.camera.rate_hz;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Quaterniond>> poses;
+  long last_frame = -1;
+  for (const sim::TimelineRow& row : flight.timeline) {
+    if (row.state != controllers::FlightState::kMission) continue;
+    const long frame = static_cast<long>(std::floor(row.time * rate));
+    if (frame == last_frame) continue;
+    last_frame = frame;
+    const Eigen::Vector3d rpy = row.rpy_deg * (std::numbers::pi / 180.0);
+    poses.push_back({row.position, Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                                       Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                                       Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX())});
+  }
+  sim::MujocoWorld mw(s.world, sim::defaultModelPath(), 1000);
+  sim::DepthCamera camera(mw, s.config.perception.camera, 1);
+  std::vector<sim::DepthFrame> frames;
+  for (const auto& [p, q] : poses) {
+    mw.setPose(p, q);
+    frames.push_back(camera.capture());
+  }
+  const planner::map::VoxelMapParams params = sim::mapParams(s.config.perception);
+  std::vector<double> back_to_back_ms;
+  long frees = 0;
+  for (int pass = 0; pass < 3; ++pass) {
+    planner::map::VoxelMap map(params, poses.front().first);
+    for (const sim::DepthFrame& f : frames) {
+      map.recenter(f.world_from_optical.translation());
+      const auto t = std::chrono::steady_clock::now();
+      const auto& u = map.integrate(f.image, f.intrinsics, f.world_from_optical);
+      if (pass > 0) {
+        back_to_back_ms.push_back(ms(t));
+        frees += u.free_voxels;
+      }
+    }
+  }
+  j["flight_world"] = "random forest, seed 1, 0.28 pillars/m² (quadsim world random --seed 1)";
+  j["flight_frames"] = flight.map_integrate_ms.size();
+  j["flight_integrate_ms_median"] = sim::median(flight.map_integrate_ms);
+  j["flight_frames_back_to_back_ms_median"] = sim::median(back_to_back_ms);
+  j["flight_free_voxels_per_frame"] =
+      frames.empty() ? 0.0 : double(frees) / (2.0 * static_cast<double>(frames.size()));
+}
+
 }  // namespace
 
 int runMapBenchmark(const std::string& json_path) {
+  nlohmann::json flight_figures;
+  flightFrames(flight_figures);
   // the forest: 200 pillars on 30 m x 16 m
   worlds::ForestParams forest;
   forest.seed = 1;
@@ -93,6 +156,7 @@ int runMapBenchmark(const std::string& json_path) {
 
   nlohmann::json j = preamble("map");
   j["world"] = "random forest, seed 1, 200 pillars on 30 m x 16 m";
+  j.update(flight_figures);
   j["frames"] = frames.size();
   j["image"] = {config.perception.camera.width, config.perception.camera.height};
   j["pixel_stride"] = params.pixel_stride;
@@ -113,7 +177,10 @@ int runMapBenchmark(const std::string& json_path) {
       "previous frames (steady flight), on `threads` threads (2threads: the same on two); cold: "
       "into an empty map. recenter: a move of the window "
       "that follows the vehicle (0.6 m between frames, recentring beyond 1 m). depth render: "
-      "culling, offscreen render and readback, conversion to metres";
+      "culling, offscreen render and readback, conversion to metres. flight_*: an autonomous "
+      "flight through flight_world; flight_integrate_ms_median its own integration time per "
+      "frame in flight, flight_frames_back_to_back_ms_median the frames rendered again at its "
+      "poses at the camera's rate and integrated one after another";
   return writeReport(json_path, j);
 }
 

@@ -37,11 +37,13 @@ class PiecewisePolynomial {
 /// rest at waypoints.back(). With every waypoint a position constraint and derivatives 1-6
 /// continuous at interior waypoints, the minimum of ∫‖snap‖² is the unique degree-7 piecewise
 /// polynomial meeting those constraints (its Euler-Lagrange conditions), solved here as one
-/// linear system per axis. Time allocation: each segment gets the time of a trapezoidal speed
-/// profile over its length at (max_speed, max_accel), and segments longer than 1.5 m are split
-/// at points of that profile (equal times) so that the polynomial can cruise; then all
-/// durations are scaled until the sampled speed norm is <= max_speed and the acceleration norm
-/// <= max_accel. Throws std::invalid_argument for bad input.
+/// linear system per axis. Time allocation: each segment gets the time of a speed profile over
+/// its length from rest to rest (smootherstep ramps at 0.9 max_accel, cruise at max_speed),
+/// and segments longer than 1.5 m are split at points of that profile (equal times) so that
+/// the polynomial can cruise; segments whose sampled speed or acceleration norm exceeds the
+/// limits are then stretched, each by its own factor, and finally all durations are scaled until
+/// the sampled speed norm is <= max_speed and the acceleration norm <= max_accel. A long
+/// straight segment cruises at the speed limit. Throws std::invalid_argument for bad input.
 PiecewisePolynomial minimumSnap(const std::vector<Eigen::Vector3d>& waypoints,
                                 const BoundaryState& start, double max_speed, double max_accel);
 
