@@ -74,8 +74,7 @@ struct ManagerParams {
   double check_step_s = 0.02;       ///< s between collision-check samples
   double lead_s = 0.25;             ///< s: a replaced part starts at least this far ahead (latency)
   /// s of free trajectory kept before a collision, and required after it: the local part
-  /// spans them, so they are its room to turn away and back at speed (README.md, "What
-  /// limits the pace")
+  /// spans them, so they are its room to turn away and back at speed (README.md, "Pace")
   double margin_before_s = 1.0;
   double margin_after_s = 1.2;
   double emergency_time_s = 2.0;    ///< s: a collision this close with no plan brakes to a stop

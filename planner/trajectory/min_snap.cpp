@@ -137,9 +137,8 @@ PiecewisePolynomial minimumSnap(const std::vector<Eigen::Vector3d>& waypoints,
   }
   PiecewisePolynomial p = solve(points, start, T);
   // stretch the segments that exceed the limits, each by its own factor, so that the cruise
-  // stays at the speed limit where the ramps' polynomials overshoot: the ramps of a trapezoid
-  // start and end with a jump in acceleration, which a smooth polynomial can only follow with
-  // more acceleration than the profile's
+  // stays at the speed limit where the polynomial through the profile's points overshoots it
+  // (near the ramps); one factor for all would slow the whole trajectory
   for (int round = 0; round < kSegmentRounds; ++round) {
     bool within = true;
     std::vector<double> factors(T.size(), 1.0);
