@@ -46,18 +46,21 @@ int runSimBenchmark(const std::string& json_path) {
   std::fprintf(stderr, "[bench sim] without clearance (obstacle contacts always on), 3 flights\n");
   const double rtf_no_clearance = rtf(false, 3, &sim_time);
 
-  // video: a 4 s hover rendered and encoded at the configured size
-  std::fprintf(stderr, "[bench sim] video rendering + encoding\n");
+  // video: the demo's autonomous flight (camera, map, replans round the pillars it discovers)
+  // rendered and encoded at the configured size, as `scripts/demo.sh` films it
+  std::fprintf(stderr, "[bench sim] video of the demo flight (worlds/demo.yaml, mjps)\n");
+  const std::string demo_file = std::string(QUADSIM_SOURCE_DIR) + "/worlds/demo.yaml";
   const std::string video_path =
       (std::filesystem::temp_directory_path() / "quadsim_bench_video.mp4").string();
-  sim::FlightSetup video_setup = setup;
-  video_setup.reference = sim::ReferenceKind::kHover;
-  video_setup.duration_s = 1.0;
+  sim::FlightSetup video_setup;
+  video_setup.world = worlds::loadWorld(demo_file);
+  video_setup.reference = sim::ReferenceKind::kPlanner;
+  video_setup.config.perception.enabled = true;
   video_setup.measure_clearance = false;
   sim::FlightVideo video(video_path, video_setup.config.video, video_setup.world);
   video_setup.frame_rate_hz = video_setup.config.video.fps;
   video_setup.on_frame = [&](const sim::FrameContext& f) { video.onFrame(f); };
-  sim::fly(video_setup);
+  const sim::FlightResult demo = sim::fly(video_setup);
   video.finish();
   const double fps = video.frames() / video.renderSeconds();
   std::filesystem::remove(video_path);
@@ -77,7 +80,18 @@ int runSimBenchmark(const std::string& json_path) {
   j["video_width"] = setup.config.video.width;
   j["video_height"] = setup.config.video.height;
   j["video_frames"] = video.frames();
+  j["video_flight"] = demo_file + " (autonomous, mjps, camera and map on)";
+  j["video_flight_success"] = demo.success;
+  j["video_flight_replans"] = demo.replans;
   j["video_frames_per_wall_second"] = fps;
+  j["video_draw_ms_per_frame"] = 1e3 * video.split().draw_s / video.frames();
+  j["video_finish_read_ms_per_frame"] = 1e3 * video.split().read_s / video.frames();
+  j["video_encode_ms_per_frame"] = 1e3 * video.split().encode_s / video.frames();
+  j["video_notes"] =
+      "frames / wall seconds spent rendering and encoding them (chase view with the top-view "
+      "inset, map voxels, paths and the display); draw: the scene built and drawn (MuJoCo and "
+      "Mesa's vertex work, main thread), finish_read: llvmpipe finishing the frame and the pixels "
+      "read back, encode: colour conversion and H.264";
   return writeReport(json_path, j);
 }
 

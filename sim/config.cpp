@@ -156,6 +156,11 @@ std::vector<Field> fields(Config& c) {
                      "m, voxels drawn within this distance"));
   f.push_back(number("video.draw_map_min_z_m", &v.draw_map_min_z_m, -10, 10,
                      "m, voxels below are not drawn (ground)"));
+  f.push_back(number("video.guide_fade_s", &v.guide_fade_s, 0, 1e6,
+                     "s, a guide path fades out over this long after its replan"));
+  f.push_back(boolean("video.hud", &v.hud, "time, speed, state and planner outcome in a corner"));
+  f.push_back(boolean("video.see_through", &v.see_through,
+                      "obstacles between the chase camera and the vehicle drawn translucent"));
 
   PerceptionConfig& pc = c.perception;
   f.push_back(

@@ -780,6 +780,7 @@ void Flight::recordPlannerReport(double t, const State& st,
     // the part just spliced in (earlier ones are drawn already)
     result_.local_paths.push_back(samplePiece(*planner::manager::makePiece(*report.plan->spline)));
     result_.guide_paths.push_back(report.plan->guide);
+    result_.local_path_times.push_back(t);
     ++result_.replans;
     last_plan_problem_.clear();
   } else if (report.outcome == UpdateOutcome::kEmergencyStop) {
@@ -802,12 +803,22 @@ void Flight::recordPlannerReport(double t, const State& st,
 }
 
 FrameContext Flight::frameContext(double t) const {
-  FrameContext frame{
-      &mw_, t, fsm_.state(), &result_.reference_path, &result_.flown_path, result_.map.get()};
+  FrameContext frame;
+  frame.world = &mw_;
+  frame.time = t;
+  frame.state = fsm_.state();
+  frame.reference_path = &result_.reference_path;
+  frame.flown_path = &result_.flown_path;
+  frame.map = result_.map.get();
   if (autonomous_) {
     frame.planned_path = &planned_path_;
     frame.local_paths = &result_.local_paths;
     frame.guide_paths = &result_.guide_paths;
+    frame.local_path_times = &result_.local_path_times;
+    if (!result_.planner_events.empty()) {
+      frame.planner_outcome = result_.planner_events.back().outcome;
+      frame.planner_outcome_time = result_.planner_events.back().time;
+    }
   }
   return frame;
 }

@@ -50,6 +50,10 @@ struct FrameContext {
   const std::vector<Eigen::Vector3d>* planned_path = nullptr;
   const std::vector<std::vector<Eigen::Vector3d>>* local_paths = nullptr;
   const std::vector<std::vector<Eigen::Vector3d>>* guide_paths = nullptr;
+  const std::vector<double>* local_path_times = nullptr;  ///< s, when each part was spliced in
+  /// the last manager update that did something other than find the way clear (empty: none yet)
+  std::string planner_outcome;
+  double planner_outcome_time = -1;  ///< s, sim time of that update
 };
 
 /// Everything a flight needs.
@@ -163,6 +167,7 @@ struct FlightResult {
   std::vector<Eigen::Vector3d> global_path;               ///< the global trajectory, sampled
   std::vector<std::vector<Eigen::Vector3d>> local_paths;  ///< each spliced local part, sampled
   std::vector<std::vector<Eigen::Vector3d>> guide_paths;  ///< their front-end paths
+  std::vector<double> local_path_times;                   ///< s, when each was spliced in
 };
 
 /// Packs a voxel index into 64 bits (21 bits per axis, offset by 2^20).

@@ -1,7 +1,11 @@
 #include "sim/flight_video.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <stdexcept>
+#include <tuple>
 
 #include "render/gl_context.hpp"
 #include "render/scene_renderer.hpp"
@@ -11,18 +15,169 @@ namespace quadsim::sim {
 
 namespace {
 
-// the paths of a frame as overlays, `scale` times thicker (the top view is zoomed out)
-std::vector<render::Polyline> pathOverlays(const FrameContext& f, double scale) {
+using Rgba = std::array<float, 4>;
+constexpr Rgba kReferenceRgba{0.15f, 0.45f, 1.0f, 0.9f};
+constexpr Rgba kLocalRgba{0.95f, 0.1f, 0.1f, 1.0f};
+constexpr Rgba kGuideRgba{0.1f, 0.85f, 0.2f, 0.8f};
+constexpr Rgba kFlownRgba{1.0f, 0.55f, 0.1f, 1.0f};
+constexpr Rgba kStartRgba{0.1f, 0.8f, 0.95f, 1.0f};
+constexpr Rgba kGoalRgba{0.85f, 0.2f, 0.85f, 1.0f};
+constexpr Rgba kBoundsRgba{0.95f, 0.95f, 0.95f, 1.0f};
+constexpr Rgba kPanelRgba{0.0f, 0.0f, 0.0f, 0.55f};
+constexpr std::array<float, 3> kTextRgb{1.0f, 1.0f, 1.0f};
+
+}  // namespace
+
+std::vector<render::Polyline> pathOverlays(const FrameContext& f, double scale,
+                                           double guide_fade_s) {
   std::vector<render::Polyline> out;
-  out.push_back(render::Polyline{*f.reference_path, {0.15f, 0.45f, 1.0f, 0.9f}, 0.015 * scale});
+  out.push_back(render::Polyline{*f.reference_path, kReferenceRgba, 0.015 * scale});
   if (f.local_paths)
-    for (const auto& p : *f.local_paths)
-      out.push_back(render::Polyline{p, {0.95f, 0.1f, 0.1f, 1.0f}, 0.018 * scale});
+    for (const auto& p : *f.local_paths) out.push_back(render::Polyline{p, kLocalRgba, 0.018 * scale});
   if (f.guide_paths)
-    for (const auto& p : *f.guide_paths)
-      out.push_back(render::Polyline{p, {0.1f, 0.85f, 0.2f, 0.8f}, 0.008 * scale});
-  out.push_back(render::Polyline{*f.flown_path, {1.0f, 0.55f, 0.1f, 1.0f}, 0.02 * scale});
+    for (size_t i = 0; i < f.guide_paths->size(); ++i) {
+      Rgba rgba = kGuideRgba;
+      if (guide_fade_s > 0 && f.local_path_times && i < f.local_path_times->size()) {
+        const double age = f.time - (*f.local_path_times)[i];
+        if (age >= guide_fade_s) continue;
+        rgba[3] *= static_cast<float>(1 - std::max(0.0, age) / guide_fade_s);
+      }
+      out.push_back(render::Polyline{(*f.guide_paths)[i], rgba, 0.008 * scale});
+    }
+  out.push_back(render::Polyline{*f.flown_path, kFlownRgba, 0.02 * scale});
   return out;
+}
+
+namespace {
+
+// the start (where the vehicle rests) and the goal, as spheres of `radius`
+std::vector<render::Marker> startGoalMarks(const worlds::World& world, double radius) {
+  std::vector<render::Marker> marks;
+  marks.push_back(render::Marker{world.start_position + Eigen::Vector3d(0, 0, radius), radius,
+                                 kStartRgba});
+  if (world.goal) marks.push_back(render::Marker{*world.goal, radius, kGoalRgba});
+  return marks;
+}
+
+// the world's bounds as a closed line near the ground
+render::Polyline boundsOutline(const worlds::World& world, double width) {
+  const Eigen::Vector3d lo = world.bounds_min, hi = world.bounds_max;
+  const double z = lo.z() + 0.05;
+  return render::Polyline{{{lo.x(), lo.y(), z},
+                           {hi.x(), lo.y(), z},
+                           {hi.x(), hi.y(), z},
+                           {lo.x(), hi.y(), z},
+                           {lo.x(), lo.y(), z}},
+                          kBoundsRgba,
+                          width};
+}
+
+// the occupied voxels of the frame's map at z >= min_z within `radius` of `here` (any distance
+// when radius <= 0), at most `limit`, each vertical run of them as one box (a pillar's side is
+// a few dozen columns instead of a thousand voxels: far fewer geoms to draw)
+std::vector<render::Box> mapBoxes(const FrameContext& f, const Eigen::Vector3d& here,
+                                  double radius, double min_z, size_t limit) {
+  std::vector<render::Box> boxes;
+  if (!f.map) return boxes;
+  const double r2 = radius * radius, res = f.map->resolution();
+  std::vector<planner::map::Index> cells;
+  f.map->forEachOccupied([&](const planner::map::Index& i) {
+    const Eigen::Vector3d c = f.map->centerOf(i);
+    if (c.z() >= min_z && (radius <= 0 || (c - here).squaredNorm() <= r2)) cells.push_back(i);
+  });
+  std::sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) {
+    return std::tie(a.x(), a.y(), a.z()) < std::tie(b.x(), b.y(), b.z());
+  });
+  for (size_t i = 0; i < cells.size() && boxes.size() < limit;) {
+    size_t j = i;
+    while (j + 1 < cells.size() && cells[j + 1].x() == cells[i].x() &&
+           cells[j + 1].y() == cells[i].y() && cells[j + 1].z() == cells[j].z() + 1)
+      ++j;
+    const Eigen::Vector3d lo = f.map->centerOf(cells[i]), hi = f.map->centerOf(cells[j]);
+    boxes.push_back(render::Box{(lo + hi) / 2, Eigen::Vector3d(res / 2, res / 2,
+                                                                (hi.z() - lo.z() + res) / 2)});
+    i = j + 1;
+  }
+  return boxes;
+}
+
+std::string fixed(double v, int digits) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", digits, v);
+  return text;
+}
+
+// lines of text on a dark panel, its top-left corner at (x, top)
+void drawPanel(render::SceneRenderer& r, int x, int top, const std::vector<std::string>& lines) {
+  const int line_h = r.textHeight() + 4, pad = r.textHeight() / 2;
+  int w = 0;
+  for (const std::string& l : lines) w = std::max(w, r.textWidth(l));
+  const int h = static_cast<int>(lines.size()) * line_h + 2 * pad;
+  r.rectangle(x, top - h, w + 2 * pad, h, kPanelRgba);
+  for (size_t i = 0; i < lines.size(); ++i)
+    r.text(x + pad, top - pad - static_cast<int>(i + 1) * line_h + 2, lines[i], kTextRgb);
+}
+
+// the time, speed, flight state and the planner's last outcome, top left
+void drawHud(render::SceneRenderer& r, const FrameContext& f) {
+  std::vector<std::string> lines{
+      "t " + fixed(f.time, 1) + " s   " + fixed(f.world->state().velocity.norm(), 2) + " m/s",
+      std::string("state ") + controllers::toString(f.state)};
+  if (f.local_paths) {
+    lines.push_back(f.planner_outcome.empty()
+                        ? std::string("planner: on the global trajectory")
+                        : "planner: " + f.planner_outcome + " " +
+                              fixed(f.time - f.planner_outcome_time, 1) + " s ago");
+    lines.push_back("local replans " + std::to_string(f.local_paths->size()));
+  }
+  drawPanel(r, 10, r.height() - 10, lines);
+}
+
+// a bar of a round length in metres, at most max_px long, its lower-left corner at (x, y)
+void drawScaleBar(render::SceneRenderer& r, int x, int y, double metres_per_pixel, int max_px) {
+  if (metres_per_pixel <= 0) return;
+  double metres = 1;
+  for (double m : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0})
+    if (m / metres_per_pixel <= max_px) metres = m;
+  const int px = static_cast<int>(std::lround(metres / metres_per_pixel));
+  const std::string label = fixed(metres, 0) + " m";
+  const int pad = r.textHeight() / 2, bar = std::max(4, r.textHeight() / 3);
+  r.rectangle(x, y, std::max(px, r.textWidth(label)) + 2 * pad, bar + r.textHeight() + 3 * pad,
+              kPanelRgba);
+  r.rectangle(x + pad, y + pad, px, bar, {1, 1, 1, 1});
+  r.text(x + pad, y + 2 * pad + bar, label, kTextRgb);
+}
+
+// what each colour of the top view is, top left
+void drawLegend(render::SceneRenderer& r, bool autonomous, bool map) {
+  struct Row {
+    Rgba rgba;
+    const char* what;
+    bool mark;
+  };
+  std::vector<Row> rows{{kReferenceRgba, "global trajectory", false}};
+  if (autonomous) {
+    rows.push_back({kLocalRgba, "local replacements", false});
+    rows.push_back({kGuideRgba, "guide paths (front end)", false});
+  }
+  rows.push_back({kFlownRgba, "flown path", false});
+  if (map) rows.push_back({render::kBoxRgba, "mapped obstacles (voxels)", true});
+  rows.push_back({kBoundsRgba, "world bounds", false});
+  rows.push_back({kStartRgba, "start", true});
+  rows.push_back({kGoalRgba, "goal", true});
+  const int line_h = r.textHeight() + 6, pad = r.textHeight() / 2, swatch = 2 * r.textHeight();
+  int w = 0;
+  for (const Row& row : rows) w = std::max(w, r.textWidth(row.what));
+  const int h = static_cast<int>(rows.size()) * line_h + 2 * pad, top = r.height() - 10;
+  r.rectangle(10, top - h, w + swatch + 4 * pad, h, kPanelRgba);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const int y = top - pad - static_cast<int>(i + 1) * line_h + 4;
+    const int sh = rows[i].mark ? r.textHeight() - 2 : std::max(3, r.textHeight() / 4);
+    const Rgba opaque{rows[i].rgba[0], rows[i].rgba[1], rows[i].rgba[2], 1.0f};
+    r.rectangle(10 + pad, y + (r.textHeight() - sh) / 2,
+                rows[i].mark ? r.textHeight() - 2 : swatch, sh, opaque);
+    r.text(10 + 2 * pad + swatch, y, rows[i].what, kTextRgb);
+  }
 }
 
 }  // namespace
@@ -48,39 +203,40 @@ void FlightVideo::onFrame(const FrameContext& frame) {
     chase_camera_ = mj_name2id(model, mjOBJ_CAMERA, "chase");
     if (chase_camera_ < 0) throw std::runtime_error("video: the model has no camera named 'chase'");
   }
-  std::vector<render::Polyline> overlays = pathOverlays(frame, 1.0);
-
-  // occupied voxels near the vehicle
-  std::vector<render::Box> boxes;
-  if (frame.map && config_.draw_map) {
-    const Eigen::Vector3d here = frame.world->state().position;
-    const double r2 = config_.draw_map_radius_m * config_.draw_map_radius_m;
-    const double half = frame.map->resolution() / 2;
-    frame.map->forEachOccupied([&](const planner::map::Index& i) {
-      const Eigen::Vector3d c = frame.map->centerOf(i);
-      if (c.z() >= config_.draw_map_min_z_m && (c - here).squaredNorm() <= r2)
-        boxes.push_back(render::Box{c, half});
-    });
-  }
+  const Eigen::Vector3d here = frame.world->state().position;
+  const std::vector<render::Box> boxes =
+      config_.draw_map ? mapBoxes(frame, here, config_.draw_map_radius_m,
+                                  config_.draw_map_min_z_m, 1u << 20)
+                       : std::vector<render::Box>{};
 
   // chase view over the whole frame, top view as an inset in the top-right corner
   const int w = config_.width, h = config_.height;
   gl_->makeCurrent();
   render::View chase;
   chase.camera_id = chase_camera_;
-  renderer_->render(frame.world->data(), chase, overlays, 0, 0, w, h, boxes);
+  if (config_.see_through) chase.see_through_to = here;
+  renderer_->render(frame.world->data(), chase, pathOverlays(frame, 1.0, config_.guide_fade_s), 0,
+                    0, w, h, boxes, startGoalMarks(world_, 0.12));
   if (config_.top_view) {
     render::View top;
     top.kind = render::View::Kind::kTop;
     top.region_min = world_.bounds_min;
     top.region_max = world_.bounds_max;
     const int iw = w * 2 / 5, ih = h * 2 / 5;
-    renderer_->render(frame.world->data(), top, pathOverlays(frame, 3.5), w - iw - 8, h - ih - 8,
-                      iw, ih, boxes);
+    renderer_->render(frame.world->data(), top, pathOverlays(frame, 3.5, config_.guide_fade_s),
+                      w - iw - 8, h - ih - 8, iw, ih, boxes, startGoalMarks(world_, 0.3));
   }
-  encoder_->addFrame(renderer_->read());
-  render_seconds_ +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (config_.hud) drawHud(*renderer_, frame);
+  const auto drawn = std::chrono::steady_clock::now();
+  const render::Image image = renderer_->read();
+  const auto read = std::chrono::steady_clock::now();
+  encoder_->addFrame(image);
+  const auto end = std::chrono::steady_clock::now();
+  using Seconds = std::chrono::duration<double>;
+  split_.draw_s += Seconds(drawn - start).count();
+  split_.read_s += Seconds(read - drawn).count();
+  split_.encode_s += Seconds(end - read).count();
+  render_seconds_ += Seconds(end - start).count();
 }
 
 void FlightVideo::finish() { encoder_->finish(); }
@@ -92,37 +248,23 @@ render::Image renderTopView(const worlds::World& world, const FrameContext& fram
   render::GlContext gl(width, height);
   gl.makeCurrent();
   mjModel* model = frame.world->model();
-  std::vector<render::Box> boxes;
-  if (frame.map) {
-    const double half = frame.map->resolution() / 2;
-    frame.map->forEachOccupied([&](const planner::map::Index& i) {
-      const Eigen::Vector3d c = frame.map->centerOf(i);
-      if (c.z() >= 0.2 && boxes.size() < 40000) boxes.push_back(render::Box{c, half});
-    });
-  }
-  std::vector<render::Polyline> overlays = pathOverlays(frame, 3.0);
-  {  // the world's bounds, in white near the ground: the region the mission must keep within
-    const Eigen::Vector3d lo = world.bounds_min, hi = world.bounds_max;
-    const double z = lo.z() + 0.05;
-    overlays.push_back(render::Polyline{{{lo.x(), lo.y(), z},
-                                         {hi.x(), lo.y(), z},
-                                         {hi.x(), hi.y(), z},
-                                         {lo.x(), hi.y(), z},
-                                         {lo.x(), lo.y(), z}},
-                                        {0.95f, 0.95f, 0.95f, 1.0f},
-                                        0.04});
-  }
+  const std::vector<render::Box> boxes = mapBoxes(frame, Eigen::Vector3d::Zero(), 0, 0.2, 40000);
+  // every guide path at the end of the flight, and the bounds: the region to keep within
+  std::vector<render::Polyline> overlays = pathOverlays(frame, 3.0, 0);
+  overlays.push_back(boundsOutline(world, 0.04));
   size_t geoms = boxes.size() + 1000;
   for (const auto& p : overlays) geoms += p.points.size();
   render::SceneRenderer renderer(model, width, height, static_cast<int>(geoms));
   render::View top;
   top.kind = render::View::Kind::kTop;
   // the bounds and a margin of 3 % around them, so that their outline shows
-  const Eigen::Vector3d pad(0.03 * (world.bounds_max - world.bounds_min).head<2>().maxCoeff(),
-                            0.03 * (world.bounds_max - world.bounds_min).head<2>().maxCoeff(), 0);
-  top.region_min = world.bounds_min - pad;
-  top.region_max = world.bounds_max + pad;
-  renderer.render(frame.world->data(), top, overlays, 0, 0, width, height, boxes);
+  const double pad_m = 0.03 * (world.bounds_max - world.bounds_min).head<2>().maxCoeff();
+  top.region_min = world.bounds_min - Eigen::Vector3d(pad_m, pad_m, 0);
+  top.region_max = world.bounds_max + Eigen::Vector3d(pad_m, pad_m, 0);
+  renderer.render(frame.world->data(), top, overlays, 0, 0, width, height, boxes,
+                  startGoalMarks(world, 0.3));
+  drawLegend(renderer, frame.local_paths != nullptr, frame.map != nullptr);
+  drawScaleBar(renderer, 10, 10, renderer.topViewMetresPerPixel(), width / 5);
   return renderer.read();
 }
 

@@ -1,18 +1,21 @@
 #pragma once
 // Renders a flight to MP4: the chase view with a top-view inset, the reference (global) path in
 // blue, the flown path in orange and, for autonomous missions, the replaced local parts in red
-// and their guide paths in green (the paper's Fig. 16), with the occupied voxels.
+// and their guide paths in green (the paper's Fig. 16, each guide fading out after its replan),
+// with the occupied voxels, start and goal marks, and a display of time, speed, flight state and
+// the planner's last outcome. Obstacles between the chase camera and the vehicle are drawn
+// translucent.
 
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "render/scene_renderer.hpp"
 #include "sim/config.hpp"
 #include "sim/flight.hpp"
 
 namespace quadsim::render {
-struct Image;
 class GlContext;
-class SceneRenderer;
 class VideoEncoder;
 }  // namespace quadsim::render
 
@@ -32,6 +35,11 @@ class FlightVideo {
 
   long frames() const;
   double renderSeconds() const { return render_seconds_; }  ///< wall time spent in onFrame
+  /// where onFrame's wall time went, s: drawing the views, reading the pixels back, encoding
+  struct Split {
+    double draw_s = 0, read_s = 0, encode_s = 0;
+  };
+  const Split& split() const { return split_; }
 
  private:
   VideoConfig config_;
@@ -42,10 +50,20 @@ class FlightVideo {
   const mjModel* model_ = nullptr;
   int chase_camera_ = -1;
   double render_seconds_ = 0;
+  Split split_;
 };
 
-/// A top view of the whole world at the frame's moment: world, occupied voxels of the map,
-/// paths as in the video. Makes its own GL context; throws std::runtime_error on failure.
+/// The paths of a frame as overlays, `scale` times thicker than in the chase view (a top view is
+/// zoomed out): the reference path, the local parts, the guide paths and the flown path. With
+/// guide_fade_s > 0 a guide path fades out over that long after its local part was spliced in
+/// (FrameContext::local_path_times) and is then left out; with 0 every guide is drawn.
+std::vector<render::Polyline> pathOverlays(const FrameContext& frame, double scale,
+                                           double guide_fade_s);
+
+/// A top view of the whole world at the frame's moment, looking straight down from far away
+/// (near-orthographic: MuJoCo 2.2.2 has no orthographic camera): world, occupied voxels of the
+/// map, paths as in the video (every guide path), the bounds, start and goal marks, a legend
+/// and a metre scale bar. Makes its own GL context; throws std::runtime_error on failure.
 render::Image renderTopView(const worlds::World& world, const FrameContext& frame, int width,
                             int height);
 

@@ -120,6 +120,11 @@ void writeFlightOutputs(const FlyOptions& o, const sim::FlightSetup& setup,
   if (video) {
     timing["video_frames"] = video->frames();
     timing["video_render_encode_s"] = video->renderSeconds();
+    timing["video_draw_s"] = video->split().draw_s;
+    timing["video_read_s"] = video->split().read_s;
+    timing["video_encode_s"] = video->split().encode_s;
+    timing["video_frames_per_wall_second"] =
+        video->renderSeconds() > 0 ? video->frames() / video->renderSeconds() : 0.0;
   }
   if (result.depth_frames > 0 || result.depth_frames_lost > 0) {
     timing["depth_frames"] = result.depth_frames;

@@ -42,7 +42,7 @@ quadsim_test(worlds_tests
   SOURCES worlds/loader_test.cpp worlds/forest_test.cpp worlds/clearance_test.cpp worlds/mjcf_test.cpp
   LIBS quadsim_worlds)
 quadsim_test(models_tests SOURCES models/quadrotor_model_test.cpp LIBS quadsim_sim)
-quadsim_test(render_tests SOURCES render/video_encoder_test.cpp LIBS quadsim_sim PkgConfig::FFMPEG)
+quadsim_test(render_tests SOURCES render/video_encoder_test.cpp render/scene_renderer_test.cpp LIBS quadsim_sim PkgConfig::FFMPEG)
 quadsim_test(sim_tests
   SOURCES sim/config_test.cpp sim/reference_test.cpp sim/flight_test.cpp sim/step_response_test.cpp
           sim/cli_test.cpp sim/faults_test.cpp sim/flight_video_test.cpp sim/depth_camera_test.cpp sim/map_accuracy_test.cpp

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 
 #include "tests/render/decode.hpp"
 #include "worlds/loader.hpp"
@@ -35,6 +36,95 @@ TEST(FlightVideo, DecodesToTheExpectedNumberOfFrames) {
   EXPECT_EQ(v.height, 180);
   EXPECT_EQ(v.codec, "h264");
   std::filesystem::remove(path);
+}
+
+// the mean absolute difference of two frames' pixels in the rectangle [x0, x1) x [y0, y1)
+double meanDifference(const render::testing::DecodedFrame& a,
+                      const render::testing::DecodedFrame& b, int x0, int y0, int x1, int y1) {
+  double sum = 0;
+  long n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x)
+      for (int c = 0; c < 3; ++c, ++n) {
+        const size_t i = (static_cast<size_t>(y) * a.width + x) * 3 + c;
+        sum += std::abs(int(a.rgb[i]) - int(b.rgb[i]));
+      }
+  return n ? sum / n : 0;
+}
+
+// frame `index` of a hover of 0.5 s in `world` filmed at 320x180 with `set` applied to the config
+render::testing::DecodedFrame hoverFrame(const worlds::World& world, const std::string& name,
+                                         const std::function<void(VideoConfig&)>& set, long index) {
+  const std::string path = (std::filesystem::temp_directory_path() / name).string();
+  FlightSetup s;
+  s.world = world;
+  s.reference = ReferenceKind::kHover;
+  s.duration_s = 0.5;
+  s.config.video.width = 320;
+  s.config.video.height = 180;
+  s.config.video.top_view = false;
+  set(s.config.video);
+  FlightVideo video(path, s.config.video, s.world);
+  s.frame_rate_hz = s.config.video.fps;
+  s.on_frame = [&](const FrameContext& f) { video.onFrame(f); };
+  fly(s);
+  video.finish();
+  const render::testing::DecodedFrame frame = render::testing::decodeFrame(path, index);
+  std::filesystem::remove(path);
+  return frame;
+}
+
+TEST(FlightVideo, TheDisplayOfTimeSpeedAndStateSitsTopLeftOnly) {
+  const worlds::World world =
+      worlds::loadWorld(std::string(QUADSIM_SOURCE_DIR) + "/worlds/default.yaml");
+  const auto with = hoverFrame(world, "quadsim_hud_on.mp4", [](VideoConfig&) {}, 10);
+  const auto without =
+      hoverFrame(world, "quadsim_hud_off.mp4", [](VideoConfig& v) { v.hud = false; }, 10);
+  // the panel's corner is darkened and written on; the rest of the frame is the same picture
+  EXPECT_GT(meanDifference(with, without, 12, 12, 80, 40), 10.0);
+  EXPECT_LT(meanDifference(with, without, 0, 100, 320, 180), 1.0);
+}
+
+TEST(FlightVideo, AnObstacleBetweenTheChaseCameraAndTheVehicleIsSeenThrough) {
+  // a pillar 1 m behind the vehicle, between it and the chase camera (1.8 m behind)
+  const worlds::World world = worlds::parseWorld(R"(
+name: pillar_behind
+ground: true
+bounds: {min: [-5, -5, 0], max: [5, 5, 3]}
+start: {position: [0, 0, 0], yaw_deg: 0}
+cylinders:
+  - {center: [-1.0, 0], radius: 0.25, z_max: 3}
+)",
+                                                 "pillar_behind.yaml");
+  const auto through = hoverFrame(world, "quadsim_see_through.mp4", [](VideoConfig&) {}, 10);
+  const auto solid = hoverFrame(
+      world, "quadsim_solid.mp4", [](VideoConfig& v) { v.see_through = false; }, 10);
+  // the middle of the image, where the pillar hides the vehicle unless it is translucent
+  EXPECT_GT(meanDifference(through, solid, 130, 60, 190, 120), 10.0);
+}
+
+TEST(FlightVideo, GuidePathsFadeOutAfterTheirReplan) {
+  const std::vector<Eigen::Vector3d> reference{{0, 0, 1}, {1, 0, 1}}, flown{{0, 0, 1}};
+  const std::vector<std::vector<Eigen::Vector3d>> local{{{0, 0, 1}, {1, 1, 1}},
+                                                        {{1, 1, 1}, {2, 0, 1}}};
+  const std::vector<std::vector<Eigen::Vector3d>> guides = local;
+  const std::vector<double> times{1.0, 3.5};
+  FrameContext f;
+  f.time = 4.0;
+  f.reference_path = &reference;
+  f.flown_path = &flown;
+  f.local_paths = &local;
+  f.guide_paths = &guides;
+  f.local_path_times = &times;
+  // fading over 3 s: the guide of 1.0 s is gone at 4.0 s, the one of 3.5 s at 5/6 of its alpha
+  const std::vector<render::Polyline> faded = pathOverlays(f, 1.0, 3.0);
+  ASSERT_EQ(faded.size(), 5u);  // reference, two local parts, one guide, flown
+  EXPECT_TRUE(faded[3].points == guides[1]);
+  const std::vector<render::Polyline> all = pathOverlays(f, 1.0, 0.0);
+  ASSERT_EQ(all.size(), 6u);
+  EXPECT_NEAR(faded[3].rgba[3], all[4].rgba[3] * (1 - 0.5 / 3.0), 1e-6);
+  // the local parts themselves stay
+  EXPECT_EQ(faded[1].rgba, all[1].rgba);
 }
 
 }  // namespace
