@@ -1,5 +1,5 @@
 add_library(quadsim_sim cli_args.cpp faults.cpp child_jobs.cpp progress.cpp sweep.cpp tables.cpp config.cpp reference.cpp mujoco_world.cpp depth_camera.cpp flight.cpp outputs.cpp
-            flight_video.cpp map_evaluation.cpp)
+            flight_video.cpp map_evaluation.cpp gnuplot.cpp report.cpp)
 target_include_directories(quadsim_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(quadsim_sim PRIVATE QUADSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(quadsim_sim PUBLIC quadsim_controllers quadsim_planner_map quadsim_planner_manager quadsim_worlds quadsim_render quadsim_mujoco

@@ -95,6 +95,34 @@ void checkForestDensity(double density, const std::string& flag) {
   }
 }
 
+std::vector<double> parseDensityList(const std::string& text, const std::string& flag) {
+  std::vector<double> out;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, comma - start);
+    size_t used = 0;
+    double d = 0;
+    try {
+      d = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    const bool plain = !item.empty() && (std::isdigit(static_cast<unsigned char>(item[0])) ||
+                                         item[0] == '.');
+    if (!plain || used != item.size() || !std::isfinite(d))
+      throw worlds::InputError(flag + ": expected densities like 0.1,0.2,0.3 (got '" + text +
+                               "')");
+    checkForestDensity(d, flag);
+    if (std::find(out.begin(), out.end(), d) != out.end())
+      throw worlds::InputError(flag + ": " + item + " is given twice");
+    out.push_back(d);
+    if (out.size() > 100) throw worlds::InputError(flag + ": at most 100 densities");
+    start = comma + 1;
+  }
+  return out;
+}
+
 std::pair<double, double> wilsonInterval(int k, int n) {
   if (n == 0) return {0, 1};
   const double z = 1.96, p = double(k) / n, d = 1 + z * z / n;

@@ -30,6 +30,11 @@ std::pair<int, int> parseShard(const std::string& text, const std::string& flag 
 /// names `flag`.
 void checkForestDensity(double density, const std::string& flag = "--density");
 
+/// "0.1,0.2,0.3": forest densities (each checked as checkForestDensity), each once, at most 100,
+/// in the order given; anything but comma-separated numbers is an error naming `flag`.
+std::vector<double> parseDensityList(const std::string& text,
+                                     const std::string& flag = "--densities");
+
 /// Wilson score interval of k successes in n trials at 95 % ({0, 1} for n = 0).
 std::pair<double, double> wilsonInterval(int k, int n);
 

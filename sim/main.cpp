@@ -25,6 +25,7 @@
 #include "sim/mujoco_world.hpp"
 #include "sim/outputs.hpp"
 #include "sim/progress.hpp"
+#include "sim/report.hpp"
 #include "sim/sweep.hpp"
 #include "sim/tables.hpp"
 #include "worlds/clearance.hpp"
@@ -261,7 +262,11 @@ Command sweepCommand(CLI::App& app, Command& merge) {
       app.add_subcommand("sweep", "success rate of the autonomous mission over seeded worlds");
   c->add_option("--type", o->type, "world type (forest)")->capture_default_str();
   c->add_option("--seeds", o->seeds, "seeds and ranges: 1-100,205,300-310")->capture_default_str();
-  c->add_option("--density", o->density, "pillars per m²")->capture_default_str();
+  CLI::Option* density =
+      c->add_option("--density", o->density, "pillars per m²")->capture_default_str();
+  c->add_option("--densities", o->densities,
+                "0.1,0.2,0.3: one sweep per density in DIR/density_D, DIR/densities.json")
+      ->excludes(density);
   c->add_option("--planner", o->planner,
                 "comma-separated planners, each flown on every seed (" +
                     planner::manager::plannerNameList() + ")")
@@ -314,6 +319,19 @@ Command tablesCommand(CLI::App& app) {
   c->add_flag("--quiet", o->quiet, "no progress lines");
   c->add_flag("--force", o->force, "replace an earlier run in --out");
   return {c, [o] { return sim::runTables(*o, selfPath()); }};
+}
+
+Command reportCommand(CLI::App& app) {
+  auto o = std::make_shared<sim::ReportOptions>();
+  CLI::App* c = app.add_subcommand(
+      "report", "figures (PNG, SVG) of a flight, sweep or density-sweep folder");
+  c->add_option("dir", o->dir, "the folder: fly --out, sweep --out, or a replay folder")
+      ->required();
+  c->add_option("--out", o->out, "where the figures go (default: DIR/report)");
+  return {c, [o] {
+            for (const std::string& f : sim::runReport(*o)) std::printf("wrote %s\n", f.c_str());
+            return kExitOk;
+          }};
 }
 
 int runWorldRandom(const std::string& type, const worlds::ForestParams& forest,
@@ -451,6 +469,7 @@ int main(int argc, char** argv) {
   for (Command& c : worldCommands(app)) commands.push_back(std::move(c));
   commands.push_back(configCommand(app));
   commands.push_back(tablesCommand(app));
+  commands.push_back(reportCommand(app));
   for (Command& c : benchCommands(app)) commands.push_back(std::move(c));
 
   try {

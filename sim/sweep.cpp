@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -204,6 +205,7 @@ json flyOne(long seed, const std::string& name, double density, const Config& co
     render::writePng((dir / "topview.png").string(), topview);
   }
   j["optimize_ms_per_replan"] = r.optimizer_ms;
+  j["replan_ms_per_replan"] = r.replan_ms;
   j["commit"] = commit;
   j["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return j;
@@ -337,7 +339,68 @@ void flyHere(const SweepOptions& o, const std::vector<RunKey>& todo, const Confi
   endProgressLine();
 }
 
+namespace {
+
+std::string densityDirName(double density) {
+  std::ostringstream name;
+  name << "density_" << std::fixed << std::setprecision(2) << density;
+  return name.str();
+}
+
+// one sweep per density in DIR/density_D, then DIR/densities.json from their sweep.json files
+int runDensitySweeps(const SweepOptions& o, const std::string& self) {
+  const std::vector<double> densities = parseDensityList(o.densities);
+  std::set<std::string> names;
+  for (double d : densities)
+    if (!names.insert(densityDirName(d)).second)
+      throw worlds::InputError("--densities: " + densityDirName(d) +
+                               " twice (densities are told apart to 0.01)");
+  // every density's directory checked before the first flight
+  const fs::path out(o.out);
+  for (double d : densities)
+    if (holdsSweep(out / densityDirName(d)) && !o.resume && !o.force)
+      throw worlds::InputError((out / densityDirName(d)).string() +
+                               ": holds an earlier sweep (--resume to continue it, --force to "
+                               "replace it, or another --out)");
+  int status = 0;
+  json rows = json::array();
+  for (double d : densities) {
+    SweepOptions one = o;
+    one.densities.clear();
+    one.density = d;
+    one.out = (out / densityDirName(d)).string();
+    if (!o.quiet) std::fprintf(stderr, "[sweep] density %.2f pillars/m² in %s\n", d, one.out.c_str());
+    status = std::max(status, runSweep(one, self));
+    const json sweep = json::parse(readText(fs::path(one.out) / "sweep.json"));
+    for (const auto& [planner, b] : sweep.at("results").items())
+      rows.push_back({{"density", d},
+                      {"planner", planner},
+                      {"runs", b.at("runs")},
+                      {"successes", b.at("successes")},
+                      {"success_rate", b.at("success_rate")},
+                      {"success_rate_ci95", b.at("success_rate_ci95")},
+                      {"collisions", b.at("collisions")},
+                      {"envelope_touches", b.at("envelope_touches")},
+                      {"avg_mission_speed_mps_median_of_runs",
+                       b.at("avg_mission_speed_mps_median_of_runs")},
+                      {"sweep", one.out}});
+  }
+  writeJson((out / "densities.json").string(),
+            {{"type", o.type},
+             {"densities", densities},
+             {"seeds", o.seeds},
+             {"planners", parsePlannerList(o.planner)},
+             {"commit", sourceCommit()},
+             {"ci_method", "Wilson score interval"},
+             {"results", rows}});
+  std::printf("success against density in %s\n", (out / "densities.json").c_str());
+  return status;
+}
+
+}  // namespace
+
 int runSweep(const SweepOptions& o, const std::string& self) {
+  if (!o.densities.empty()) return runDensitySweeps(o, self);
   // every input checked before anything is written
   if (o.type != "forest") throw worlds::InputError("--type: only 'forest' is available");
   const std::vector<std::string> planners = parsePlannerList(o.planner);

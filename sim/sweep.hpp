@@ -16,6 +16,9 @@ struct SweepOptions {
   std::string config;             ///< YAML config file ("": none)
   std::vector<std::string> sets;  ///< --set overrides
   double density = 0.28;          ///< pillars per m²
+  /// "0.1,0.2,0.3": one sweep per density in DIR/density_D, and DIR/densities.json ("": only
+  /// `density`)
+  std::string densities;
   std::string shard;              ///< "K/N": every N-th seed of the list from the K-th ("": all)
   int jobs = 1;                   ///< flights at once, as child processes of this program
   bool resume = false;            ///< skip the runs already in DIR/runs.jsonl, add the rest
@@ -30,6 +33,9 @@ struct SweepOptions {
 /// DIR/config.yaml (the configuration, loadable with --config) and DIR/PLANNER/seed_N/ for
 /// each failed run. `self` is this program's path (for --jobs). Returns 0, or 1 when a child
 /// process failed (its log is named).
+/// With `densities`: every density's sweep in DIR/density_D (D with two decimals; each as
+/// above, all checked for earlier sweeps before the first flight) and DIR/densities.json, the
+/// success rate with its Wilson interval per density and planner.
 int runSweep(const SweepOptions& options, const std::string& self);
 
 /// `quadsim sweep merge DIR... --out OUT`: the runs of the sweeps in `dirs` (each seed and

@@ -15,6 +15,7 @@
 #include "sim/child_jobs.hpp"
 #include "sim/cli_args.hpp"
 #include "sim/config.hpp"
+#include "sim/gnuplot.hpp"
 #include "sim/outputs.hpp"
 #include "worlds/clearance.hpp"
 #include "worlds/forest.hpp"
@@ -264,10 +265,8 @@ void writeTablesPlot(const TablesOptions& o, const std::vector<std::string>& pla
       std::ofstream times(plot + "/optimize_ms_" + std::to_string(k) + ".dat");
       for (double v : tallies[planners[k]].per_replan) times << v << "\n";
     }
-    std::ofstream gp(plot + "/tables.gp");
-    gp << "set terminal pngcairo size 1400,560 font 'Sans,11'\n"
-       << "set output '" << o.out << "/tables.png'\n"
-       << "set multiplot layout 1,2\n"
+    std::ostringstream gp;
+    gp << "set multiplot layout 1,2\n"
        << "set title 'Table II: success rate, seeds " << o.seeds << " at " << fixed(o.density, 2)
        << " pillars/m² (Wilson 95 % interval)'\n"
        << "set yrange [0:1.05]\nset xrange [-0.6:" << planners.size() - 0.4 << "]\n"
@@ -291,11 +290,8 @@ void writeTablesPlot(const TablesOptions& o, const std::vector<std::string>& pla
     else
       gp << "plot " << boxes << "\n";
     gp << "unset multiplot\n";
+    drawFigure(o.out, "tables", 1400, 560, gp.str(), plot);
   }
-  const std::string gnuplot =
-      "gnuplot '" + plot + "/tables.gp' > '" + o.out + "/logs/gnuplot.log' 2>&1";
-  if (std::system(gnuplot.c_str()) != 0)
-    throw std::runtime_error("gnuplot failed: see " + o.out + "/logs/gnuplot.log");
 }
 
 }  // namespace
@@ -312,10 +308,7 @@ int runTables(const TablesOptions& options, const std::string& self) {
     throw worlds::InputError(o.world + ": " + problem);
   if (o.jobs < 1 || o.jobs > 64) throw worlds::InputError("--jobs: must be in [1, 64]");
   validate(loadConfig(o.config, o.sets));
-  if (std::system("gnuplot --version > /dev/null 2>&1") != 0)
-    throw worlds::InputError(
-        "tables: gnuplot not found (tables.png needs it; scripts/setup-deps.sh installs "
-        "gnuplot-nox)");
+  requireGnuplot("tables");
 
   prepareTablesDirectory(o);
   std::vector<std::string> shard_dirs;

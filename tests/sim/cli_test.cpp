@@ -533,3 +533,77 @@ TEST_F(Cli, TablesWritesBothTablesTheirJsonAndTheFigure) {
 }
 
 }  // namespace
+
+namespace {
+bool isPng(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  char magic[8] = {};
+  in.read(magic, 8);
+  return in && std::string(magic + 1, 3) == "PNG";
+}
+}  // namespace
+
+// sweep --densities: one sweep per density and densities.json; report: figures of flights,
+// sweeps and density sweeps, and a clear exit 2 for folders that are none of them
+TEST_F(Cli, ReportDrawsFiguresOfAFlightASweepAndADensitySweep) {
+  // bad densities: exit 2 before anything is written
+  const fs::path none = dir_ / "none";
+  for (const char* bad : {"0.1,x", "0.1,0.1", "-1", "0.1,", "' 0.1'", "nan", "0.1 --density 0.2"}) {
+    const CliRun b = quadsim("sweep --seeds 1-1 --quiet --densities " + std::string(bad) +
+                             " --out " + none.string());
+    EXPECT_EQ(b.code, 2) << bad << ": " << b.output;
+    EXPECT_FALSE(fs::exists(none)) << bad;
+  }
+  const fs::path d = dir_ / "densities";
+  const CliRun s =
+      quadsim("sweep --seeds 1-1 --densities 0.1,0.12 --quiet --out " + d.string());
+  ASSERT_EQ(s.code, 0) << s.output;
+  const std::string densities = readFile(d / "densities.json");
+  EXPECT_NE(densities.find("\"density\": 0.12"), std::string::npos) << densities;
+  EXPECT_NE(densities.find("\"success_rate_ci95\""), std::string::npos) << densities;
+  EXPECT_TRUE(fs::exists(d / "density_0.10" / "sweep.json"));
+  EXPECT_TRUE(fs::exists(d / "density_0.12" / "runs.jsonl"));
+  // a second run refuses the earlier sweeps before flying
+  EXPECT_EQ(quadsim("sweep --seeds 1-1 --densities 0.1 --quiet --out " + d.string()).code, 2);
+
+  const CliRun rd = quadsim("report " + d.string());
+  ASSERT_EQ(rd.code, 0) << rd.output;
+  EXPECT_TRUE(isPng(d / "report" / "success_vs_density.png"));
+  EXPECT_TRUE(fs::exists(d / "report" / "success_vs_density.svg"));
+  const fs::path one = d / "density_0.10";
+  const CliRun rs = quadsim("report " + one.string() + " --out " + (dir_ / "figs").string());
+  ASSERT_EQ(rs.code, 0) << rs.output;
+  for (const char* f : {"success", "per_replan", "runs"}) {
+    EXPECT_TRUE(isPng(dir_ / "figs" / (std::string(f) + ".png"))) << f;
+    EXPECT_TRUE(fs::exists(dir_ / "figs" / (std::string(f) + ".svg"))) << f;
+  }
+  // a flight folder
+  const fs::path flight = dir_ / "flight";
+  ASSERT_EQ(quadsim("fly --world " + world("empty.yaml") +
+                    " --reference hover --duration 1 --quiet --out " + flight.string())
+                .code,
+            0);
+  const CliRun rf = quadsim("report " + flight.string());
+  ASSERT_EQ(rf.code, 0) << rf.output;
+  EXPECT_TRUE(isPng(flight / "report" / "flight.png"));
+
+  // what is not a report's folder, or is broken, is bad input naming the file and line
+  EXPECT_EQ(quadsim("report " + (dir_ / "missing").string()).code, 2);
+  const CliRun empty = quadsim("report " + none.string() + "_x");
+  EXPECT_EQ(empty.code, 2);
+  fs::create_directories(dir_ / "empty");
+  const CliRun e = quadsim("report " + (dir_ / "empty").string());
+  EXPECT_EQ(e.code, 2);
+  EXPECT_NE(e.output.find("not a flight, sweep or density-sweep folder"), std::string::npos)
+      << e.output;
+  const fs::path broken = dir_ / "broken";
+  fs::copy(one, broken, fs::copy_options::recursive);
+  std::ofstream(broken / "runs.jsonl", std::ios::app) << "{not json\n";
+  const CliRun b = quadsim("report " + broken.string());
+  EXPECT_EQ(b.code, 2);
+  EXPECT_NE(b.output.find("runs.jsonl:2: not a JSON line"), std::string::npos) << b.output;
+  std::ofstream(flight / "timeline.csv", std::ios::app) << "1.0,hover,2\n";
+  const CliRun bt = quadsim("report " + flight.string());
+  EXPECT_EQ(bt.code, 2);
+  EXPECT_NE(bt.output.find("timeline.csv:"), std::string::npos) << bt.output;
+}
