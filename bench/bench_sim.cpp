@@ -1,6 +1,7 @@
 // quadsim bench sim: speed of the physics + control loop and of video rendering + encoding.
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -60,8 +61,16 @@ int runSimBenchmark(const std::string& json_path) {
   sim::FlightVideo video(video_path, video_setup.config.video, video_setup.world);
   video_setup.frame_rate_hz = video_setup.config.video.fps;
   video_setup.on_frame = [&](const sim::FrameContext& f) { video.onFrame(f); };
+  const auto demo_start = std::chrono::steady_clock::now();
   const sim::FlightResult demo = sim::fly(video_setup);
   video.finish();
+  const double demo_wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - demo_start).count();
+  // the same flight without video
+  sim::FlightSetup plain = video_setup;
+  plain.frame_rate_hz = 0;
+  plain.on_frame = nullptr;
+  const sim::FlightResult no_video = sim::fly(plain);
   const double fps = video.frames() / video.renderSeconds();
   std::filesystem::remove(video_path);
 
@@ -84,12 +93,17 @@ int runSimBenchmark(const std::string& json_path) {
   j["video_flight_success"] = demo.success;
   j["video_flight_replans"] = demo.replans;
   j["video_frames_per_wall_second"] = fps;
+  j["video_flight_sim_s"] = demo.sim_time_s;
+  j["video_flight_wall_s"] = demo_wall_s;
+  j["video_flight_wall_s_without_video"] = no_video.wall_time_s;
+  j["video_voxels_ms_per_frame"] = 1e3 * video.split().voxels_s / video.frames();
   j["video_draw_ms_per_frame"] = 1e3 * video.split().draw_s / video.frames();
   j["video_finish_read_ms_per_frame"] = 1e3 * video.split().read_s / video.frames();
   j["video_encode_ms_per_frame"] = 1e3 * video.split().encode_s / video.frames();
   j["video_notes"] =
       "frames / wall seconds spent rendering and encoding them (chase view with the top-view "
-      "inset, map voxels, paths and the display); draw: the scene built and drawn (MuJoCo and "
+      "inset, map voxels, paths and the display); voxels: the map's occupied voxels collected "
+      "into boxes; draw: the scene built and drawn (MuJoCo and "
       "Mesa's vertex work, main thread), finish_read: llvmpipe finishing the frame and the pixels "
       "read back, encode: colour conversion and H.264";
   return writeReport(json_path, j);

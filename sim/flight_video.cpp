@@ -72,28 +72,35 @@ render::Polyline boundsOutline(const worlds::World& world, double width) {
                           width};
 }
 
-// the occupied voxels of the frame's map at z >= min_z within `radius` of `here` (any distance
-// when radius <= 0), at most `limit`, each vertical run of them as one box (a pillar's side is
-// a few dozen columns instead of a thousand voxels: far fewer geoms to draw)
-std::vector<render::Box> mapBoxes(const FrameContext& f, const Eigen::Vector3d& here,
-                                  double radius, double min_z, size_t limit) {
-  std::vector<render::Box> boxes;
-  if (!f.map) return boxes;
-  const double r2 = radius * radius, res = f.map->resolution();
+// the occupied voxels of a map at z >= min_z, sorted by x, then y, then z
+std::vector<planner::map::Index> occupiedCells(const planner::map::VoxelMap& map, double min_z) {
   std::vector<planner::map::Index> cells;
-  f.map->forEachOccupied([&](const planner::map::Index& i) {
-    const Eigen::Vector3d c = f.map->centerOf(i);
-    if (c.z() >= min_z && (radius <= 0 || (c - here).squaredNorm() <= r2)) cells.push_back(i);
+  map.forEachOccupied([&](const planner::map::Index& i) {
+    if (map.centerOf(i).z() >= min_z) cells.push_back(i);
   });
   std::sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) {
     return std::tie(a.x(), a.y(), a.z()) < std::tie(b.x(), b.y(), b.z());
   });
+  return cells;
+}
+
+// the sorted cells within `radius` of `here` (any distance when radius <= 0), each vertical run
+// of them as one box, at most `limit` (a pillar's side is a few dozen columns instead of a
+// thousand voxels: far fewer geoms to draw)
+std::vector<render::Box> columnBoxes(const std::vector<planner::map::Index>& sorted,
+                                     const planner::map::VoxelMap& map,
+                                     const Eigen::Vector3d& here, double radius, size_t limit) {
+  std::vector<planner::map::Index> cells;
+  const double r2 = radius * radius, res = map.resolution();
+  for (const planner::map::Index& i : sorted)
+    if (radius <= 0 || (map.centerOf(i) - here).squaredNorm() <= r2) cells.push_back(i);
+  std::vector<render::Box> boxes;
   for (size_t i = 0; i < cells.size() && boxes.size() < limit;) {
     size_t j = i;
     while (j + 1 < cells.size() && cells[j + 1].x() == cells[i].x() &&
            cells[j + 1].y() == cells[i].y() && cells[j + 1].z() == cells[j].z() + 1)
       ++j;
-    const Eigen::Vector3d lo = f.map->centerOf(cells[i]), hi = f.map->centerOf(cells[j]);
+    const Eigen::Vector3d lo = map.centerOf(cells[i]), hi = map.centerOf(cells[j]);
     boxes.push_back(render::Box{(lo + hi) / 2, Eigen::Vector3d(res / 2, res / 2,
                                                                 (hi.z() - lo.z() + res) / 2)});
     i = j + 1;
@@ -188,9 +195,45 @@ FlightVideo::FlightVideo(const std::string& path, const VideoConfig& config,
   gl_ = std::make_unique<render::GlContext>(config.width, config.height);
   encoder_ = std::make_unique<render::VideoEncoder>(path, config.width, config.height, config.fps,
                                                     config.crf);
+  encoding_ = std::thread([this] { encodeLoop(); });
 }
 
-FlightVideo::~FlightVideo() = default;
+FlightVideo::~FlightVideo() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    closing_ = true;
+  }
+  changed_.notify_all();
+  if (encoding_.joinable()) encoding_.join();
+}
+
+void FlightVideo::encodeLoop() {
+  for (;;) {
+    render::Image image;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      changed_.wait(lock, [this] { return closing_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // closing, nothing left
+      image = std::move(queue_.front());
+    }
+    try {
+      if (!error_) encoder_->addFrame(image);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      error_ = std::current_exception();
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      queue_.pop_front();
+    }
+    changed_.notify_all();
+  }
+}
+
+void FlightVideo::rethrowEncodingError() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (error_) std::rethrow_exception(error_);
+}
 
 void FlightVideo::onFrame(const FrameContext& frame) {
   const auto start = std::chrono::steady_clock::now();
@@ -204,10 +247,17 @@ void FlightVideo::onFrame(const FrameContext& frame) {
     if (chase_camera_ < 0) throw std::runtime_error("video: the model has no camera named 'chase'");
   }
   const Eigen::Vector3d here = frame.world->state().position;
-  const std::vector<render::Box> boxes =
-      config_.draw_map ? mapBoxes(frame, here, config_.draw_map_radius_m,
-                                  config_.draw_map_min_z_m, 1u << 20)
-                       : std::vector<render::Box>{};
+  // the map's occupied voxels, collected again only when the map changed
+  std::vector<render::Box> boxes;
+  if (frame.map && config_.draw_map) {
+    if (frame.map != voxels_map_ || frame.map->version() != voxels_version_) {
+      voxels_ = occupiedCells(*frame.map, config_.draw_map_min_z_m);
+      voxels_map_ = frame.map;
+      voxels_version_ = frame.map->version();
+    }
+    boxes = columnBoxes(voxels_, *frame.map, here, config_.draw_map_radius_m, 1u << 20);
+  }
+  const auto collected = std::chrono::steady_clock::now();
 
   // chase view over the whole frame, top view as an inset in the top-right corner
   const int w = config_.width, h = config_.height;
@@ -228,27 +278,50 @@ void FlightVideo::onFrame(const FrameContext& frame) {
   }
   if (config_.hud) drawHud(*renderer_, frame);
   const auto drawn = std::chrono::steady_clock::now();
-  const render::Image image = renderer_->read();
+  render::Image image = renderer_->read();
   const auto read = std::chrono::steady_clock::now();
-  encoder_->addFrame(image);
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [this] { return queue_.size() < 2 || error_; });
+    if (error_) std::rethrow_exception(error_);
+    queue_.push_back(std::move(image));
+    ++submitted_;
+  }
+  changed_.notify_all();
   const auto end = std::chrono::steady_clock::now();
   using Seconds = std::chrono::duration<double>;
-  split_.draw_s += Seconds(drawn - start).count();
+  split_.voxels_s += Seconds(collected - start).count();
+  split_.draw_s += Seconds(drawn - collected).count();
   split_.read_s += Seconds(read - drawn).count();
   split_.encode_s += Seconds(end - read).count();
   render_seconds_ += Seconds(end - start).count();
 }
 
-void FlightVideo::finish() { encoder_->finish(); }
+void FlightVideo::finish() {
+  const auto start = std::chrono::steady_clock::now();
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [this] { return queue_.empty(); });
+  }
+  rethrowEncodingError();
+  encoder_->finish();
+  // the frames still being encoded at the end are video work too
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  split_.encode_s += s;
+  render_seconds_ += s;
+}
 
-long FlightVideo::frames() const { return encoder_->frames(); }
+long FlightVideo::frames() const { return submitted_; }
 
 render::Image renderTopView(const worlds::World& world, const FrameContext& frame, int width,
                             int height) {
   render::GlContext gl(width, height);
   gl.makeCurrent();
   mjModel* model = frame.world->model();
-  const std::vector<render::Box> boxes = mapBoxes(frame, Eigen::Vector3d::Zero(), 0, 0.2, 40000);
+  const std::vector<render::Box> boxes =
+      frame.map ? columnBoxes(occupiedCells(*frame.map, 0.2), *frame.map, Eigen::Vector3d::Zero(),
+                              0, 40000)
+                : std::vector<render::Box>{};
   // every guide path at the end of the flight, and the bounds: the region to keep within
   std::vector<render::Polyline> overlays = pathOverlays(frame, 3.0, 0);
   overlays.push_back(boundsOutline(world, 0.04));

@@ -6,8 +6,13 @@
 // the planner's last outcome. Obstacles between the chase camera and the vehicle are drawn
 // translucent.
 
+#include <condition_variable>
+#include <deque>
+#include <exception>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "render/scene_renderer.hpp"
@@ -32,12 +37,18 @@ class FlightVideo {
 
   /// Flushes the file; throws std::runtime_error on encoding failure.
   void finish();
+  FlightVideo(const FlightVideo&) = delete;
+  FlightVideo& operator=(const FlightVideo&) = delete;
 
   long frames() const;
-  double renderSeconds() const { return render_seconds_; }  ///< wall time spent in onFrame
-  /// where onFrame's wall time went, s: drawing the views, reading the pixels back, encoding
+  /// wall time the flight spent on video: in onFrame, and in finish() for the last frames
+  double renderSeconds() const { return render_seconds_; }
+  /// where onFrame's wall time went, s: collecting the map's voxels to draw, drawing the views,
+  /// finishing them and reading the pixels back, handing the frame to the encoding thread
+  /// (waiting while it is still busy with the frame before last) and, in finish(), waiting for
+  /// it to end
   struct Split {
-    double draw_s = 0, read_s = 0, encode_s = 0;
+    double voxels_s = 0, draw_s = 0, read_s = 0, encode_s = 0;
   };
   const Split& split() const { return split_; }
 
@@ -51,6 +62,21 @@ class FlightVideo {
   int chase_camera_ = -1;
   double render_seconds_ = 0;
   Split split_;
+  // the map's occupied voxels above draw_map_min_z_m, sorted, as of the map's version
+  const planner::map::VoxelMap* voxels_map_ = nullptr;
+  std::uint64_t voxels_version_ = 0;
+  std::vector<planner::map::Index> voxels_;
+  // frames are encoded on a thread of their own while the next one is drawn (at most two
+  // waiting); its first error is thrown by the next onFrame or finish
+  void encodeLoop();
+  void rethrowEncodingError();
+  std::thread encoding_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<render::Image> queue_;
+  bool closing_ = false;
+  std::exception_ptr error_;
+  long submitted_ = 0;
 };
 
 /// The paths of a frame as overlays, `scale` times thicker than in the chase view (a top view is

@@ -121,6 +121,7 @@ void writeFlightOutputs(const FlyOptions& o, const sim::FlightSetup& setup,
   if (video) {
     timing["video_frames"] = video->frames();
     timing["video_render_encode_s"] = video->renderSeconds();
+    timing["video_voxels_s"] = video->split().voxels_s;
     timing["video_draw_s"] = video->split().draw_s;
     timing["video_read_s"] = video->split().read_s;
     timing["video_encode_s"] = video->split().encode_s;

@@ -769,12 +769,20 @@ bool VoxelMap::segmentBlocked(const Eigen::Vector3d& a, const Eigen::Vector3d& b
 }
 
 void VoxelMap::forEachOccupied(const std::function<void(const Index&)>& fn) const {
-  for (int z = origin_.z(); z < origin_.z() + size_.z(); ++z)
-    for (int y = origin_.y(); y < origin_.y() + size_.y(); ++y)
-      for (int x = origin_.x(); x < origin_.x() + size_.x(); ++x) {
-        const Index i(x, y, z);
-        if (occupiedAt(slot(i))) fn(i);
-      }
+  // every slot of the rolling storage holds one voxel of the window: a linear pass over the
+  // log-odds in blocks (most hold no occupied voxel: one vectorizable test each), with the
+  // index worked out only for the occupied ones
+  constexpr size_t kBlock = 64;
+  const std::int16_t* l = log_odds_.data();
+  const size_t n = log_odds_.size();
+  for (size_t b = 0; b < n; b += kBlock) {
+    const size_t end = std::min(n, b + kBlock);
+    bool any = false;
+    for (size_t s = b; s < end; ++s) any |= l[s] > l_occupied_;
+    if (!any) continue;
+    for (size_t s = b; s < end; ++s)
+      if (l[s] > l_occupied_) fn(indexOf(s));
+  }
 }
 
 }  // namespace quadsim::planner::map

@@ -174,7 +174,8 @@ class VoxelMap {
   /// an unknown one; outside the window counts as unknown).
   bool segmentBlocked(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                       bool unknown_is_occupied) const;
-  /// Calls `fn` with every occupied voxel in the window.
+  /// Calls `fn` with every occupied voxel in the window, in storage order (a rolling order
+  /// that depends on the window's position: sort the indices when the order matters).
   void forEachOccupied(const std::function<void(const Index&)>& fn) const;
 
   const MapUpdate& lastUpdate() const { return update_; }

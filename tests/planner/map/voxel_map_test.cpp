@@ -464,3 +464,49 @@ TEST(VoxelMap, ObstacleDistanceIsTheNearestOccupiedVoxelWithinTheRadius) {
 
 }  // namespace
 }  // namespace quadsim::planner::map
+
+namespace quadsim::planner::map {
+namespace {
+
+// forEachOccupied walks the rolling storage: after the window moved, it still visits each
+// occupied voxel of the window exactly once, and nothing else
+TEST(VoxelMap, ForEachOccupiedVisitsEachOccupiedVoxelOfTheWindowOnce) {
+  VoxelMapParams p;
+  p.window_size = Eigen::Vector3d(3.2, 3.2, 1.6);
+  p.recenter_distance = 0.5;
+  VoxelMap map(p, Eigen::Vector3d(0, 0, 0.8));
+  std::uint64_t state = 12345;
+  const auto next = [&state](int n) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<int>((state >> 33) % static_cast<std::uint64_t>(n));
+  };
+  const auto scatter = [&] {
+    for (int k = 0; k < 400; ++k) {
+      const Index i = map.windowOrigin() +
+                      Index(next(map.windowSize().x()), next(map.windowSize().y()),
+                            next(map.windowSize().z()));
+      map.setState(i, next(3) ? Occupancy::kOccupied : Occupancy::kFree);
+    }
+  };
+  scatter();
+  for (const Eigen::Vector3d& to : {Eigen::Vector3d(1.3, -0.7, 0.8), Eigen::Vector3d(2.9, 0.4, 1.1)}) {
+    ASSERT_TRUE(map.recenter(to));
+    scatter();
+    std::set<std::array<int, 3>> expected, seen;
+    const Index& o = map.windowOrigin();
+    const Index& n = map.windowSize();
+    for (int z = o.z(); z < o.z() + n.z(); ++z)
+      for (int y = o.y(); y < o.y() + n.y(); ++y)
+        for (int x = o.x(); x < o.x() + n.x(); ++x)
+          if (map.state(Index(x, y, z)) == Occupancy::kOccupied) expected.insert({x, y, z});
+    map.forEachOccupied([&](const Index& i) {
+      EXPECT_TRUE(map.inWindow(i)) << i.transpose();
+      EXPECT_TRUE(seen.insert({i.x(), i.y(), i.z()}).second) << "twice: " << i.transpose();
+    });
+    EXPECT_GT(expected.size(), 200u);
+    EXPECT_EQ(seen, expected);
+  }
+}
+
+}  // namespace
+}  // namespace quadsim::planner::map
