@@ -63,6 +63,7 @@ if(QUADSIM_BUILD_SIM)
   add_library(quadsim_mujoco INTERFACE)
   target_include_directories(quadsim_mujoco INTERFACE ${MUJOCO_INCLUDE_DIR})
   target_link_libraries(quadsim_mujoco INTERFACE ${MUJOCO_LIBRARY})
+  set_target_properties(quadsim_mujoco PROPERTIES EXPORT_NAME mujoco)
 endif()
 
 # --- rooms: one library per folder ---------------------------------------------------------
@@ -86,17 +87,35 @@ add_test(NAME Examples.CustomPlanner COMMAND custom_planner)
 add_executable(plan_once examples/plan_once.cpp)
 target_link_libraries(plan_once PRIVATE quadsim::planner)
 add_test(NAME Examples.PlanOnce COMMAND plan_once)
+if(QUADSIM_BUILD_SIM)
+  add_executable(hover_once examples/hover_once.cpp)
+  target_link_libraries(hover_once PRIVATE quadsim::sim)
+  add_test(NAME Examples.HoverOnce COMMAND hover_once)
+endif()
 # the planner installed to a temporary prefix, and plan_once built against it by
 # find_package(quadsim) in a project of its own
 add_test(NAME Install.FindPackageBuildsPlanOnce
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/test-install.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(Install.FindPackageBuildsPlanOnce PROPERTIES TIMEOUT 600)
+set_tests_properties(Install.FindPackageBuildsPlanOnce PROPERTIES TIMEOUT 900)
 
-# --- install: the planner library as the CMake package `quadsim` ---------------------------
+# --- install: the planner library (and the testbed, when built) as the CMake package `quadsim`
 include(CMakePackageConfigHelpers)
-install(TARGETS quadsim_planner quadsim_planner_map quadsim_planner_search
-                quadsim_planner_trajectory quadsim_planner_optimize quadsim_planner_manager
-                quadsim_lbfgspp
+set(QUADSIM_INSTALLED_TARGETS quadsim_planner quadsim_planner_map quadsim_planner_search
+    quadsim_planner_trajectory quadsim_planner_optimize quadsim_planner_manager quadsim_lbfgspp)
+if(QUADSIM_BUILD_SIM)
+  list(APPEND QUADSIM_INSTALLED_TARGETS quadsim_sim quadsim_render quadsim_worlds
+       quadsim_controllers quadsim_mujoco)
+  foreach(room controllers worlds render sim)
+    install(DIRECTORY ${room}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/quadsim/${room}
+            FILES_MATCHING PATTERN "*.hpp")
+  endforeach()
+  # what sim::dataDirectory() finds when the source tree is gone
+  install(DIRECTORY models configs DESTINATION ${CMAKE_INSTALL_DATADIR}/quadsim)
+  install(DIRECTORY worlds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/quadsim/worlds
+          FILES_MATCHING PATTERN "*.yaml")
+  install(TARGETS quadsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+install(TARGETS ${QUADSIM_INSTALLED_TARGETS}
         EXPORT quadsimTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

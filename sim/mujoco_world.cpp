@@ -1,7 +1,9 @@
 #include "sim/mujoco_world.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <numbers>
 #include <stdexcept>
 
@@ -12,10 +14,21 @@
 #ifndef QUADSIM_SOURCE_DIR
 #define QUADSIM_SOURCE_DIR "."
 #endif
+#ifndef QUADSIM_INSTALL_DATADIR
+#define QUADSIM_INSTALL_DATADIR "/usr/local/share/quadsim"
+#endif
 
 namespace quadsim::sim {
 
-std::string defaultModelPath() { return std::string(QUADSIM_SOURCE_DIR) + "/models/quadrotor.xml"; }
+std::string dataDirectory() {
+  if (const char* env = std::getenv("QUADSIM_DATA_DIR"); env && *env) return env;
+  std::error_code ec;
+  if (std::filesystem::exists(std::string(QUADSIM_SOURCE_DIR) + "/models/quadrotor.xml", ec))
+    return QUADSIM_SOURCE_DIR;
+  return QUADSIM_INSTALL_DATADIR;
+}
+
+std::string defaultModelPath() { return dataDirectory() + "/models/quadrotor.xml"; }
 
 void checkVehicleModel(const std::string& path, bool video) {
   std::string problem;

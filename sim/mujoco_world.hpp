@@ -14,7 +14,12 @@
 
 namespace quadsim::sim {
 
-/// Default path of the vehicle model (the repository's models/quadrotor.xml).
+/// Where the models, worlds and configs are: $QUADSIM_DATA_DIR when set, else the source tree
+/// this library was built from while it is there, else the installed data directory
+/// (PREFIX/share/quadsim).
+std::string dataDirectory();
+
+/// Default path of the vehicle model: dataDirectory()/models/quadrotor.xml.
 std::string defaultModelPath();
 
 /// Checks that the vehicle model at `path` can fly: it compiles (composed with an empty world),

@@ -16,6 +16,7 @@
 #include "sim/cli_args.hpp"
 #include "sim/config.hpp"
 #include "sim/gnuplot.hpp"
+#include "sim/mujoco_world.hpp"
 #include "sim/outputs.hpp"
 #include "worlds/clearance.hpp"
 #include "worlds/forest.hpp"
@@ -298,7 +299,7 @@ void writeTablesPlot(const TablesOptions& o, const std::vector<std::string>& pla
 
 int runTables(const TablesOptions& options, const std::string& self) {
   TablesOptions o = options;
-  if (o.world.empty()) o.world = std::string(QUADSIM_SOURCE_DIR) + "/worlds/table1_forest.yaml";
+  if (o.world.empty()) o.world = dataDirectory() + "/worlds/table1_forest.yaml";
   // every input checked before anything is written
   const std::vector<std::string> planners = parsePlannerList(o.planners);
   const auto [first, last] = parseSeedRange(o.seeds);
