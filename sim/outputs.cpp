@@ -91,23 +91,9 @@ void makeDirectory(const std::string& dir) {
   if (ec) throw worlds::InputError(dir + ": cannot create directory: " + ec.message());
 }
 
-std::string sourceCommit() {
-  const auto run = [](const std::string& cmd) {
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return std::string();
-    std::string out;
-    char buf[256];
-    while (std::fgets(buf, sizeof(buf), p)) out += buf;
-    pclose(p);
-    return out;
-  };
-  const std::string git = std::string("git -C '") + QUADSIM_SOURCE_DIR + "' ";
-  std::string hash = run(git + "rev-parse --short HEAD 2>/dev/null");
-  hash.erase(std::remove(hash.begin(), hash.end(), '\n'), hash.end());
-  if (hash.empty()) return "unknown";
-  const std::string changes = run(git + "status --porcelain --untracked-files=no 2>/dev/null");
-  return changes.empty() ? hash : hash + "+dirty";
-}
+extern const char* const kBuildCommit;  // build_commit.cpp, generated at every build
+
+std::string sourceCommit() { return kBuildCommit; }
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0;

@@ -23,8 +23,8 @@ nlohmann::json summaryJson(const FlightResult& result, const RunInfo& info);
 /// Wall-clock figures of a flight (kept out of summary.json).
 nlohmann::json timingJson(const FlightResult& result);
 
-/// The source tree's commit (git rev-parse --short HEAD, "+dirty" with uncommitted changes),
-/// or "unknown" outside a git checkout.
+/// The commit this program was built from: the source tree's short hash at build time, "+dirty"
+/// when tracked files differed from it, "unknown" when built outside a git checkout.
 std::string sourceCommit();
 
 /// Creates `dir` and its parents. Throws worlds::InputError naming it when that fails.

@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
+#include <string>
+
 namespace quadsim::sim {
 namespace {
 
@@ -25,6 +29,23 @@ TEST(Outputs, MedianAndPercentilesInterpolateBetweenOrderStatistics) {
   // out of [0, 100]: the ends
   EXPECT_DOUBLE_EQ(percentile({1, 2, 3}, -5), 1.0);
   EXPECT_DOUBLE_EQ(percentile({1, 2, 3}, 150), 3.0);
+}
+
+}  // namespace
+}  // namespace quadsim::sim
+
+namespace quadsim::sim {
+namespace {
+
+TEST(Outputs, TheCommitIsTheBuildsShortHashOrUnknown) {
+  const std::string c = sourceCommit();
+  if (c == "unknown") GTEST_SKIP() << "built outside a git checkout";
+  const std::string hash = c.substr(0, c.find('+'));
+  EXPECT_GE(hash.size(), 4u) << c;
+  EXPECT_TRUE(std::all_of(hash.begin(), hash.end(),
+                          [](char ch) { return std::isxdigit(static_cast<unsigned char>(ch)); }))
+      << c;
+  EXPECT_TRUE(c.size() == hash.size() || c.substr(hash.size()) == "+dirty") << c;
 }
 
 }  // namespace
