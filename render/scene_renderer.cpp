@@ -95,9 +95,9 @@ SceneRenderer::SceneRenderer(mjModel* model, int width, int height, int max_over
   mjr_defaultContext(&context_);
   mjv_makeScene(model_, &scene_, model_->ngeom + max_overlay_geoms + 100);
   // text scaled to the image: 150 % from 720 rows, 200 % from 1000
-  mjr_makeContext(model_, &context_,
-                  height >= 1000 ? mjFONTSCALE_200
-                                 : (height >= 700 ? mjFONTSCALE_150 : mjFONTSCALE_100));
+  mjr_makeContext(
+      model_, &context_,
+      height >= 1000 ? mjFONTSCALE_200 : (height >= 700 ? mjFONTSCALE_150 : mjFONTSCALE_100));
   mjr_setBuffer(mjFB_OFFSCREEN, &context_);
   if (context_.currentBuffer != mjFB_OFFSCREEN || context_.offWidth < width ||
       context_.offHeight < height)
@@ -138,10 +138,9 @@ void SceneRenderer::render(mjData* data, const View& view, const std::vector<Pol
   mjv_updateScene(model_, data, &option_, nullptr, &camera_, mjCAT_ALL, &scene_);
   if (view.see_through_to) {
     // the world's geoms between the camera's eye and the point: drawn translucent
-    const Eigen::Vector3d eye(
-        (scene_.camera[0].pos[0] + scene_.camera[1].pos[0]) / 2,
-        (scene_.camera[0].pos[1] + scene_.camera[1].pos[1]) / 2,
-        (scene_.camera[0].pos[2] + scene_.camera[1].pos[2]) / 2);
+    const Eigen::Vector3d eye((scene_.camera[0].pos[0] + scene_.camera[1].pos[0]) / 2,
+                              (scene_.camera[0].pos[1] + scene_.camera[1].pos[1]) / 2,
+                              (scene_.camera[0].pos[2] + scene_.camera[1].pos[2]) / 2);
     const Eigen::Vector3d& target = *view.see_through_to;
     for (int i = 0; i < scene_.ngeom; ++i) {
       mjvGeom& g = scene_.geoms[i];
@@ -174,8 +173,7 @@ void SceneRenderer::render(mjData* data, const View& view, const std::vector<Pol
       std::min<int>(boxes.size(), std::min(max_overlay_geoms_ / 2, scene_.maxgeom - scene_.ngeom));
   for (int b = 0; b < box_budget; ++b) {
     mjvGeom* g = scene_.geoms + scene_.ngeom;
-    const mjtNum size[3] = {boxes[b].half_size.x(), boxes[b].half_size.y(),
-                            boxes[b].half_size.z()};
+    const mjtNum size[3] = {boxes[b].half_size.x(), boxes[b].half_size.y(), boxes[b].half_size.z()};
     const mjtNum pos[3] = {boxes[b].center.x(), boxes[b].center.y(), boxes[b].center.z()};
     mjv_initGeom(g, mjGEOM_BOX, size, pos, nullptr, kBoxRgba.data());
     g->category = mjCAT_DECOR;

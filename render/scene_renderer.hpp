@@ -25,7 +25,7 @@ inline constexpr std::array<float, 4> kBoxRgba{0.85f, 0.2f, 0.2f, 0.55f};
 
 /// An axis-aligned box drawn into the scene (voxels, or a column of them).
 struct Box {
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();                ///< m, world frame
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();             ///< m, world frame
   Eigen::Vector3d half_size = Eigen::Vector3d::Constant(0.05);  ///< m, per axis
 };
 

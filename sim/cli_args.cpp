@@ -108,11 +108,10 @@ std::vector<double> parseDensityList(const std::string& text, const std::string&
     } catch (const std::exception&) {
       used = 0;
     }
-    const bool plain = !item.empty() && (std::isdigit(static_cast<unsigned char>(item[0])) ||
-                                         item[0] == '.');
+    const bool plain =
+        !item.empty() && (std::isdigit(static_cast<unsigned char>(item[0])) || item[0] == '.');
     if (!plain || used != item.size() || !std::isfinite(d))
-      throw worlds::InputError(flag + ": expected densities like 0.1,0.2,0.3 (got '" + text +
-                               "')");
+      throw worlds::InputError(flag + ": expected densities like 0.1,0.2,0.3 (got '" + text + "')");
     checkForestDensity(d, flag);
     if (std::find(out.begin(), out.end(), d) != out.end())
       throw worlds::InputError(flag + ": " + item + " is given twice");

@@ -96,8 +96,9 @@ std::vector<Field> fields(Config& c) {
                      "m/s, landed below this speed on the ground"));
   f.push_back(number("loop.extra_time_s", &l.extra_time_s, 1, 3600,
                      "s beyond the planned flight before a timeout"));
-  f.push_back(number("loop.max_hold_s", &l.max_hold_s, 0, 3600,
-                     "s held in one stop with no plan before the mission ends as no_plan (0: off)"));
+  f.push_back(
+      number("loop.max_hold_s", &l.max_hold_s, 0, 3600,
+             "s held in one stop with no plan before the mission ends as no_plan (0: off)"));
   f.push_back(number("loop.bounds_margin_m", &l.bounds_margin_m, 0, 5,
                      "m the planner keeps the vehicle inside the world's bounds"));
   f.push_back(number("loop.safety.max_tilt_deg", &l.safety.max_tilt_deg, 10, 90,

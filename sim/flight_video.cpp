@@ -33,7 +33,8 @@ std::vector<render::Polyline> pathOverlays(const FrameContext& f, double scale,
   std::vector<render::Polyline> out;
   out.push_back(render::Polyline{*f.reference_path, kReferenceRgba, 0.015 * scale});
   if (f.local_paths)
-    for (const auto& p : *f.local_paths) out.push_back(render::Polyline{p, kLocalRgba, 0.018 * scale});
+    for (const auto& p : *f.local_paths)
+      out.push_back(render::Polyline{p, kLocalRgba, 0.018 * scale});
   if (f.guide_paths)
     for (size_t i = 0; i < f.guide_paths->size(); ++i) {
       Rgba rgba = kGuideRgba;
@@ -53,8 +54,8 @@ namespace {
 // the start (where the vehicle rests) and the goal, as spheres of `radius`
 std::vector<render::Marker> startGoalMarks(const worlds::World& world, double radius) {
   std::vector<render::Marker> marks;
-  marks.push_back(render::Marker{world.start_position + Eigen::Vector3d(0, 0, radius), radius,
-                                 kStartRgba});
+  marks.push_back(
+      render::Marker{world.start_position + Eigen::Vector3d(0, 0, radius), radius, kStartRgba});
   if (world.goal) marks.push_back(render::Marker{*world.goal, radius, kGoalRgba});
   return marks;
 }
@@ -88,8 +89,8 @@ std::vector<planner::map::Index> occupiedCells(const planner::map::VoxelMap& map
 // of them as one box, at most `limit` (a pillar's side is a few dozen columns instead of a
 // thousand voxels: far fewer geoms to draw)
 std::vector<render::Box> columnBoxes(const std::vector<planner::map::Index>& sorted,
-                                     const planner::map::VoxelMap& map,
-                                     const Eigen::Vector3d& here, double radius, size_t limit) {
+                                     const planner::map::VoxelMap& map, const Eigen::Vector3d& here,
+                                     double radius, size_t limit) {
   std::vector<planner::map::Index> cells;
   const double r2 = radius * radius, res = map.resolution();
   for (const planner::map::Index& i : sorted)
@@ -101,8 +102,8 @@ std::vector<render::Box> columnBoxes(const std::vector<planner::map::Index>& sor
            cells[j + 1].y() == cells[i].y() && cells[j + 1].z() == cells[j].z() + 1)
       ++j;
     const Eigen::Vector3d lo = map.centerOf(cells[i]), hi = map.centerOf(cells[j]);
-    boxes.push_back(render::Box{(lo + hi) / 2, Eigen::Vector3d(res / 2, res / 2,
-                                                                (hi.z() - lo.z() + res) / 2)});
+    boxes.push_back(
+        render::Box{(lo + hi) / 2, Eigen::Vector3d(res / 2, res / 2, (hi.z() - lo.z() + res) / 2)});
     i = j + 1;
   }
   return boxes;
@@ -181,8 +182,8 @@ void drawLegend(render::SceneRenderer& r, bool autonomous, bool map) {
     const int y = top - pad - static_cast<int>(i + 1) * line_h + 4;
     const int sh = rows[i].mark ? r.textHeight() - 2 : std::max(3, r.textHeight() / 4);
     const Rgba opaque{rows[i].rgba[0], rows[i].rgba[1], rows[i].rgba[2], 1.0f};
-    r.rectangle(10 + pad, y + (r.textHeight() - sh) / 2,
-                rows[i].mark ? r.textHeight() - 2 : swatch, sh, opaque);
+    r.rectangle(10 + pad, y + (r.textHeight() - sh) / 2, rows[i].mark ? r.textHeight() - 2 : swatch,
+                sh, opaque);
     r.text(10 + 2 * pad + swatch, y, rows[i].what, kTextRgb);
   }
 }

@@ -324,8 +324,8 @@ Command tablesCommand(CLI::App& app) {
 
 Command reportCommand(CLI::App& app) {
   auto o = std::make_shared<sim::ReportOptions>();
-  CLI::App* c = app.add_subcommand(
-      "report", "figures (PNG, SVG) of a flight, sweep or density-sweep folder");
+  CLI::App* c =
+      app.add_subcommand("report", "figures (PNG, SVG) of a flight, sweep or density-sweep folder");
   c->add_option("dir", o->dir, "the folder: fly --out, sweep --out, or a replay folder")
       ->required();
   c->add_option("--out", o->out, "where the figures go (default: DIR/report)");

@@ -72,8 +72,7 @@ std::vector<Sample> readTimeline(const fs::path& path) {
   for (std::string n; std::getline(hs, n, ',');) names.push_back(n);
   const auto column = [&](const std::string& name) {
     const auto it = std::find(names.begin(), names.end(), name);
-    if (it == names.end())
-      throw worlds::InputError(path.string() + ":1: no column '" + name + "'");
+    if (it == names.end()) throw worlds::InputError(path.string() + ":1: no column '" + name + "'");
     return static_cast<size_t>(it - names.begin());
   };
   const size_t t = column("t"), vx = column("vx"), vy = column("vy"), vz = column("vz"),
@@ -89,14 +88,14 @@ std::vector<Sample> readTimeline(const fs::path& path) {
       char* end = nullptr;
       const double x = std::strtod(cell.c_str(), &end);
       v.push_back(end != cell.c_str() && *end == '\0' ? x
-                                                       : std::numeric_limits<double>::quiet_NaN());
+                                                      : std::numeric_limits<double>::quiet_NaN());
     }
     if (v.size() != names.size() || !std::isfinite(v[t]))
       throw worlds::InputError(path.string() + ":" + std::to_string(number) +
                                ": not a timeline row (" + std::to_string(names.size()) +
                                " columns, a time first)");
-    rows.push_back({v[t], std::sqrt(v[vx] * v[vx] + v[vy] * v[vy] + v[vz] * v[vz]), v[err],
-                    v[clr]});
+    rows.push_back(
+        {v[t], std::sqrt(v[vx] * v[vx] + v[vy] * v[vy] + v[vz] * v[vz]), v[err], v[clr]});
   }
   if (rows.empty()) throw worlds::InputError(path.string() + ": no rows");
   return rows;
@@ -121,16 +120,17 @@ std::string flightFigure(const fs::path& dir, const fs::path& out) {
     std::ofstream f(dat);
     f << "# t_s speed_mps tracking_error_m clearance_m\n";
     for (const Sample& s : rows)
-      f << text(s.t) << ' ' << text(s.speed) << ' ' << text(s.tracking) << ' '
-        << text(s.clearance) << '\n';
+      f << text(s.t) << ' ' << text(s.speed) << ' ' << text(s.tracking) << ' ' << text(s.clearance)
+        << '\n';
   }
   std::ostringstream gp;
   const std::string world = summary.value("world", std::string("flight"));
   const std::string planner = summary.value("planner", std::string());
   const bool success = summary.value("success", false);
   gp << "set multiplot layout 3,1 title "
-     << gnuplotQuoted(world + (planner.empty() ? "" : " (" + planner + ")") + ": " +
-                      (success ? "success" : summary.value("failure_reason", std::string("failed"))))
+     << gnuplotQuoted(
+            world + (planner.empty() ? "" : " (" + planner + ")") + ": " +
+            (success ? "success" : summary.value("failure_reason", std::string("failed"))))
      << "\nset grid\nset key top right\nset xrange [" << text(rows.front().t) << ":"
      << text(rows.back().t) << "]\nset lmargin 10\n";
   for (const auto& [t, kind] : marks)
@@ -176,8 +176,8 @@ std::string boxplots(const std::vector<std::string>& planners,
   }
   gp << "set xtics (" << xtics.str() << ")\nset xrange [-0.6:" << planners.size() - 0.4 << "]\n"
      << "set style data boxplot\nset style boxplot outliers pointtype 7\nset pointsize 0.3\n"
-     << "set style fill solid 0.5 border -1\nset boxwidth 0.5\nset ylabel "
-     << gnuplotQuoted(what) << "\n";
+     << "set style fill solid 0.5 border -1\nset boxwidth 0.5\nset ylabel " << gnuplotQuoted(what)
+     << "\n";
   if (plots.empty())
     gp << "unset logscale y\nset yrange [0:1]\nset label 1 'none' at graph 0.5, graph 0.5 center\n"
        << "plot 2 notitle\nunset label 1\n";
@@ -209,8 +209,8 @@ std::vector<std::string> sweepFigures(const fs::path& dir, const fs::path& out) 
       const json& b = sweep["results"].at(planners[k]);
       f << k << ' ' << b.at("success_rate").get<double>() << ' '
         << b.at("success_rate_ci95")[0].get<double>() << ' '
-        << b.at("success_rate_ci95")[1].get<double>() << ' ' << b.at("successes").get<int>()
-        << ' ' << b.at("runs").get<int>() << '\n';
+        << b.at("success_rate_ci95")[1].get<double>() << ' ' << b.at("successes").get<int>() << ' '
+        << b.at("runs").get<int>() << '\n';
     }
     std::ostringstream gp, xtics;
     for (size_t k = 0; k < planners.size(); ++k)
@@ -297,17 +297,17 @@ std::string densityFigure(const fs::path& dir, const fs::path& out) {
     const fs::path file = out / "data" / ("density_" + std::to_string(k) + ".dat");
     std::ofstream f(file);
     for (const json* r : rows[planners[k]])
-      f << text(r->at("density").get<double>()) << ' ' << r->at("success_rate").get<double>()
-        << ' ' << r->at("success_rate_ci95")[0].get<double>() << ' '
+      f << text(r->at("density").get<double>()) << ' ' << r->at("success_rate").get<double>() << ' '
+        << r->at("success_rate_ci95")[0].get<double>() << ' '
         << r->at("success_rate_ci95")[1].get<double>() << '\n';
     const std::string q = gnuplotQuoted(file.string());
     plots += (plots.empty() ? "" : ", ") + q + " using 1:2 with linespoints lw 2 pt 7 lc rgb '" +
              colour(k) + "' title " + gnuplotQuoted(planners[k]) + ", " + q +
              " using 1:2:3:4 with yerrorbars lc rgb '" + colour(k) + "' pt 0 notitle";
   }
-  gp << "set title " << gnuplotQuoted("Success rate against forest density, seeds " +
-                                      d.value("seeds", std::string("?")) +
-                                      " (Wilson 95 % intervals)")
+  gp << "set title "
+     << gnuplotQuoted("Success rate against forest density, seeds " +
+                      d.value("seeds", std::string("?")) + " (Wilson 95 % intervals)")
      << "\nset xlabel 'pillars per m²'\nset ylabel 'success rate'\nset yrange [0:1.05]\n"
      << "set offsets graph 0.05, graph 0.05, 0, 0\nset grid\nset key bottom left\nplot " << plots
      << "\n";

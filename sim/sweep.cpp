@@ -120,8 +120,8 @@ json statistics(const std::vector<json>& runs, const std::vector<std::string>& p
     for (const char* c : kColumns) block[std::string(c) + "_median_of_runs"] = median(values[c]);
     // safety beside the medians: the close passes and the low tail of the minimum clearance
     const std::vector<double>& clearance = values["min_clearance_m"];
-    block["close_passes"] = std::count_if(clearance.begin(), clearance.end(),
-                                          [](double c) { return c < kClosePassM; });
+    block["close_passes"] =
+        std::count_if(clearance.begin(), clearance.end(), [](double c) { return c < kClosePassM; });
     block["close_pass_m"] = kClosePassM;
     block["min_clearance_m_p5_of_runs"] = percentile(clearance, 5);
     block["optimize_ms_per_replan"] = per_replan;
@@ -369,30 +369,30 @@ int runDensitySweeps(const SweepOptions& o, const std::string& self) {
     one.densities.clear();
     one.density = d;
     one.out = (out / densityDirName(d)).string();
-    if (!o.quiet) std::fprintf(stderr, "[sweep] density %.2f pillars/m² in %s\n", d, one.out.c_str());
+    if (!o.quiet)
+      std::fprintf(stderr, "[sweep] density %.2f pillars/m² in %s\n", d, one.out.c_str());
     status = std::max(status, runSweep(one, self));
     const json sweep = json::parse(readText(fs::path(one.out) / "sweep.json"));
     for (const auto& [planner, b] : sweep.at("results").items())
-      rows.push_back({{"density", d},
-                      {"planner", planner},
-                      {"runs", b.at("runs")},
-                      {"successes", b.at("successes")},
-                      {"success_rate", b.at("success_rate")},
-                      {"success_rate_ci95", b.at("success_rate_ci95")},
-                      {"collisions", b.at("collisions")},
-                      {"envelope_touches", b.at("envelope_touches")},
-                      {"avg_mission_speed_mps_median_of_runs",
-                       b.at("avg_mission_speed_mps_median_of_runs")},
-                      {"sweep", one.out}});
+      rows.push_back(
+          {{"density", d},
+           {"planner", planner},
+           {"runs", b.at("runs")},
+           {"successes", b.at("successes")},
+           {"success_rate", b.at("success_rate")},
+           {"success_rate_ci95", b.at("success_rate_ci95")},
+           {"collisions", b.at("collisions")},
+           {"envelope_touches", b.at("envelope_touches")},
+           {"avg_mission_speed_mps_median_of_runs", b.at("avg_mission_speed_mps_median_of_runs")},
+           {"sweep", one.out}});
   }
-  writeJson((out / "densities.json").string(),
-            {{"type", o.type},
-             {"densities", densities},
-             {"seeds", o.seeds},
-             {"planners", parsePlannerList(o.planner)},
-             {"commit", sourceCommit()},
-             {"ci_method", "Wilson score interval"},
-             {"results", rows}});
+  writeJson((out / "densities.json").string(), {{"type", o.type},
+                                                {"densities", densities},
+                                                {"seeds", o.seeds},
+                                                {"planners", parsePlannerList(o.planner)},
+                                                {"commit", sourceCommit()},
+                                                {"ci_method", "Wilson score interval"},
+                                                {"results", rows}});
   std::printf("success against density in %s\n", (out / "densities.json").c_str());
   return status;
 }

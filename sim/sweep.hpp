@@ -19,11 +19,11 @@ struct SweepOptions {
   /// "0.1,0.2,0.3": one sweep per density in DIR/density_D, and DIR/densities.json ("": only
   /// `density`)
   std::string densities;
-  std::string shard;              ///< "K/N": every N-th seed of the list from the K-th ("": all)
-  int jobs = 1;                   ///< flights at once, as child processes of this program
-  bool resume = false;            ///< skip the runs already in DIR/runs.jsonl, add the rest
-  bool force = false;             ///< replace an earlier sweep in DIR
-  bool quiet = false;             ///< no progress line
+  std::string shard;    ///< "K/N": every N-th seed of the list from the K-th ("": all)
+  int jobs = 1;         ///< flights at once, as child processes of this program
+  bool resume = false;  ///< skip the runs already in DIR/runs.jsonl, add the rest
+  bool force = false;   ///< replace an earlier sweep in DIR
+  bool quiet = false;   ///< no progress line
 };
 
 /// Checks every option (worlds::InputError before anything is written: an earlier sweep in

@@ -105,14 +105,15 @@ inline DecodedFrame decodeFrame(const std::string& path, long index) {
   VideoReader reader(path);
   const AVFrame* frame = nullptr;
   for (long k = 0; k <= index; ++k)
-    if (!(frame = reader.next())) throw std::runtime_error(path + ": no frame " + std::to_string(index));
+    if (!(frame = reader.next()))
+      throw std::runtime_error(path + ": no frame " + std::to_string(index));
   DecodedFrame out;
   out.width = frame->width;
   out.height = frame->height;
   out.rgb.resize(static_cast<size_t>(out.width) * out.height * 3);
-  SwsContext* sws = sws_getContext(out.width, out.height, static_cast<AVPixelFormat>(frame->format),
-                                   out.width, out.height, AV_PIX_FMT_RGB24, SWS_POINT, nullptr,
-                                   nullptr, nullptr);
+  SwsContext* sws =
+      sws_getContext(out.width, out.height, static_cast<AVPixelFormat>(frame->format), out.width,
+                     out.height, AV_PIX_FMT_RGB24, SWS_POINT, nullptr, nullptr, nullptr);
   std::uint8_t* dst[1] = {out.rgb.data()};
   const int stride[1] = {out.width * 3};
   sws_scale(sws, frame->data, frame->linesize, 0, out.height, dst, stride);

@@ -555,8 +555,7 @@ TEST_F(Cli, ReportDrawsFiguresOfAFlightASweepAndADensitySweep) {
     EXPECT_FALSE(fs::exists(none)) << bad;
   }
   const fs::path d = dir_ / "densities";
-  const CliRun s =
-      quadsim("sweep --seeds 1-1 --densities 0.1,0.12 --quiet --out " + d.string());
+  const CliRun s = quadsim("sweep --seeds 1-1 --densities 0.1,0.12 --quiet --out " + d.string());
   ASSERT_EQ(s.code, 0) << s.output;
   const std::string densities = readFile(d / "densities.json");
   EXPECT_NE(densities.find("\"density\": 0.12"), std::string::npos) << densities;

@@ -77,9 +77,10 @@ render::testing::DecodedFrame hoverFrame(const worlds::World& world, const std::
 TEST(FlightVideo, TheDisplayOfTimeSpeedAndStateSitsTopLeftOnly) {
   const worlds::World world =
       worlds::loadWorld(std::string(QUADSIM_SOURCE_DIR) + "/worlds/default.yaml");
-  const auto with = hoverFrame(world, "quadsim_hud_on.mp4", [](VideoConfig&) {}, 10);
-  const auto without =
-      hoverFrame(world, "quadsim_hud_off.mp4", [](VideoConfig& v) { v.hud = false; }, 10);
+  const auto with = hoverFrame(
+      world, "quadsim_hud_on.mp4", [](VideoConfig&) {}, 10);
+  const auto without = hoverFrame(
+      world, "quadsim_hud_off.mp4", [](VideoConfig& v) { v.hud = false; }, 10);
   // the panel's corner is darkened and written on; the rest of the frame is the same picture
   EXPECT_GT(meanDifference(with, without, 12, 12, 80, 40), 10.0);
   EXPECT_LT(meanDifference(with, without, 0, 100, 320, 180), 1.0);
@@ -96,7 +97,8 @@ cylinders:
   - {center: [-1.0, 0], radius: 0.25, z_max: 3}
 )",
                                                  "pillar_behind.yaml");
-  const auto through = hoverFrame(world, "quadsim_see_through.mp4", [](VideoConfig&) {}, 10);
+  const auto through = hoverFrame(
+      world, "quadsim_see_through.mp4", [](VideoConfig&) {}, 10);
   const auto solid = hoverFrame(
       world, "quadsim_solid.mp4", [](VideoConfig& v) { v.see_through = false; }, 10);
   // the middle of the image, where the pillar hides the vehicle unless it is translucent

@@ -42,9 +42,9 @@ TEST(Outputs, TheCommitIsTheBuildsShortHashOrUnknown) {
   if (c == "unknown") GTEST_SKIP() << "built outside a git checkout";
   const std::string hash = c.substr(0, c.find('+'));
   EXPECT_GE(hash.size(), 4u) << c;
-  EXPECT_TRUE(std::all_of(hash.begin(), hash.end(),
-                          [](char ch) { return std::isxdigit(static_cast<unsigned char>(ch)); }))
-      << c;
+  EXPECT_TRUE(std::all_of(hash.begin(), hash.end(), [](char ch) {
+    return std::isxdigit(static_cast<unsigned char>(ch));
+  })) << c;
   EXPECT_TRUE(c.size() == hash.size() || c.substr(hash.size()) == "+dirty") << c;
 }
 

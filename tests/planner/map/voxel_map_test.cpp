@@ -482,14 +482,15 @@ TEST(VoxelMap, ForEachOccupiedVisitsEachOccupiedVoxelOfTheWindowOnce) {
   };
   const auto scatter = [&] {
     for (int k = 0; k < 400; ++k) {
-      const Index i = map.windowOrigin() +
-                      Index(next(map.windowSize().x()), next(map.windowSize().y()),
-                            next(map.windowSize().z()));
+      const Index i =
+          map.windowOrigin() +
+          Index(next(map.windowSize().x()), next(map.windowSize().y()), next(map.windowSize().z()));
       map.setState(i, next(3) ? Occupancy::kOccupied : Occupancy::kFree);
     }
   };
   scatter();
-  for (const Eigen::Vector3d& to : {Eigen::Vector3d(1.3, -0.7, 0.8), Eigen::Vector3d(2.9, 0.4, 1.1)}) {
+  for (const Eigen::Vector3d& to :
+       {Eigen::Vector3d(1.3, -0.7, 0.8), Eigen::Vector3d(2.9, 0.4, 1.1)}) {
     ASSERT_TRUE(map.recenter(to));
     scatter();
     std::set<std::array<int, 3>> expected, seen;
