@@ -306,6 +306,7 @@ class Flight {
   std::unique_ptr<Reference> held_;  // hold or emergency references created on the way
   const Reference* active_ = nullptr;
   double phase_start_ = 0, hover_until_ = 0, slow_on_ground_since_ = -1, landed_time_ = -1;
+  double on_ground_since_ = -1;  // s: since when the legs touch the ground without a break
   double takeoff_time_ = -1;
   double held_since_ = -1;  // s: start of the current stop of the autonomous mission, -1: none
   bool mission_done_ = false, emergency_ = false;
@@ -571,14 +572,23 @@ void Flight::advanceStateMachine(double t, const State& st, double tracking_erro
         enter(FlightState::kLand, t, "emergency hover finished", held_.get());
         break;
       }
+      // touched down: on the ground and slow for 0.3 s, or on the ground for 1 s whatever the
+      // speed estimate says (a noisy estimate may never read slow for long: the vehicle would
+      // sit on its legs with the motors on)
+      if (mw_.legsOnGround()) {
+        if (on_ground_since_ < 0) on_ground_since_ = t;
+      } else {
+        on_ground_since_ = -1;
+      }
       if (slow_on_ground) {
         if (slow_on_ground_since_ < 0) slow_on_ground_since_ = t;
-        if (t - slow_on_ground_since_ >= 0.3) {
-          enter(FlightState::kLanded, t, "touched down", nullptr);
-          landed_time_ = t;
-        }
       } else {
         slow_on_ground_since_ = -1;
+      }
+      if ((slow_on_ground_since_ >= 0 && t - slow_on_ground_since_ >= 0.3) ||
+          (on_ground_since_ >= 0 && t - on_ground_since_ >= 1.0)) {
+        enter(FlightState::kLanded, t, "touched down", nullptr);
+        landed_time_ = t;
       }
       break;
     case FlightState::kLanded:

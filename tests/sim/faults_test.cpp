@@ -193,6 +193,23 @@ TEST(Faults, ABiasedPositionEstimateStillLands) {
   EXPECT_GT(continued, 0);
 }
 
+TEST(Faults, ANoisySpeedEstimateStillTouchesDown) {
+  // 0.2 m/s of noise per axis: the estimated speed is seldom below loop.landed_speed_mps
+  // (0.1 m/s) for 0.3 s, so touchdown also counts a second on the legs
+  FlightSetup s = hover(1);
+  s.config.faults.estimate.velocity_noise_mps = 0.2;
+  const FlightResult r = fly(s);
+  ASSERT_TRUE(r.success) << toString(r.failure_reason);
+  double land = -1, landed = -1;
+  for (const controllers::FlightEvent& e : r.events) {
+    if (e.to == controllers::FlightState::kLand) land = e.time;
+    if (e.to == controllers::FlightState::kLanded) landed = e.time;
+  }
+  ASSERT_GT(land, 0);
+  ASSERT_GT(landed, land);
+  EXPECT_LT(landed - land, 15.0);
+}
+
 TEST(Faults, AMotorAt80PercentIsCompensatedAndADeadOneIsNot) {
   FlightSetup s = hover(8);  // the mission phase: 5.0-13.0 s
   s.config.faults.motor_index = 1;
