@@ -63,7 +63,8 @@ struct VideoConfig {
   double draw_map_radius_m = 8.0;  ///< m, voxels within this distance of the vehicle are drawn
   double draw_map_min_z_m = 0.15;  ///< m, voxels lower than this (the ground) are not drawn
   double guide_fade_s = 3.0;       ///< s, a guide path fades out over this long after its replan
-  bool hud = true;  ///< the time, speed, flight state and planner outcome in a corner
+  /// the time, speed, flight state and planner outcome in a corner (refreshed at 10 Hz)
+  bool hud = true;
   /// obstacles between the chase camera and the vehicle drawn translucent
   bool see_through = true;
 };

@@ -115,8 +115,10 @@ std::string fixed(double v, int digits) {
   return text;
 }
 
-// lines of text on a dark panel, its top-left corner at (x, top)
-void drawPanel(render::SceneRenderer& r, int x, int top, const std::vector<std::string>& lines) {
+// lines of text on a dark panel, its top-left corner at (x, top); returns the panel's rectangle
+// (x, y, w, h, origin bottom-left)
+std::array<int, 4> drawPanel(render::SceneRenderer& r, int x, int top,
+                             const std::vector<std::string>& lines) {
   const int line_h = r.textHeight() + 4, pad = r.textHeight() / 2;
   int w = 0;
   for (const std::string& l : lines) w = std::max(w, r.textWidth(l));
@@ -124,10 +126,11 @@ void drawPanel(render::SceneRenderer& r, int x, int top, const std::vector<std::
   r.rectangle(x, top - h, w + 2 * pad, h, kPanelRgba);
   for (size_t i = 0; i < lines.size(); ++i)
     r.text(x + pad, top - pad - static_cast<int>(i + 1) * line_h + 2, lines[i], kTextRgb);
+  return {x, top - h, w + 2 * pad, h};
 }
 
-// the time, speed, flight state and the planner's last outcome, top left
-void drawHud(render::SceneRenderer& r, const FrameContext& f) {
+// the time, speed, flight state and the planner's last outcome, top left; returns its rectangle
+std::array<int, 4> drawHud(render::SceneRenderer& r, const FrameContext& f) {
   std::vector<std::string> lines{
       "t " + fixed(f.time, 1) + " s   " + fixed(f.world->state().velocity.norm(), 2) + " m/s",
       std::string("state ") + controllers::toString(f.state)};
@@ -138,7 +141,25 @@ void drawHud(render::SceneRenderer& r, const FrameContext& f) {
                               fixed(f.time - f.planner_outcome_time, 1) + " s ago");
     lines.push_back("local replans " + std::to_string(f.local_paths->size()));
   }
-  drawPanel(r, 10, r.height() - 10, lines);
+  return drawPanel(r, 10, r.height() - 10, lines);
+}
+
+// copies the rectangle (x, y, w, h; origin bottom-left) between an image and a patch of it
+void copyRect(const render::Image& from, const std::array<int, 4>& rect, render::Image& patch) {
+  const auto [x, y, w, h] = rect;
+  patch.width = w;
+  patch.height = h;
+  patch.rgb.resize(static_cast<size_t>(w) * h * 3);
+  for (int row = 0; row < h; ++row)
+    std::copy_n(
+        from.rgb.data() + (static_cast<size_t>(from.height - y - h + row) * from.width + x) * 3,
+        static_cast<size_t>(w) * 3, patch.rgb.data() + static_cast<size_t>(row) * w * 3);
+}
+void pasteRect(const render::Image& patch, const std::array<int, 4>& rect, render::Image& to) {
+  const auto [x, y, w, h] = rect;
+  for (int row = 0; row < h; ++row)
+    std::copy_n(patch.rgb.data() + static_cast<size_t>(row) * w * 3, static_cast<size_t>(w) * 3,
+                to.rgb.data() + (static_cast<size_t>(to.height - y - h + row) * to.width + x) * 3);
 }
 
 // a bar of a round length in metres, at most max_px long, its lower-left corner at (x, y)
@@ -277,9 +298,17 @@ void FlightVideo::onFrame(const FrameContext& frame) {
     renderer_->render(frame.world->data(), top, pathOverlays(frame, 3.5, config_.guide_fade_s),
                       w - iw - 8, h - ih - 8, iw, ih, boxes, startGoalMarks(world_, 0.3));
   }
-  if (config_.hud) drawHud(*renderer_, frame);
+  // the display is drawn at 10 Hz (its text is costly for llvmpipe) and pasted in between
+  const bool refresh_hud = config_.hud && (hud_.rgb.empty() || frame.time >= next_hud_);
+  if (refresh_hud) hud_rect_ = drawHud(*renderer_, frame);
   const auto drawn = std::chrono::steady_clock::now();
   render::Image image = renderer_->read();
+  if (refresh_hud) {
+    copyRect(image, hud_rect_, hud_);
+    next_hud_ = frame.time + 0.1;
+  } else if (config_.hud) {
+    pasteRect(hud_, hud_rect_, image);
+  }
   const auto read = std::chrono::steady_clock::now();
   {
     std::unique_lock<std::mutex> lock(mutex_);

@@ -6,6 +6,7 @@
 // the planner's last outcome. Obstacles between the chase camera and the vehicle are drawn
 // translucent.
 
+#include <array>
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -62,6 +63,10 @@ class FlightVideo {
   int chase_camera_ = -1;
   double render_seconds_ = 0;
   Split split_;
+  // the display's pixels as last drawn, where, and when it is drawn again
+  render::Image hud_;
+  std::array<int, 4> hud_rect_{0, 0, 0, 0};
+  double next_hud_ = 0;
   // the map's occupied voxels above draw_map_min_z_m, sorted, as of the map's version
   const planner::map::VoxelMap* voxels_map_ = nullptr;
   std::uint64_t voxels_version_ = 0;
