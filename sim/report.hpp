@@ -20,8 +20,9 @@ struct ReportOptions {
 ///   Wilson interval), per_replan.png (the distributions of the optimize time per local plan
 ///   and of the whole replanning step), runs.png (average mission speed and minimum clearance
 ///   per flight);
-/// - a density sweep (densities.json): success_vs_density.png, success rate against density
-///   per planner with Wilson intervals.
+/// - a density sweep (densities.json, or density_D/sweep.json folders alone: shards merged per
+///   density, summarized into OUT/data/densities.json): success_vs_density.png, success rate
+///   against density per planner with Wilson intervals.
 /// worlds::InputError (before anything is written) when DIR is none of these, a file in it is
 /// malformed (named with its line) or gnuplot is missing. Returns the figures written.
 std::vector<std::string> runReport(const ReportOptions& options);

@@ -363,7 +363,6 @@ int runDensitySweeps(const SweepOptions& o, const std::string& self) {
                                ": holds an earlier sweep (--resume to continue it, --force to "
                                "replace it, or another --out)");
   int status = 0;
-  json rows = json::array();
   for (double d : densities) {
     SweepOptions one = o;
     one.densities.clear();
@@ -372,8 +371,45 @@ int runDensitySweeps(const SweepOptions& o, const std::string& self) {
     if (!o.quiet)
       std::fprintf(stderr, "[sweep] density %.2f pillars/m² in %s\n", d, one.out.c_str());
     status = std::max(status, runSweep(one, self));
-    const json sweep = json::parse(readText(fs::path(one.out) / "sweep.json"));
-    for (const auto& [planner, b] : sweep.at("results").items())
+  }
+  writeDensitySummary(o.out, (out / "densities.json").string());
+  std::printf("success against density in %s\n", (out / "densities.json").c_str());
+  return status;
+}
+
+}  // namespace
+
+void writeDensitySummary(const std::string& dir, const std::string& json_path) {
+  // the density folders, by density
+  std::vector<std::pair<double, fs::path>> folders;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.is_directory() && name.rfind("density_", 0) == 0 &&
+        fs::exists(entry.path() / "sweep.json")) {
+      json sweep;
+      try {
+        sweep = json::parse(readText(entry.path() / "sweep.json"));
+      } catch (const json::exception&) {
+        throw worlds::InputError((entry.path() / "sweep.json").string() + ": not JSON");
+      }
+      folders.push_back({sweep.value("density", -1.0), entry.path()});
+    }
+  }
+  if (folders.empty())
+    throw worlds::InputError(dir + ": no density_D/sweep.json (not a density sweep)");
+  std::sort(folders.begin(), folders.end());
+  json rows = json::array(), densities = json::array();
+  std::set<std::string> seeds, commits, planners;
+  for (const auto& [d, folder] : folders) {
+    const json sweep = json::parse(readText(folder / "sweep.json"));
+    if (!sweep.contains("results") || !sweep["results"].is_object())
+      throw worlds::InputError((folder / "sweep.json").string() + ": no results");
+    densities.push_back(d);
+    seeds.insert(sweep.value("seeds", std::string("?")));
+    commits.insert(sweep.value("commit", std::string("unknown")));
+    for (const auto& [planner, b] : sweep["results"].items()) {
+      planners.insert(planner);
       rows.push_back(
           {{"density", d},
            {"planner", planner},
@@ -384,20 +420,19 @@ int runDensitySweeps(const SweepOptions& o, const std::string& self) {
            {"collisions", b.at("collisions")},
            {"envelope_touches", b.at("envelope_touches")},
            {"avg_mission_speed_mps_median_of_runs", b.at("avg_mission_speed_mps_median_of_runs")},
-           {"sweep", one.out}});
+           {"sweep", folder.string()}});
+    }
   }
-  writeJson((out / "densities.json").string(), {{"type", o.type},
-                                                {"densities", densities},
-                                                {"seeds", o.seeds},
-                                                {"planners", parsePlannerList(o.planner)},
-                                                {"commit", sourceCommit()},
-                                                {"ci_method", "Wilson score interval"},
-                                                {"results", rows}});
-  std::printf("success against density in %s\n", (out / "densities.json").c_str());
-  return status;
+  std::string seed_text;
+  for (const std::string& s : seeds) seed_text += (seed_text.empty() ? "" : " / ") + s;
+  writeJson(json_path, {{"type", "forest"},
+                        {"densities", densities},
+                        {"seeds", seed_text},
+                        {"planners", std::vector<std::string>(planners.begin(), planners.end())},
+                        {"commit", commits.size() == 1 ? *commits.begin() : std::string("mixed")},
+                        {"ci_method", "Wilson score interval"},
+                        {"results", rows}});
 }
-
-}  // namespace
 
 int runSweep(const SweepOptions& o, const std::string& self) {
   if (!o.densities.empty()) return runDensitySweeps(o, self);

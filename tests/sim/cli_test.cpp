@@ -569,6 +569,18 @@ TEST_F(Cli, ReportDrawsFiguresOfAFlightASweepAndADensitySweep) {
   ASSERT_EQ(rd.code, 0) << rd.output;
   EXPECT_TRUE(isPng(d / "report" / "success_vs_density.png"));
   EXPECT_TRUE(fs::exists(d / "report" / "success_vs_density.svg"));
+  // density sweeps flown in shards and merged per density: the figure from the folders alone
+  const fs::path merged = dir_ / "merged_densities";
+  for (const char* f : {"density_0.10", "density_0.12"})
+    ASSERT_EQ(
+        quadsim("sweep merge " + (d / f).string() + " --out " + (merged / f).string() + " --quiet")
+            .code,
+        0);
+  const CliRun rm = quadsim("report " + merged.string());
+  ASSERT_EQ(rm.code, 0) << rm.output;
+  EXPECT_TRUE(isPng(merged / "report" / "success_vs_density.png"));
+  EXPECT_NE(readFile(merged / "report" / "data" / "densities.json").find("\"density\": 0.12"),
+            std::string::npos);
   const fs::path one = d / "density_0.10";
   const CliRun rs = quadsim("report " + one.string() + " --out " + (dir_ / "figs").string());
   ASSERT_EQ(rs.code, 0) << rs.output;
