@@ -136,6 +136,12 @@ void SceneRenderer::render(mjData* data, const View& view, const std::vector<Pol
     top_metres_per_pixel_ = 2 * camera_.distance * std::tan(fovy / 2) / h;
   }
   mjv_updateScene(model_, data, &option_, nullptr, &camera_, mjCAT_ALL, &scene_);
+  if (view.plain_planes)
+    for (int i = 0; i < scene_.ngeom; ++i)
+      if (scene_.geoms[i].type == mjGEOM_PLANE) {
+        scene_.geoms[i].texid = -1;
+        std::copy(view.plain_planes->begin(), view.plain_planes->end(), scene_.geoms[i].rgba);
+      }
   if (view.see_through_to) {
     // the world's geoms between the camera's eye and the point: drawn translucent
     const Eigen::Vector3d eye((scene_.camera[0].pos[0] + scene_.camera[1].pos[0]) / 2,

@@ -52,6 +52,9 @@ struct View {
   /// when set: the world's static geoms between the camera and this point (m, world frame) are
   /// drawn translucent, so that the point (the vehicle) stays in sight
   std::optional<Eigen::Vector3d> see_through_to;
+  /// when set: planes drawn in this colour without their texture (a plain ground: llvmpipe's
+  /// texturing is much of a frame's cost)
+  std::optional<std::array<float, 4>> plain_planes;
 };
 
 /// An image, rows top to bottom, RGB.

@@ -162,6 +162,8 @@ std::vector<Field> fields(Config& c) {
   f.push_back(boolean("video.hud", &v.hud, "time, speed, state and planner outcome in a corner"));
   f.push_back(boolean("video.see_through", &v.see_through,
                       "obstacles between the chase camera and the vehicle drawn translucent"));
+  f.push_back(boolean("video.ground_texture", &v.ground_texture,
+                      "the ground's checker texture (false: plain, faster to render)"));
 
   PerceptionConfig& pc = c.perception;
   f.push_back(

@@ -67,6 +67,8 @@ struct VideoConfig {
   bool hud = true;
   /// obstacles between the chase camera and the vehicle drawn translucent
   bool see_through = true;
+  /// the ground's checker texture (false: a plain ground, faster to render)
+  bool ground_texture = true;
 };
 
 /// Perception: depth camera and voxel map. The map's ray ranges come from the camera.

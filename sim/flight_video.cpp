@@ -24,6 +24,8 @@ constexpr Rgba kStartRgba{0.1f, 0.8f, 0.95f, 1.0f};
 constexpr Rgba kGoalRgba{0.85f, 0.2f, 0.85f, 1.0f};
 constexpr Rgba kBoundsRgba{0.95f, 0.95f, 0.95f, 1.0f};
 constexpr Rgba kPanelRgba{0.0f, 0.0f, 0.0f, 0.55f};
+// the mean colour of the worlds' ground checker (worlds/mjcf.cpp), for video.ground_texture off
+constexpr Rgba kPlainGroundRgba{0.39f, 0.43f, 0.37f, 1.0f};
 constexpr std::array<float, 3> kTextRgb{1.0f, 1.0f, 1.0f};
 
 }  // namespace
@@ -287,6 +289,7 @@ void FlightVideo::onFrame(const FrameContext& frame) {
   render::View chase;
   chase.camera_id = chase_camera_;
   if (config_.see_through) chase.see_through_to = here;
+  if (!config_.ground_texture) chase.plain_planes = kPlainGroundRgba;
   renderer_->render(frame.world->data(), chase, pathOverlays(frame, 1.0, config_.guide_fade_s), 0,
                     0, w, h, boxes, startGoalMarks(world_, 0.12));
   if (config_.top_view) {
@@ -294,6 +297,7 @@ void FlightVideo::onFrame(const FrameContext& frame) {
     top.kind = render::View::Kind::kTop;
     top.region_min = world_.bounds_min;
     top.region_max = world_.bounds_max;
+    if (!config_.ground_texture) top.plain_planes = kPlainGroundRgba;
     const int iw = w * 2 / 5, ih = h * 2 / 5;
     renderer_->render(frame.world->data(), top, pathOverlays(frame, 3.5, config_.guide_fade_s),
                       w - iw - 8, h - ih - 8, iw, ih, boxes, startGoalMarks(world_, 0.3));

@@ -105,6 +105,16 @@ cylinders:
   EXPECT_GT(meanDifference(through, solid, 130, 60, 190, 120), 10.0);
 }
 
+TEST(FlightVideo, TheGroundCanBeDrawnPlain) {
+  const worlds::World world =
+      worlds::loadWorld(std::string(QUADSIM_SOURCE_DIR) + "/worlds/default.yaml");
+  const auto checker = hoverFrame(world, "quadsim_checker.mp4", [](VideoConfig&) {}, 10);
+  const auto plain = hoverFrame(
+      world, "quadsim_plain.mp4", [](VideoConfig& v) { v.ground_texture = false; }, 10);
+  // the lower third of the image is ground: its checker edges are gone
+  EXPECT_GT(meanDifference(checker, plain, 0, 120, 320, 180), 2.0);
+}
+
 TEST(FlightVideo, GuidePathsFadeOutAfterTheirReplan) {
   const std::vector<Eigen::Vector3d> reference{{0, 0, 1}, {1, 0, 1}}, flown{{0, 0, 1}};
   const std::vector<std::vector<Eigen::Vector3d>> local{{{0, 0, 1}, {1, 1, 1}},
