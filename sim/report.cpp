@@ -324,14 +324,10 @@ std::vector<std::string> runReport(const ReportOptions& o) {
   if (!fs::is_directory(dir, ec)) throw worlds::InputError(o.dir + ": no such directory");
   const bool flight = fs::exists(dir / "summary.json") && fs::exists(dir / "timeline.csv");
   const bool sweep = fs::exists(dir / "sweep.json") && fs::exists(dir / "runs.jsonl");
-  bool densities = fs::exists(dir / "densities.json");
+  const bool densities = fs::exists(dir / "densities.json");
   // density folders without densities.json (shards merged per density): summarized here
-  bool density_folders = false;
-  for (const auto& entry : fs::directory_iterator(dir, ec))
-    if (entry.is_directory() && entry.path().filename().string().rfind("density_", 0) == 0 &&
-        fs::exists(entry.path() / "sweep.json"))
-      density_folders = true;
-  if (!flight && !sweep && !densities && !density_folders)
+  const std::vector<std::string> density_folders = densityFolders(o.dir);
+  if (!flight && !sweep && !densities && density_folders.empty())
     throw worlds::InputError(o.dir +
                              ": not a flight, sweep or density-sweep folder (none of "
                              "summary.json + timeline.csv, sweep.json + runs.jsonl, "
@@ -340,9 +336,9 @@ std::vector<std::string> runReport(const ReportOptions& o) {
   const fs::path out = o.out.empty() ? dir / "report" : fs::path(o.out);
   // each kind's files are read and checked before its figures are drawn
   std::vector<std::string> written;
-  if (!densities && density_folders) {
+  if (!densities && !density_folders.empty()) {
     fs::create_directories(out / "data");
-    writeDensitySummary(dir.string(), (out / "data" / "densities.json").string());
+    writeDensitySummary(density_folders, (out / "data" / "densities.json").string());
     written.push_back(densityFigure(out / "data", out));
   } else if (densities) {
     written.push_back(densityFigure(dir, out));

@@ -363,6 +363,7 @@ int runDensitySweeps(const SweepOptions& o, const std::string& self) {
                                ": holds an earlier sweep (--resume to continue it, --force to "
                                "replace it, or another --out)");
   int status = 0;
+  std::vector<std::string> flown;  // only these: not earlier density folders in the same --out
   for (double d : densities) {
     SweepOptions one = o;
     one.densities.clear();
@@ -371,33 +372,38 @@ int runDensitySweeps(const SweepOptions& o, const std::string& self) {
     if (!o.quiet)
       std::fprintf(stderr, "[sweep] density %.2f pillars/m² in %s\n", d, one.out.c_str());
     status = std::max(status, runSweep(one, self));
+    flown.push_back(one.out);
   }
-  writeDensitySummary(o.out, (out / "densities.json").string());
+  writeDensitySummary(flown, (out / "densities.json").string());
   std::printf("success against density in %s\n", (out / "densities.json").c_str());
   return status;
 }
 
 }  // namespace
 
-void writeDensitySummary(const std::string& dir, const std::string& json_path) {
-  // the density folders, by density
-  std::vector<std::pair<double, fs::path>> folders;
+std::vector<std::string> densityFolders(const std::string& dir) {
+  std::vector<std::string> folders;
   std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (entry.is_directory() && name.rfind("density_", 0) == 0 &&
-        fs::exists(entry.path() / "sweep.json")) {
-      json sweep;
-      try {
-        sweep = json::parse(readText(entry.path() / "sweep.json"));
-      } catch (const json::exception&) {
-        throw worlds::InputError((entry.path() / "sweep.json").string() + ": not JSON");
-      }
-      folders.push_back({sweep.value("density", -1.0), entry.path()});
+  for (const auto& entry : fs::directory_iterator(dir, ec))
+    if (entry.is_directory() && entry.path().filename().string().rfind("density_", 0) == 0 &&
+        fs::exists(entry.path() / "sweep.json"))
+      folders.push_back(entry.path().string());
+  return folders;
+}
+
+void writeDensitySummary(const std::vector<std::string>& sweeps, const std::string& json_path) {
+  // the sweeps, by density
+  std::vector<std::pair<double, fs::path>> folders;
+  for (const std::string& f : sweeps) {
+    json sweep;
+    try {
+      sweep = json::parse(readText(fs::path(f) / "sweep.json"));
+    } catch (const json::exception&) {
+      throw worlds::InputError((fs::path(f) / "sweep.json").string() + ": not JSON");
     }
+    folders.push_back({sweep.value("density", -1.0), fs::path(f)});
   }
-  if (folders.empty())
-    throw worlds::InputError(dir + ": no density_D/sweep.json (not a density sweep)");
+  if (folders.empty()) throw worlds::InputError(json_path + ": no density sweep to summarize");
   std::sort(folders.begin(), folders.end());
   json rows = json::array(), densities = json::array();
   std::set<std::string> seeds, commits, planners;

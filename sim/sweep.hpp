@@ -38,11 +38,15 @@ struct SweepOptions {
 /// success rate with its Wilson interval per density and planner.
 int runSweep(const SweepOptions& options, const std::string& self);
 
-/// The success rates of every DIR/density_D/sweep.json (sweep --densities, or shards of it
-/// merged per density) into `json_path`: per density and planner the successes, the rate with
-/// its Wilson interval, collisions, envelope touches, the median mission speed. Throws
-/// worlds::InputError when DIR holds no density folder or one is malformed.
-void writeDensitySummary(const std::string& dir, const std::string& json_path);
+/// The folders DIR/density_D that hold a sweep.json (sweep --densities, or shards of it merged
+/// per density).
+std::vector<std::string> densityFolders(const std::string& dir);
+
+/// The success rates of the sweeps in `sweeps` (folders with a sweep.json, one density each)
+/// into `json_path`: per density and planner the successes, the rate with its Wilson interval,
+/// collisions, envelope touches, the median mission speed. Throws worlds::InputError when there
+/// is none or one is malformed.
+void writeDensitySummary(const std::vector<std::string>& sweeps, const std::string& json_path);
 
 /// `quadsim sweep merge DIR... --out OUT`: the runs of the sweeps in `dirs` (each seed and
 /// planner once over all of them) into OUT/runs.jsonl and OUT/sweep.json, their replay folders

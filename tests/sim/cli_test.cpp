@@ -564,6 +564,13 @@ TEST_F(Cli, ReportDrawsFiguresOfAFlightASweepAndADensitySweep) {
   EXPECT_TRUE(fs::exists(d / "density_0.12" / "runs.jsonl"));
   // a second run refuses the earlier sweeps before flying
   EXPECT_EQ(quadsim("sweep --seeds 1-1 --densities 0.1 --quiet --out " + d.string()).code, 2);
+  // another density into the same folder: densities.json tells of the densities flown only
+  const fs::path again = dir_ / "densities_again";
+  fs::copy(d, again, fs::copy_options::recursive);
+  ASSERT_EQ(quadsim("sweep --seeds 1-1 --densities 0.14 --quiet --out " + again.string()).code, 0);
+  const std::string only = readFile(again / "densities.json");
+  EXPECT_NE(only.find("\"density\": 0.14"), std::string::npos) << only;
+  EXPECT_EQ(only.find("\"density\": 0.12"), std::string::npos) << only;
 
   const CliRun rd = quadsim("report " + d.string());
   ASSERT_EQ(rd.code, 0) << rd.output;
