@@ -113,6 +113,29 @@ SceneRenderer::~SceneRenderer() {
   mjv_freeScene(&scene_);
 }
 
+void SceneRenderer::addGroundGrid(const View::Grid& grid) {
+  const mjvGeom* plane = nullptr;
+  for (int i = 0; i < scene_.ngeom && !plane; ++i)
+    if (scene_.geoms[i].type == mjGEOM_PLANE) plane = scene_.geoms + i;
+  if (!plane || !(grid.spacing > 0)) return;
+  const double z = plane->pos[2] + 0.003;  // just above the plane: no depth fight with it
+  auto line = [&](double x0, double y0, double x1, double y1) {
+    if (scene_.ngeom >= scene_.maxgeom) return;
+    mjvGeom* g = scene_.geoms + scene_.ngeom;
+    mjv_initGeom(g, mjGEOM_LINE, nullptr, nullptr, nullptr, grid.rgba.data());
+    mjv_makeConnector(g, mjGEOM_LINE, grid.width_px, x0, y0, z, x1, y1, z);
+    g->category = mjCAT_DECOR;
+    ++scene_.ngeom;
+  };
+  // at most 1000 lines a direction: a coarser spacing than asked for over a huge region
+  const Eigen::Vector2d extent = grid.max - grid.min;
+  const double spacing = std::max(grid.spacing, std::max(extent.x(), extent.y()) / 1000);
+  for (double x = std::ceil(grid.min.x() / spacing) * spacing; x <= grid.max.x(); x += spacing)
+    line(x, grid.min.y(), x, grid.max.y());
+  for (double y = std::ceil(grid.min.y() / spacing) * spacing; y <= grid.max.y(); y += spacing)
+    line(grid.min.x(), y, grid.max.x(), y);
+}
+
 void SceneRenderer::render(mjData* data, const View& view, const std::vector<Polyline>& overlays,
                            int x, int y, int w, int h, const std::vector<Box>& boxes,
                            const std::vector<Marker>& markers) {
@@ -161,6 +184,8 @@ void SceneRenderer::render(mjData* data, const View& view, const std::vector<Pol
         g.rgba[3] = std::min(g.rgba[3], 0.25f);
     }
   }
+
+  if (view.ground_grid) addGroundGrid(*view.ground_grid);
 
   // start and goal marks
   for (const Marker& m : markers) {

@@ -55,6 +55,16 @@ struct View {
   /// when set: planes drawn in this colour without their texture (a plain ground: llvmpipe's
   /// texturing is much of a frame's cost)
   std::optional<std::array<float, 4>> plain_planes;
+  /// when set (and the scene has a plane): lines on the plane every `spacing` metres over this
+  /// region, a motion cue that costs llvmpipe far less than a texture
+  struct Grid {
+    Eigen::Vector2d min = Eigen::Vector2d(-5, -5);  ///< m, world x-y
+    Eigen::Vector2d max = Eigen::Vector2d(5, 5);    ///< m
+    double spacing = 1.0;                           ///< m
+    std::array<float, 4> rgba{1, 1, 1, 0.25f};
+    double width_px = 1.0;  ///< line width, pixels
+  };
+  std::optional<Grid> ground_grid;
 };
 
 /// An image, rows top to bottom, RGB.
@@ -99,6 +109,8 @@ class SceneRenderer {
   int height() const { return height_; }
 
  private:
+  void addGroundGrid(const View::Grid& grid);
+
   mjModel* model_;
   int width_, height_, max_overlay_geoms_;
   double top_metres_per_pixel_ = 0;

@@ -152,6 +152,8 @@ std::vector<Field> fields(Config& c) {
   f.push_back(number("video.fps", &v.fps, 1, 240, "frames per second of simulated time"));
   f.push_back(integer("video.crf", &v.crf, 0, 51, "H.264 quality (lower is better)"));
   f.push_back(boolean("video.top_view", &v.top_view, "top-view inset"));
+  f.push_back(number("video.top_view_hz", &v.top_view_hz, 0, 1e3,
+                     "Hz, the top-view inset's redraw rate (0: every frame)"));
   f.push_back(boolean("video.draw_map", &v.draw_map, "draw occupied voxels (perception on)"));
   f.push_back(number("video.draw_map_radius_m", &v.draw_map_radius_m, 0.5, 50,
                      "m, voxels drawn within this distance"));
@@ -163,7 +165,9 @@ std::vector<Field> fields(Config& c) {
   f.push_back(boolean("video.see_through", &v.see_through,
                       "obstacles between the chase camera and the vehicle drawn translucent"));
   f.push_back(boolean("video.ground_texture", &v.ground_texture,
-                      "the ground's checker texture (false: plain, faster to render)"));
+                      "the ground's checker texture (false: plain with grid lines, faster)"));
+  f.push_back(number("video.ground_grid_m", &v.ground_grid_m, 0, 1e3,
+                     "m, grid line spacing on the plain ground (0: none)"));
 
   PerceptionConfig& pc = c.perception;
   f.push_back(
@@ -351,6 +355,14 @@ std::vector<Field> fields(Config& c) {
                       "eni/ei: restarts with the distance weight doubled"));
   f.push_back(integer("planner.esdf.max_iterations", &esdf.max_iterations, 1, 100000,
                       "eni/ei: L-BFGS iterations per solve"));
+  worlds::VehicleEnvelope& ve = c.vehicle.envelope;
+  f.push_back(number("vehicle.envelope_radius_m", &ve.radius, 0.01, 5,
+                     "m, the clearance envelope's radius (rotor tips)"));
+  f.push_back(number("vehicle.envelope_half_height_m", &ve.half_height, 0.005, 5,
+                     "m, half the envelope's height (leg tips to propeller tops)"));
+  f.push_back(number("vehicle.envelope_z_offset_m", &ve.z_offset, -5, 5,
+                     "m, the envelope's centre along body z from the body origin"));
+
   FaultConfig& fc = c.faults;
   EstimateFaults& est = fc.estimate;
   f.push_back(number("faults.estimate.position_noise_m", &est.position_noise_m, 0, 10,

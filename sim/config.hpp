@@ -13,6 +13,7 @@
 #include "planner/map/voxel_map.hpp"
 #include "sim/depth_camera.hpp"
 #include "sim/faults.hpp"
+#include "worlds/clearance.hpp"
 
 namespace quadsim::sim {
 
@@ -59,6 +60,8 @@ struct VideoConfig {
   double fps = 30.0;     ///< frames per second of simulated time
   int crf = 23;          ///< H.264 constant rate factor [0, 51]: lower is better quality
   bool top_view = true;  ///< draw a top-view inset in the corner of the chase view
+  /// Hz of simulated time, the top-view inset's redraws (pasted in between; 0: every frame)
+  double top_view_hz = 15.0;
   bool draw_map = true;  ///< draw occupied voxels near the vehicle (when perception is on)
   double draw_map_radius_m = 8.0;  ///< m, voxels within this distance of the vehicle are drawn
   double draw_map_min_z_m = 0.15;  ///< m, voxels lower than this (the ground) are not drawn
@@ -67,8 +70,11 @@ struct VideoConfig {
   bool hud = true;
   /// obstacles between the chase camera and the vehicle drawn translucent
   bool see_through = true;
-  /// the ground's checker texture (false: a plain ground, faster to render)
-  bool ground_texture = true;
+  /// the ground's checker texture (false: a plain ground with grid lines, far cheaper for
+  /// llvmpipe to draw)
+  bool ground_texture = false;
+  /// m, spacing of the plain ground's grid lines in the chase view (0: none)
+  double ground_grid_m = 1.0;
 };
 
 /// Perception: depth camera and voxel map. The map's ray ranges come from the camera.
@@ -81,9 +87,17 @@ struct PerceptionConfig {
 /// The voxel map's parameters with the ray ranges taken from the camera.
 planner::map::VoxelMapParams mapParams(const PerceptionConfig& perception);
 
+/// The vehicle as the clearance measurement sees it (summary.json's clearances, collisions and
+/// envelope touches, the start and goal checks): a cylinder round the body origin. Its
+/// defaults fit models/quadrotor.xml; set them for another --model.
+struct VehicleConfig {
+  worlds::VehicleEnvelope envelope;
+};
+
 /// Everything a run is configured by.
 struct Config {
   LoopConfig loop;
+  VehicleConfig vehicle;
   controllers::CascadeParams controller;
   ReferenceConfig reference;
   VideoConfig video;

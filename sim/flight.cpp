@@ -355,7 +355,7 @@ Flight::Flight(const FlightSetup& s)
       rng_(s.seed),
       frame_loss_rng_(s.seed ^ 0x6a09e667f3bcc909ULL),
       last_position_(start_) {
-  if (s.measure_clearance) clearance_ = std::make_unique<worlds::ClearanceQuery>(s.world);
+  if (s.measure_clearance) clearance_ = std::make_unique<worlds::ClearanceQuery>(s.world, cfg_.vehicle.envelope);
   // perception: depth camera and voxel map
   if (cfg_.perception.enabled || autonomous_) {
     camera_ =
@@ -643,7 +643,9 @@ void Flight::sampleClearance(double t, const State& st) {
   // vehicle-obstacle contacts only while an obstacle could be reached before the next sample
   // (the envelope moves at most speed x sample period plus its rotation); this keeps MuJoCo
   // from testing every obstacle geom against every vehicle geom at every step
-  const double reach = (st.velocity.norm() + 0.2 * st.body_rates.norm()) / loop_.clearance_rate_hz;
+  const worlds::VehicleEnvelope& env = cfg_.vehicle.envelope;
+  const double arm = std::hypot(env.radius, std::abs(env.z_offset) + env.half_height);
+  const double reach = (st.velocity.norm() + arm * st.body_rates.norm()) / loop_.clearance_rate_hz;
   mw_.setObstacleContacts(c.distance < kContactActivationDistance + 2 * reach);
   if (c.distance < result_.min_clearance_m) {
     result_.min_clearance_m = c.distance;
@@ -654,7 +656,7 @@ void Flight::sampleClearance(double t, const State& st) {
   // envelope plus 5 m/s of margin for acceleration, at most 0.5 s)
   double wait = 1.0 / loop_.clearance_rate_hz;
   if (c.distance > kDenseClearance) {
-    const double bound = st.velocity.norm() + 0.2 * st.body_rates.norm() + 5.0;
+    const double bound = st.velocity.norm() + arm * st.body_rates.norm() + 5.0;
     wait = std::max(wait, std::min(0.5, (c.distance - kDenseClearance) / bound));
   }
   next_clearance_ = t + wait;

@@ -26,6 +26,18 @@ constexpr Rgba kBoundsRgba{0.95f, 0.95f, 0.95f, 1.0f};
 constexpr Rgba kPanelRgba{0.0f, 0.0f, 0.0f, 0.55f};
 // the mean colour of the worlds' ground checker (worlds/mjcf.cpp), for video.ground_texture off
 constexpr Rgba kPlainGroundRgba{0.39f, 0.43f, 0.37f, 1.0f};
+// the plain ground's grid: lines over the bounds and 10 m round them
+constexpr Rgba kGroundGridRgba{0.52f, 0.56f, 0.50f, 1.0f};
+constexpr double kGroundGridMarginM = 10.0;
+
+render::View::Grid groundGrid(const worlds::World& world, double spacing) {
+  render::View::Grid grid;
+  grid.min = world.bounds_min.head<2>().array() - kGroundGridMarginM;
+  grid.max = world.bounds_max.head<2>().array() + kGroundGridMarginM;
+  grid.spacing = spacing;
+  grid.rgba = kGroundGridRgba;
+  return grid;
+}
 constexpr std::array<float, 3> kTextRgb{1.0f, 1.0f, 1.0f};
 
 }  // namespace
@@ -87,29 +99,60 @@ std::vector<planner::map::Index> occupiedCells(const planner::map::VoxelMap& map
   return cells;
 }
 
-// the sorted cells within `radius` of `here` (any distance when radius <= 0), each vertical run
-// of them as one box, at most `limit` (a pillar's side is a few dozen columns instead of a
-// thousand voxels: far fewer geoms to draw)
-std::vector<render::Box> columnBoxes(const std::vector<planner::map::Index>& sorted,
-                                     const planner::map::VoxelMap& map, const Eigen::Vector3d& here,
-                                     double radius, size_t limit) {
-  std::vector<planner::map::Index> cells;
+}  // namespace
+
+std::vector<render::Box> mapBoxes(const std::vector<planner::map::Index>& sorted,
+                                  const planner::map::VoxelMap& map, const Eigen::Vector3d& here,
+                                  double radius, size_t limit) {
+  // a run of cells: x in [x0, x1], y in [y0, y1], z in [z0, z1], voxel indices
+  struct Run {
+    int x0, x1, y0, y1, z0, z1;
+  };
   const double r2 = radius * radius, res = map.resolution();
-  for (const planner::map::Index& i : sorted)
-    if (radius <= 0 || (map.centerOf(i) - here).squaredNorm() <= r2) cells.push_back(i);
+  // vertical runs (the cells are sorted by x, y, z)
+  std::vector<Run> runs;
+  const planner::map::Index* last = nullptr;
+  for (const planner::map::Index& i : sorted) {
+    if (radius > 0 && (map.centerOf(i) - here).squaredNorm() > r2) continue;
+    if (last && i.x() == last->x() && i.y() == last->y() && i.z() == last->z() + 1)
+      runs.back().z1 = i.z();
+    else
+      runs.push_back(Run{i.x(), i.x(), i.y(), i.y(), i.z(), i.z()});
+    last = &i;
+  }
+  // runs of equal z extent side by side along y, then strips of equal y and z extent along x
+  auto merge = [&runs](auto key, auto next_to, auto grow) {
+    std::sort(runs.begin(), runs.end(),
+              [&](const Run& a, const Run& b) { return key(a) < key(b); });
+    std::vector<Run> out;
+    for (const Run& r : runs)
+      if (!out.empty() && next_to(out.back(), r))
+        grow(out.back(), r);
+      else
+        out.push_back(r);
+    runs.swap(out);
+  };
+  merge([](const Run& r) { return std::tie(r.x0, r.z0, r.z1, r.y0); },
+        [](const Run& a, const Run& b) {
+          return a.x0 == b.x0 && a.z0 == b.z0 && a.z1 == b.z1 && b.y0 == a.y1 + 1;
+        },
+        [](Run& a, const Run& b) { a.y1 = b.y1; });
+  merge([](const Run& r) { return std::tie(r.y0, r.y1, r.z0, r.z1, r.x0); },
+        [](const Run& a, const Run& b) {
+          return a.y0 == b.y0 && a.y1 == b.y1 && a.z0 == b.z0 && a.z1 == b.z1 && b.x0 == a.x1 + 1;
+        },
+        [](Run& a, const Run& b) { a.x1 = b.x1; });
   std::vector<render::Box> boxes;
-  for (size_t i = 0; i < cells.size() && boxes.size() < limit;) {
-    size_t j = i;
-    while (j + 1 < cells.size() && cells[j + 1].x() == cells[i].x() &&
-           cells[j + 1].y() == cells[i].y() && cells[j + 1].z() == cells[j].z() + 1)
-      ++j;
-    const Eigen::Vector3d lo = map.centerOf(cells[i]), hi = map.centerOf(cells[j]);
-    boxes.push_back(
-        render::Box{(lo + hi) / 2, Eigen::Vector3d(res / 2, res / 2, (hi.z() - lo.z() + res) / 2)});
-    i = j + 1;
+  for (const Run& r : runs) {
+    if (boxes.size() >= limit) break;
+    const Eigen::Vector3d lo = map.centerOf(planner::map::Index(r.x0, r.y0, r.z0));
+    const Eigen::Vector3d hi = map.centerOf(planner::map::Index(r.x1, r.y1, r.z1));
+    boxes.push_back(render::Box{(lo + hi) / 2, (hi - lo + Eigen::Vector3d::Constant(res)) / 2});
   }
   return boxes;
 }
+
+namespace {
 
 std::string fixed(double v, int digits) {
   char text[64];
@@ -279,7 +322,7 @@ void FlightVideo::onFrame(const FrameContext& frame) {
       voxels_map_ = frame.map;
       voxels_version_ = frame.map->version();
     }
-    boxes = columnBoxes(voxels_, *frame.map, here, config_.draw_map_radius_m, 1u << 20);
+    boxes = mapBoxes(voxels_, *frame.map, here, config_.draw_map_radius_m, 1u << 20);
   }
   const auto collected = std::chrono::steady_clock::now();
 
@@ -289,24 +332,39 @@ void FlightVideo::onFrame(const FrameContext& frame) {
   render::View chase;
   chase.camera_id = chase_camera_;
   if (config_.see_through) chase.see_through_to = here;
-  if (!config_.ground_texture) chase.plain_planes = kPlainGroundRgba;
+  if (!config_.ground_texture) {
+    chase.plain_planes = kPlainGroundRgba;
+    if (config_.ground_grid_m > 0) chase.ground_grid = groundGrid(world_, config_.ground_grid_m);
+  }
   renderer_->render(frame.world->data(), chase, pathOverlays(frame, 1.0, config_.guide_fade_s), 0,
                     0, w, h, boxes, startGoalMarks(world_, 0.12));
-  if (config_.top_view) {
+  // the top view is redrawn at video.top_view_hz and its pixels pasted in between
+  const int iw = w * 2 / 5, ih = h * 2 / 5;
+  const std::array<int, 4> top_rect{w - iw - 8, h - ih - 8, iw, ih};
+  const bool refresh_top = config_.top_view && (top_.rgb.empty() || frame.time >= next_top_);
+  if (refresh_top) {
+    ++top_view_draws_;
     render::View top;
     top.kind = render::View::Kind::kTop;
     top.region_min = world_.bounds_min;
     top.region_max = world_.bounds_max;
     if (!config_.ground_texture) top.plain_planes = kPlainGroundRgba;
-    const int iw = w * 2 / 5, ih = h * 2 / 5;
     renderer_->render(frame.world->data(), top, pathOverlays(frame, 3.5, config_.guide_fade_s),
-                      w - iw - 8, h - ih - 8, iw, ih, boxes, startGoalMarks(world_, 0.3));
+                      top_rect[0], top_rect[1], iw, ih, boxes, startGoalMarks(world_, 0.3));
   }
   // the display is drawn at 10 Hz (its text is costly for llvmpipe) and pasted in between
   const bool refresh_hud = config_.hud && (hud_.rgb.empty() || frame.time >= next_hud_);
   if (refresh_hud) hud_rect_ = drawHud(*renderer_, frame);
   const auto drawn = std::chrono::steady_clock::now();
   render::Image image = renderer_->read();
+  if (refresh_top) {
+    copyRect(image, top_rect, top_);
+    // a quarter frame early: frame times are multiples of 1/fps, rounded
+    next_top_ = config_.top_view_hz > 0 ? frame.time + 1 / config_.top_view_hz - 0.25 / config_.fps
+                                        : frame.time;
+  } else if (config_.top_view) {
+    pasteRect(top_, top_rect, image);
+  }
   if (refresh_hud) {
     copyRect(image, hud_rect_, hud_);
     next_hud_ = frame.time + 0.1;
@@ -353,9 +411,9 @@ render::Image renderTopView(const worlds::World& world, const FrameContext& fram
   gl.makeCurrent();
   mjModel* model = frame.world->model();
   const std::vector<render::Box> boxes =
-      frame.map ? columnBoxes(occupiedCells(*frame.map, 0.2), *frame.map, Eigen::Vector3d::Zero(),
-                              0, 40000)
-                : std::vector<render::Box>{};
+      frame.map
+          ? mapBoxes(occupiedCells(*frame.map, 0.2), *frame.map, Eigen::Vector3d::Zero(), 0, 40000)
+          : std::vector<render::Box>{};
   // every guide path at the end of the flight, and the bounds: the region to keep within
   std::vector<render::Polyline> overlays = pathOverlays(frame, 3.0, 0);
   overlays.push_back(boundsOutline(world, 0.04));

@@ -52,6 +52,8 @@ class FlightVideo {
     double voxels_s = 0, draw_s = 0, read_s = 0, encode_s = 0;
   };
   const Split& split() const { return split_; }
+  /// frames whose top-view inset was drawn (the others repeat the last one drawn)
+  long topViewDraws() const { return top_view_draws_; }
 
  private:
   VideoConfig config_;
@@ -67,6 +69,9 @@ class FlightVideo {
   render::Image hud_;
   std::array<int, 4> hud_rect_{0, 0, 0, 0};
   double next_hud_ = 0;
+  render::Image top_;  // the top-view inset as last drawn
+  double next_top_ = 0;
+  long top_view_draws_ = 0;
   // the map's occupied voxels above draw_map_min_z_m, sorted, as of the map's version
   const planner::map::VoxelMap* voxels_map_ = nullptr;
   std::uint64_t voxels_version_ = 0;
@@ -83,6 +88,14 @@ class FlightVideo {
   std::exception_ptr error_;
   long submitted_ = 0;
 };
+
+/// The occupied cells `sorted` (by x, then y, then z) within `radius` (m) of `here` (any
+/// distance when radius <= 0) as few boxes, at most `limit`: vertical runs, merged side by side
+/// along y and then along x where their extents match. Their union is exactly those cells; a
+/// pillar's side is a few boxes instead of hundreds of voxels (fewer geoms and faces to draw).
+std::vector<render::Box> mapBoxes(const std::vector<planner::map::Index>& sorted,
+                                  const planner::map::VoxelMap& map, const Eigen::Vector3d& here,
+                                  double radius, size_t limit);
 
 /// The paths of a frame as overlays, `scale` times thicker than in the chase view (a top view is
 /// zoomed out): the reference path, the local parts, the guide paths and the flown path. With

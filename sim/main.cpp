@@ -62,9 +62,11 @@ struct FlyOptions {
 sim::FlightSetup flySetup(const FlyOptions& o, bool evaluate_map) {
   sim::FlightSetup setup;
   setup.world = worlds::loadWorld(o.world);
-  if (const std::string problem = worlds::startGoalProblem(setup.world); !problem.empty())
-    throw worlds::InputError(o.world + ": " + problem);
   setup.config = sim::loadConfig(o.config, o.sets);
+  if (const std::string problem =
+          worlds::startGoalProblem(setup.world, setup.config.vehicle.envelope);
+      !problem.empty())
+    throw worlds::InputError(o.world + ": " + problem);
   if (evaluate_map) {
     setup.config.perception.enabled = true;
     setup.record_depth_returns = true;
@@ -120,6 +122,7 @@ void writeFlightOutputs(const FlyOptions& o, const sim::FlightSetup& setup,
   nlohmann::json timing = sim::timingJson(result);
   if (video) {
     timing["video_frames"] = video->frames();
+    timing["video_top_view_draws"] = video->topViewDraws();
     timing["video_render_encode_s"] = video->renderSeconds();
     timing["video_voxels_s"] = video->split().voxels_s;
     timing["video_draw_s"] = video->split().draw_s;
@@ -356,9 +359,12 @@ int runWorldRandom(const std::string& type, const worlds::ForestParams& forest,
   return kExitOk;
 }
 
-int runWorldCheck(const std::string& file) {
+int runWorldCheck(const std::string& file, const std::string& config_file,
+                  const std::vector<std::string>& sets) {
   const worlds::World w = worlds::loadWorld(file);
-  if (const std::string problem = worlds::startGoalProblem(w); !problem.empty())
+  const sim::Config config = sim::loadConfig(config_file, sets);
+  if (const std::string problem = worlds::startGoalProblem(w, config.vehicle.envelope);
+      !problem.empty())
     throw worlds::InputError(file + ": " + problem);
   std::printf("%s: ok (%zu obstacle primitives)\n", file.c_str(), worlds::primitives(w).size());
   return kExitOk;
@@ -382,11 +388,17 @@ std::vector<Command> worldCommands(CLI::App& app) {
   rc->add_option("--length", r->forest.length, "forest length along x, m")->capture_default_str();
   rc->add_option("--width", r->forest.width, "forest width along y, m")->capture_default_str();
   rc->add_option("--out", r->out, "write to this file instead of standard output");
-  auto file = std::make_shared<std::string>();
+  struct CheckOptions {
+    std::string file, config;
+    std::vector<std::string> sets;
+  };
+  auto c = std::make_shared<CheckOptions>();
   CLI::App* cc = world->add_subcommand("check", "validate a world file");
-  cc->add_option("file", *file, "world YAML file")->required();
+  cc->add_option("file", c->file, "world YAML file")->required();
+  cc->add_option("--config", c->config, "YAML configuration (vehicle.envelope_*)");
+  cc->add_option("--set", c->sets, "override a config key: key.path=value (repeatable)");
   return {{rc, [r] { return runWorldRandom(r->type, r->forest, r->out); }},
-          {cc, [file] { return runWorldCheck(*file); }}};
+          {cc, [c] { return runWorldCheck(c->file, c->config, c->sets); }}};
 }
 
 Command configCommand(CLI::App& app) {

@@ -79,6 +79,9 @@ void MujocoWorld::indexModel(const worlds::World& world) {
   // ids of the vehicle, its legs and the world geoms' sources
   vehicle_body_ = mj_name2id(model_, mjOBJ_BODY, "quadrotor");
   if (vehicle_body_ < 0) throw std::runtime_error("vehicle model has no body named 'quadrotor'");
+  const int joint = model_->body_jntadr[vehicle_body_];
+  if (joint < 0 || model_->jnt_type[joint] != mjJNT_FREE)
+    throw std::runtime_error("the body 'quadrotor' must have a free joint (<freejoint/>) first");
   ground_geom_ = mj_name2id(model_, mjOBJ_GEOM, worlds::kGroundGeomName);
   const std::vector<worlds::Primitive> prims = worlds::primitives(world);
   is_leg_.assign(model_->ngeom, false);

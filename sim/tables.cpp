@@ -305,10 +305,13 @@ int runTables(const TablesOptions& options, const std::string& self) {
   const auto [first, last] = parseSeedRange(o.seeds);
   checkForestDensity(o.density);
   const worlds::World table1_world = worlds::loadWorld(o.world);
-  if (const std::string problem = worlds::startGoalProblem(table1_world); !problem.empty())
+  const Config config = loadConfig(o.config, o.sets);
+  if (const std::string problem =
+          worlds::startGoalProblem(table1_world, config.vehicle.envelope);
+      !problem.empty())
     throw worlds::InputError(o.world + ": " + problem);
   if (o.jobs < 1 || o.jobs > 64) throw worlds::InputError("--jobs: must be in [1, 64]");
-  validate(loadConfig(o.config, o.sets));
+  validate(config);
   requireGnuplot("tables");
 
   prepareTablesDirectory(o);

@@ -10,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -111,6 +113,30 @@ TEST_F(Cli, FailedMissionExitsWith3) {
                            out + " --quiet");
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_NE(r.output.find("collision"), std::string::npos);
+}
+
+TEST_F(Cli, TheClearanceEnvelopeComesFromTheConfiguration) {
+  // the start 0.45 m from a pillar's surface
+  const std::string w = (dir_ / "pillar_near.yaml").string();
+  std::ofstream(w) << "name: pillar_near\nground: true\n"
+                      "bounds: {min: [-3, -3, 0], max: [3, 3, 3]}\n"
+                      "start: {position: [0, 0, 0], yaw_deg: 0}\n"
+                      "cylinders:\n  - {center: [0.7, 0], radius: 0.25, z_max: 3}\n";
+  EXPECT_EQ(quadsim("world check " + w).code, 0);
+  const CliRun big = quadsim("world check " + w + " --set vehicle.envelope_radius_m=0.5");
+  EXPECT_EQ(big.code, 2) << big.output;
+  EXPECT_NE(big.output.find("start pose overlaps obstacle cylinders[0]"), std::string::npos)
+      << big.output;
+  // the flight's clearance is measured from the configured envelope
+  auto clearance = [&](const std::string& radius, const std::string& name) {
+    const std::string out = (dir_ / name).string();
+    const CliRun r = quadsim("fly --world " + w + " --reference hover --duration 1 --quiet --out " +
+                             out + " --set vehicle.envelope_radius_m=" + radius);
+    EXPECT_EQ(r.code, 0) << r.output;
+    std::ifstream in(fs::path(out) / "summary.json");
+    return nlohmann::json::parse(in).at("min_clearance_m").get<double>();
+  };
+  EXPECT_NEAR(clearance("0.19", "env19") - clearance("0.29", "env29"), 0.10, 0.01);
 }
 
 TEST_F(Cli, RandomWorldIsValidAndSeeded) {
@@ -359,6 +385,7 @@ TEST_F(Cli, BadModelsVideosMapsAndFilesAreBadInput) {
   const std::string no_body = write("no_body.xml", replaced("name=\"quadrotor\"", "name=\"q\""));
   const std::string no_depth = write("no_depth.xml", replaced("name=\"depth\"", "name=\"d\""));
   const std::string no_chase = write("no_chase.xml", replaced("name=\"chase\"", "name=\"c\""));
+  const std::string no_joint = write("no_joint.xml", replaced("<freejoint name=\"root\"/>", ""));
   write("bad.3dmap", "voxel 3 3\n");
   const std::string scen = write("bad.3dmap.3dscen", "version 1\nbad.3dmap\n1 1 1 2 2 2 1.7 1\n");
   const std::string dup = write("dup.yaml", "goal: [4, 0, 1]\ngoal: [3, 0, 1]\n");
@@ -369,6 +396,7 @@ TEST_F(Cli, BadModelsVideosMapsAndFilesAreBadInput) {
   } cases[] = {
       {"fly --world " + empty + " --model " + truncated, "truncated.xml: unsuitable vehicle model"},
       {"fly --world " + empty + " --model " + no_body, "no body named 'quadrotor'"},
+      {"fly --world " + empty + " --model " + no_joint, "must have a free joint"},
       {"fly --world " + empty + " --model " + no_depth, "no camera named 'depth'"},
       {"fly --world " + empty + " --model " + no_chase + " --video " + (dir_ / "v.mp4").string(),
        "no camera named 'chase'"},

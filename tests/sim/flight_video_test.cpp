@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <tuple>
 
 #include "tests/render/decode.hpp"
 #include "worlds/loader.hpp"
@@ -105,14 +107,88 @@ cylinders:
   EXPECT_GT(meanDifference(through, solid, 130, 60, 190, 120), 10.0);
 }
 
-TEST(FlightVideo, TheGroundCanBeDrawnPlain) {
+TEST(FlightVideo, TheGroundIsPlainWithGridLinesOrTheCheckerTexture) {
   const worlds::World world =
       worlds::loadWorld(std::string(QUADSIM_SOURCE_DIR) + "/worlds/default.yaml");
-  const auto checker = hoverFrame(world, "quadsim_checker.mp4", [](VideoConfig&) {}, 10);
+  const auto grid = hoverFrame(
+      world, "quadsim_grid.mp4", [](VideoConfig&) {}, 10);
   const auto plain = hoverFrame(
-      world, "quadsim_plain.mp4", [](VideoConfig& v) { v.ground_texture = false; }, 10);
-  // the lower third of the image is ground: its checker edges are gone
+      world, "quadsim_plain.mp4", [](VideoConfig& v) { v.ground_grid_m = 0; }, 10);
+  const auto checker = hoverFrame(
+      world, "quadsim_checker.mp4", [](VideoConfig& v) { v.ground_texture = true; }, 10);
+  // the lower third of the image is ground: the grid lines and the checker each change it
+  EXPECT_GT(meanDifference(grid, plain, 0, 120, 320, 180), 1.0);
   EXPECT_GT(meanDifference(checker, plain, 0, 120, 320, 180), 2.0);
+  // a plain ground without lines is nearly uniform along a row near the bottom
+  double lo = 255, hi = 0;
+  for (int x = 0; x < 320; ++x) {
+    const double v = plain.rgb[(static_cast<size_t>(170) * plain.width + x) * 3 + 1];
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  EXPECT_LT(hi - lo, 12.0);
+}
+
+TEST(FlightVideo, TheTopViewIsRedrawnAtItsOwnRate) {
+  const worlds::World world =
+      worlds::loadWorld(std::string(QUADSIM_SOURCE_DIR) + "/worlds/default.yaml");
+  auto draws = [&](double hz) {
+    const std::string path = (std::filesystem::temp_directory_path() / "quadsim_top.mp4").string();
+    FlightSetup s;
+    s.world = world;
+    s.reference = ReferenceKind::kHover;
+    s.duration_s = 0.5;
+    s.config.video.width = 160;
+    s.config.video.height = 90;
+    s.config.video.top_view_hz = hz;
+    FlightVideo video(path, s.config.video, s.world);
+    s.frame_rate_hz = s.config.video.fps;
+    s.on_frame = [&](const FrameContext& f) { video.onFrame(f); };
+    fly(s);
+    video.finish();
+    std::filesystem::remove(path);
+    return std::make_pair(video.frames(), video.topViewDraws());
+  };
+  const auto [frames, every] = draws(0);
+  EXPECT_EQ(every, frames);
+  const auto [frames15, half] = draws(15);  // every other frame of 30 per second
+  EXPECT_EQ(frames15, frames);
+  EXPECT_EQ(half, (frames + 1) / 2);
+}
+
+TEST(FlightVideo, MapBoxesCoverExactlyTheCellsWithFewBoxes) {
+  planner::map::VoxelMapParams params;
+  const planner::map::VoxelMap map(params);
+  // a wall 10 x 1 x 8 cells, a 3 x 3 x 5 block beside it, and scattered single cells
+  std::vector<planner::map::Index> cells;
+  for (int x = 0; x < 10; ++x)
+    for (int z = 0; z < 8; ++z) cells.emplace_back(x, 0, z);
+  for (int x = 12; x < 15; ++x)
+    for (int y = 3; y < 6; ++y)
+      for (int z = 2; z < 7; ++z) cells.emplace_back(x, y, z);
+  cells.emplace_back(-4, 7, 1);
+  cells.emplace_back(-4, 7, 3);
+  cells.emplace_back(20, -3, 0);
+  std::sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) {
+    return std::tie(a.x(), a.y(), a.z()) < std::tie(b.x(), b.y(), b.z());
+  });
+  const std::vector<render::Box> boxes = mapBoxes(cells, map, Eigen::Vector3d::Zero(), 0, 1000);
+  EXPECT_EQ(boxes.size(), 5u);  // the wall, the block, three single cells
+  const double cell = std::pow(map.resolution(), 3);
+  double volume = 0;
+  for (const render::Box& b : boxes) volume += 8 * b.half_size.prod();
+  EXPECT_NEAR(volume, cells.size() * cell, 1e-9);
+  // every cell's centre lies in exactly one box
+  for (const planner::map::Index& i : cells) {
+    int inside = 0;
+    for (const render::Box& b : boxes)
+      inside += ((map.centerOf(i) - b.center).cwiseAbs().array() < b.half_size.array()).all();
+    EXPECT_EQ(inside, 1) << i.transpose();
+  }
+  // the radius keeps the cells near `here` only, the limit caps the count
+  const auto near = mapBoxes(cells, map, map.centerOf(planner::map::Index(20, -3, 0)), 0.01, 1000);
+  ASSERT_EQ(near.size(), 1u);
+  EXPECT_EQ(mapBoxes(cells, map, Eigen::Vector3d::Zero(), 0, 2).size(), 2u);
 }
 
 TEST(FlightVideo, GuidePathsFadeOutAfterTheirReplan) {
