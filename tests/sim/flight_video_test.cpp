@@ -54,9 +54,11 @@ double meanDifference(const render::testing::DecodedFrame& a,
   return n ? sum / n : 0;
 }
 
-// frame `index` of a hover of 0.5 s in `world` filmed at 320x180 with `set` applied to the config
-render::testing::DecodedFrame hoverFrame(const worlds::World& world, const std::string& name,
-                                         const std::function<void(VideoConfig&)>& set, long index) {
+// a hover of 0.5 s in `world` filmed at 320x180 without the top view, `set` applied to the
+// config; `inspect` sees the video and its file before the file is removed
+void filmHover(const worlds::World& world, const std::string& name,
+               const std::function<void(VideoConfig&)>& set,
+               const std::function<void(const FlightVideo&, const std::string&)>& inspect) {
   const std::string path = (std::filesystem::temp_directory_path() / name).string();
   FlightSetup s;
   s.world = world;
@@ -71,8 +73,17 @@ render::testing::DecodedFrame hoverFrame(const worlds::World& world, const std::
   s.on_frame = [&](const FrameContext& f) { video.onFrame(f); };
   fly(s);
   video.finish();
-  const render::testing::DecodedFrame frame = render::testing::decodeFrame(path, index);
+  inspect(video, path);
   std::filesystem::remove(path);
+}
+
+// frame `index` of that hover
+render::testing::DecodedFrame hoverFrame(const worlds::World& world, const std::string& name,
+                                         const std::function<void(VideoConfig&)>& set, long index) {
+  render::testing::DecodedFrame frame;
+  filmHover(world, name, set, [&](const FlightVideo&, const std::string& path) {
+    frame = render::testing::decodeFrame(path, index);
+  });
   return frame;
 }
 
@@ -133,21 +144,17 @@ TEST(FlightVideo, TheTopViewIsRedrawnAtItsOwnRate) {
   const worlds::World world =
       worlds::loadWorld(std::string(QUADSIM_SOURCE_DIR) + "/worlds/default.yaml");
   auto draws = [&](double hz) {
-    const std::string path = (std::filesystem::temp_directory_path() / "quadsim_top.mp4").string();
-    FlightSetup s;
-    s.world = world;
-    s.reference = ReferenceKind::kHover;
-    s.duration_s = 0.5;
-    s.config.video.width = 160;
-    s.config.video.height = 90;
-    s.config.video.top_view_hz = hz;
-    FlightVideo video(path, s.config.video, s.world);
-    s.frame_rate_hz = s.config.video.fps;
-    s.on_frame = [&](const FrameContext& f) { video.onFrame(f); };
-    fly(s);
-    video.finish();
-    std::filesystem::remove(path);
-    return std::make_pair(video.frames(), video.topViewDraws());
+    std::pair<long, long> counts;
+    filmHover(
+        world, "quadsim_top.mp4",
+        [hz](VideoConfig& v) {
+          v.top_view = true;
+          v.top_view_hz = hz;
+        },
+        [&](const FlightVideo& video, const std::string&) {
+          counts = {video.frames(), video.topViewDraws()};
+        });
+    return counts;
   };
   const auto [frames, every] = draws(0);
   EXPECT_EQ(every, frames);
