@@ -476,10 +476,12 @@ UpdateReport TrajectoryManager::check(double now, const MapView& raw) {
   if (view->blocked(here)) view = &escape.emplace(*view, here, params_.start_clear_m);
   const MapView& map = *view;
   if (stopped_) {
-    // a move toward the rejoin point (see kRepositioned) may run into what the map shows now:
-    // brake again from here (a brake is not braked again: it is the best there was)
+    // a move toward the rejoin point (see kRepositioned), or the brake itself, may run into
+    // what the map shows now (a pillar seen only while braking): brake again from here, as hard
+    // as it takes to stop short of it (makeBrake), or else as hard as the limits allow
     const double t_hit = firstCollision(now, std::min(now + params_.horizon_s, endOfMotion()), map);
-    if (t_hit >= 0 && timeline_.kindAt(t_hit) == PieceKind::kLocal) {
+    if (t_hit >= 0 && (timeline_.kindAt(t_hit) == PieceKind::kLocal ||
+                       timeline_.kindAt(t_hit) == PieceKind::kBrake)) {
       UpdateReport report;
       report.collision_time = t_hit;
       report.detail = UpdateDetail::kHeldTrajectoryBlocked;

@@ -443,6 +443,34 @@ TEST(TrajectoryManager, HeldVehicleGetsThroughAWallWithAHole) {
 namespace quadsim::planner::manager {
 namespace {
 
+// a brake that runs into what the map shows only now (space seen while braking) is replaced,
+// from where the vehicle is, by a harder one that stops short of it; continuous where it starts
+TEST(TrajectoryManager, ABrakeRunningIntoNewlySeenSpaceIsReplacedByAHarderOne) {
+  TrajectoryManager m(params());
+  m.setGlobal(straightLine(), 0.0);
+  const double t_stop = 3.0;
+  const double x_wall = m.evaluate(t_stop, 0).x() + 1.5;
+  const auto wall = [x_wall](const Eigen::Vector3d& p) { return std::abs(p.x() - x_wall) < 0.3; };
+  ASSERT_EQ(m.update(t_stop, view(wall)).outcome, UpdateOutcome::kEmergencyStop);
+  ASSERT_TRUE(m.braking());
+  double first_stop = -1e9;
+  for (double t = t_stop; t <= t_stop + 5; t += 0.01)
+    first_stop = std::max(first_stop, m.evaluate(t, 0).x());
+  // blocked from a bit before where that brake stops, seen 0.1 s into it
+  const double x_new = first_stop - 0.15;
+  const auto nearer = [x_new](const Eigen::Vector3d& p) { return p.x() > x_new; };
+  const double t_seen = t_stop + 0.1;
+  ASSERT_GT(m.evaluate(t_seen, 0).x(), m.evaluate(t_stop, 0).x());
+  ASSERT_LT(m.evaluate(t_seen, 0).x(), x_new - 0.3);
+  const Timeline before = m.timeline();
+  const UpdateReport r = m.update(t_seen, view(nearer));
+  EXPECT_EQ(r.outcome, UpdateOutcome::kEmergencyStop) << r.detailText();
+  EXPECT_EQ(r.detail, UpdateDetail::kHeldTrajectoryBlocked);
+  expectSameState(m.timeline(), t_seen, before, t_seen, 1e-6);
+  for (double t = t_seen; t <= t_seen + 5; t += 0.01)
+    EXPECT_LT(m.evaluate(t, 0).x(), x_new) << t;
+}
+
 // local grids read in bulk (MapView::blockedBox) equal the grids read voxel by voxel, with the
 // manager's rules near the vehicle (unknown space nearby counts as blocked) applied where its
 // views list them; without the exceptions the unknown voxels near the vehicle would read free
