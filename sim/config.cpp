@@ -83,6 +83,8 @@ std::vector<Field> fields(Config& c) {
                      "Hz, controller rate (divides the physics rate)"));
   f.push_back(
       number("loop.timeline_rate_hz", &l.timeline_rate_hz, 1, 1000, "Hz, timeline.csv rows"));
+  f.push_back(number("loop.replan_period_s", &l.replan_period_s, 0.01, 5,
+                     "s between the autonomous mission's planner updates"));
   f.push_back(
       number("loop.clearance_rate_hz", &l.clearance_rate_hz, 1, 1000, "Hz, FCL clearance samples"));
   f.push_back(
@@ -236,6 +238,8 @@ std::vector<Field> fields(Config& c) {
                      "local planner of the autonomous mission (see `quadsim fly --planner`)"));
   f.push_back(number("planner.horizon_s", &mp.horizon_s, 0.5, 30,
                      "s of trajectory ahead checked against the map"));
+  f.push_back(number("planner.check_step_s", &mp.check_step_s, 0.001, 1,
+                     "s between the samples of a trajectory checked against the map"));
   f.push_back(
       number("planner.lead_s", &mp.lead_s, 0, 2, "s: a replaced part starts this far ahead"));
   f.push_back(number("planner.margin_before_s", &mp.margin_before_s, 0, 5,
@@ -284,6 +288,12 @@ std::vector<Field> fields(Config& c) {
                       "jump-point lattice period bounding JPS runs (a power of two)"));
   f.push_back(number("planner.frontend.max_time_ms", &lp.search.max_time_ms, 0, 1e5,
                      "ms, search time budget (0: none)"));
+  long* max_expansions = &lp.search.max_expansions;
+  f.push_back(Field{"planner.frontend.max_expansions", "nodes a search expands at most",
+                    [max_expansions](const YAML::Node& n, const YamlContext& ctx) {
+                      *max_expansions = worlds::readInt(n, ctx, 1, 2'000'000'000);
+                    },
+                    [max_expansions] { return std::to_string(*max_expansions); }});
   planner::optimize::OptimizerParams& op = lp.optimizer;
   f.push_back(number("planner.optimizer.lambda_smoothness", &op.lambda_smoothness, 0, 1e9,
                      "λ1 of eq. 13 (jerk)"));
@@ -293,6 +303,14 @@ std::vector<Field> fields(Config& c) {
                      "λ3 of eq. 13 (velocity, acceleration)"));
   f.push_back(number("planner.optimizer.d_safe_m", &op.d_safe, 0, 2,
                      "m kept beyond the inflated obstacles, eq. 16"));
+  f.push_back(number("planner.optimizer.velocity_weight", &op.velocity_weight, 0, 1e6,
+                     "ϖ_v of eq. 18: the velocity share of the feasibility term"));
+  f.push_back(number("planner.optimizer.acceleration_weight", &op.acceleration_weight, 0, 1e6,
+                     "ϖ_a of eq. 18: the acceleration share of the feasibility term"));
+  f.push_back(number("planner.optimizer.elastic", &op.elastic, 0.01, 0.99,
+                     "λ of eq. 20: the feasibility penalty starts at this share of the limit"));
+  f.push_back(number("planner.optimizer.guide_step_m", &op.guide_step, 1e-4, 1,
+                     "m, step of the walk from a control point to its guide point"));
   f.push_back(Field{"planner.optimizer.solver", "lbfgs or gradient_descent",
                     [&op](const YAML::Node& n, const YamlContext& ctx) {
                       const std::string v = worlds::readString(n, ctx);

@@ -19,9 +19,11 @@ namespace quadsim::sim {
 
 /// Simulation loop and mission phases.
 struct LoopConfig {
-  double physics_rate_hz = 1000.0;   ///< Hz, physics step rate [100, 10000]
-  double control_rate_hz = 500.0;    ///< Hz, cascade rate; must divide the physics rate
-  double timeline_rate_hz = 50.0;    ///< Hz, rows of timeline.csv
+  double physics_rate_hz = 1000.0;  ///< Hz, physics step rate [100, 10000]
+  double control_rate_hz = 500.0;   ///< Hz, cascade rate; must divide the physics rate
+  double timeline_rate_hz = 50.0;   ///< Hz, rows of timeline.csv
+  /// s between the autonomous mission's planner updates (each also follows every map update)
+  double replan_period_s = 0.1;
   double clearance_rate_hz = 100.0;  ///< Hz, FCL clearance samples
   double takeoff_altitude_m = 1.2;   ///< m above the start position
   double takeoff_speed_mps = 0.8;    ///< m/s, peak climb speed

@@ -355,7 +355,8 @@ Flight::Flight(const FlightSetup& s)
       rng_(s.seed),
       frame_loss_rng_(s.seed ^ 0x6a09e667f3bcc909ULL),
       last_position_(start_) {
-  if (s.measure_clearance) clearance_ = std::make_unique<worlds::ClearanceQuery>(s.world, cfg_.vehicle.envelope);
+  if (s.measure_clearance)
+    clearance_ = std::make_unique<worlds::ClearanceQuery>(s.world, cfg_.vehicle.envelope);
   // perception: depth camera and voxel map
   if (cfg_.perception.enabled || autonomous_) {
     camera_ =
@@ -748,7 +749,7 @@ void Flight::plan(double t, const State& st) {
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - update_start)
           .count();
   recordPlannerReport(t, st, report, update_ms);
-  next_replan_ = t + 0.1;
+  next_replan_ = t + loop_.replan_period_s;
   giveUpAfterLongHold(t);
   // faults.planner.*: a changed plan takes effect when it would have been ready
   if (report.outcome != planner::manager::UpdateOutcome::kClear) {

@@ -124,6 +124,24 @@ TEST(Config, PlannerSettings) {
             std::string::npos)
       << errorOf("planner: {optimizer: {solver: newton}}\n");
   EXPECT_NE(setError("planner.max_attempts=0").find("must be in [1, 20]"), std::string::npos);
+  // the settings that once had no key
+  applyConfigText(c,
+                  "loop: {replan_period_s: 0.2}\nplanner:\n  check_step_s: 0.05\n"
+                  "  frontend: {max_expansions: 1000}\n"
+                  "  optimizer: {velocity_weight: 2, acceleration_weight: 3, elastic: 0.8, "
+                  "guide_step_m: 0.01}\n",
+                  "cfg.yaml");
+  EXPECT_DOUBLE_EQ(c.loop.replan_period_s, 0.2);
+  EXPECT_DOUBLE_EQ(c.planner.check_step_s, 0.05);
+  EXPECT_EQ(c.planner.local.search.max_expansions, 1000);
+  EXPECT_DOUBLE_EQ(c.planner.local.optimizer.velocity_weight, 2);
+  EXPECT_DOUBLE_EQ(c.planner.local.optimizer.acceleration_weight, 3);
+  EXPECT_DOUBLE_EQ(c.planner.local.optimizer.elastic, 0.8);
+  EXPECT_DOUBLE_EQ(c.planner.local.optimizer.guide_step, 0.01);
+  EXPECT_NE(setError("planner.optimizer.elastic=1").find("must be in [0.01, 0.99]"),
+            std::string::npos)
+      << setError("planner.optimizer.elastic=1");
+  EXPECT_NE(setError("planner.frontend.max_expansions=0").find("must be in"), std::string::npos);
 }
 
 // the planner by name, and the baselines' own settings
