@@ -63,10 +63,7 @@ sim::FlightSetup flySetup(const FlyOptions& o, bool evaluate_map) {
   sim::FlightSetup setup;
   setup.world = worlds::loadWorld(o.world);
   setup.config = sim::loadConfig(o.config, o.sets);
-  if (const std::string problem =
-          worlds::startGoalProblem(setup.world, setup.config.vehicle.envelope);
-      !problem.empty())
-    throw worlds::InputError(o.world + ": " + problem);
+  worlds::requireClearStartAndGoal(setup.world, o.world, setup.config.vehicle.envelope);
   if (evaluate_map) {
     setup.config.perception.enabled = true;
     setup.record_depth_returns = true;
@@ -363,9 +360,7 @@ int runWorldCheck(const std::string& file, const std::string& config_file,
                   const std::vector<std::string>& sets) {
   const worlds::World w = worlds::loadWorld(file);
   const sim::Config config = sim::loadConfig(config_file, sets);
-  if (const std::string problem = worlds::startGoalProblem(w, config.vehicle.envelope);
-      !problem.empty())
-    throw worlds::InputError(file + ": " + problem);
+  worlds::requireClearStartAndGoal(w, file, config.vehicle.envelope);
   std::printf("%s: ok (%zu obstacle primitives)\n", file.c_str(), worlds::primitives(w).size());
   return kExitOk;
 }

@@ -306,10 +306,7 @@ int runTables(const TablesOptions& options, const std::string& self) {
   checkForestDensity(o.density);
   const worlds::World table1_world = worlds::loadWorld(o.world);
   const Config config = loadConfig(o.config, o.sets);
-  if (const std::string problem =
-          worlds::startGoalProblem(table1_world, config.vehicle.envelope);
-      !problem.empty())
-    throw worlds::InputError(o.world + ": " + problem);
+  worlds::requireClearStartAndGoal(table1_world, o.world, config.vehicle.envelope);
   if (o.jobs < 1 || o.jobs > 64) throw worlds::InputError("--jobs: must be in [1, 64]");
   validate(config);
   requireGnuplot("tables");

@@ -10,8 +10,10 @@
 
 #include <cmath>
 #include <cstdio>
+
 #include <limits>
 #include <vector>
+#include "worlds/yaml_util.hpp"
 
 #include "worlds/sdf.hpp"
 
@@ -139,6 +141,12 @@ std::string startGoalProblem(const World& world, const VehicleEnvelope& envelope
     if (const std::string o = inside(*world.goal); !o.empty())
       return "the goal " + fmt(*world.goal) + " lies inside obstacle " + o + lines("goal", o);
   return "";
+}
+
+void requireClearStartAndGoal(const World& world, const std::string& path,
+                              const VehicleEnvelope& envelope) {
+  if (const std::string problem = startGoalProblem(world, envelope); !problem.empty())
+    throw InputError(path + ": " + problem);
 }
 
 }  // namespace quadsim::worlds

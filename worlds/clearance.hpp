@@ -55,4 +55,8 @@ namespace quadsim::worlds {
 /// their lines: World::source_lines).
 std::string startGoalProblem(const World& world, const VehicleEnvelope& envelope = {});
 
+/// startGoalProblem() as bad input: throws InputError("path: problem") when there is one.
+void requireClearStartAndGoal(const World& world, const std::string& path,
+                              const VehicleEnvelope& envelope = {});
+
 }  // namespace quadsim::worlds
