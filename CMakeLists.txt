@@ -120,8 +120,10 @@ install(TARGETS ${QUADSIM_INSTALLED_TARGETS}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/quadsim)
-install(DIRECTORY planner/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/quadsim/planner
-        FILES_MATCHING PATTERN "*.hpp")
+foreach(room planner common)
+  install(DIRECTORY ${room}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/quadsim/${room}
+          FILES_MATCHING PATTERN "*.hpp")
+endforeach()
 install(EXPORT quadsimTargets NAMESPACE quadsim::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/quadsim)
 configure_package_config_file(cmake/quadsimConfig.cmake.in

@@ -57,11 +57,11 @@ int runSearchBenchmark(const std::string& scen_path, const std::string& json_pat
       problems = planner::search::loadMovingAiScenarios(scen_path);
       grid = planner::search::loadMovingAiMap(map_path);
     } catch (const planner::search::MovingAiError& e) {
-      throw worlds::InputError(e.what());
+      throw InputError(e.what());
     }
     for (size_t k = 0; k < problems.size(); ++k)
       if (!grid.inside(problems[k].start) || !grid.inside(problems[k].goal))
-        throw worlds::InputError(scen_path + ": problem " + std::to_string(k + 1) +
+        throw InputError(scen_path + ": problem " + std::to_string(k + 1) +
                                  ": start or goal outside the map " + map_path);
     planner::search::AStar astar;
     planner::search::Jps jps;

@@ -11,20 +11,6 @@ namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
-void require(bool ok, const std::string& field, const std::string& rule) {
-  if (!ok) throw std::invalid_argument("controller parameter " + field + " " + rule);
-}
-
-void validateGains(const PidGains& g, const std::string& name) {
-  require(g.kp >= 0 && std::isfinite(g.kp), name + ".kp", "must be finite and >= 0");
-  require(g.ki >= 0 && std::isfinite(g.ki), name + ".ki", "must be finite and >= 0");
-  require(g.kd >= 0 && std::isfinite(g.kd), name + ".kd", "must be finite and >= 0");
-  require(g.integral_limit >= 0 && std::isfinite(g.integral_limit), name + ".integral_limit",
-          "must be finite and >= 0");
-  require(g.derivative_cutoff_hz > 0 && std::isfinite(g.derivative_cutoff_hz),
-          name + ".derivative_cutoff_hz", "must be finite and > 0");
-}
-
 Eigen::Vector3d clampNorm(const Eigen::Vector3d& v, double max_norm) {
   const double n = v.norm();
   return n > max_norm ? Eigen::Vector3d(v * (max_norm / n)) : v;
@@ -32,23 +18,32 @@ Eigen::Vector3d clampNorm(const Eigen::Vector3d& v, double max_norm) {
 
 }  // namespace
 
-void validate(const CascadeParams& p) {
-  require(p.position_kp_xy >= 0 && std::isfinite(p.position_kp_xy), "position_kp_xy", ">= 0");
-  require(p.position_kp_z >= 0 && std::isfinite(p.position_kp_z), "position_kp_z", ">= 0");
-  require(p.max_velocity_correction_xy > 0, "max_velocity_correction_xy", "must be > 0");
-  require(p.max_velocity_correction_z > 0, "max_velocity_correction_z", "must be > 0");
-  validateGains(p.velocity_xy, "velocity_xy");
-  validateGains(p.velocity_z, "velocity_z");
-  require(p.max_tilt_deg > 0 && p.max_tilt_deg <= 80, "max_tilt_deg", "must be in (0, 80]");
-  require(p.min_thrust_fraction >= 0 && p.min_thrust_fraction < 1, "min_thrust_fraction",
-          "must be in [0, 1)");
-  require(p.attitude_kp_roll_pitch >= 0, "attitude_kp_roll_pitch", "must be >= 0");
-  require(p.attitude_kp_yaw >= 0, "attitude_kp_yaw", "must be >= 0");
-  require(p.max_rate_roll_pitch > 0, "max_rate_roll_pitch", "must be > 0");
-  require(p.max_rate_yaw > 0, "max_rate_yaw", "must be > 0");
-  validateGains(p.rate_roll_pitch, "rate_roll_pitch");
-  validateGains(p.rate_yaw, "rate_yaw");
+void describeFields(CascadeParams& p, FieldList& f) {
+  f.number("position_kp_xy", p.position_kp_xy, 0, 100,
+           "1/s: velocity command per metre of horizontal error");
+  f.number("position_kp_z", p.position_kp_z, 0, 100,
+           "1/s: velocity command per metre of vertical error");
+  f.number("max_velocity_correction_xy", p.max_velocity_correction_xy, 0.01, 50,
+           "m/s: bound on the position loop's horizontal output");
+  f.number("max_velocity_correction_z", p.max_velocity_correction_z, 0.01, 50,
+           "m/s: bound on the position loop's vertical output");
+  f.group("velocity_xy", p.velocity_xy);  // m/s² per m/s
+  f.group("velocity_z", p.velocity_z);    // m/s² per m/s
+  f.number("max_tilt_deg", p.max_tilt_deg, 1, 80, "deg, thrust tilt limit");
+  f.number("min_thrust_fraction", p.min_thrust_fraction, 0, 0.99,
+           "of hover thrust: the thrust vector never drops below");
+  f.number("attitude_kp_roll_pitch", p.attitude_kp_roll_pitch, 0, 200,
+           "1/s: body-rate command per radian of tilt error");
+  f.number("attitude_kp_yaw", p.attitude_kp_yaw, 0, 200,
+           "1/s: body-rate command per radian of yaw error");
+  f.number("max_rate_roll_pitch", p.max_rate_roll_pitch, 0.1, 50, "rad/s");
+  f.number("max_rate_yaw", p.max_rate_yaw, 0.1, 50, "rad/s");
+  f.group("rate_roll_pitch", p.rate_roll_pitch);  // rad/s² per rad/s
+  f.group("rate_yaw", p.rate_yaw);                // rad/s² per rad/s
+  f.flag("jerk_feedforward", p.jerk_feedforward, "body-rate feedforward from the reference jerk");
 }
+
+void validate(const CascadeParams& p) { checkFields(p, "controller"); }
 
 CascadeController::CascadeController(const VehicleParams& vehicle, const CascadeParams& params,
                                      Mixer mixer)

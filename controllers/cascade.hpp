@@ -99,7 +99,11 @@ class CascadeController {
   bool rate_saturated_ = false;
 };
 
-/// Validates a parameter set; throws std::invalid_argument naming the first bad field.
+/// Declares CascadeParams' fields (common/fields.hpp).
+void describeFields(CascadeParams& p, FieldList& f);
+
+/// Validates a parameter set against the declared ranges; throws InputError naming the first
+/// bad field.
 void validate(const CascadeParams& params);
 
 }  // namespace quadsim::controllers

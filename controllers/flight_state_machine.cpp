@@ -2,6 +2,12 @@
 
 namespace quadsim::controllers {
 
+void describeFields(SafetyLimits& s, FieldList& f) {
+  f.number("max_tilt_deg", s.max_tilt_deg, 10, 90, "deg, tilt that triggers Emergency");
+  f.number("max_tracking_error_m", s.max_tracking_error_m, 0.1, 100,
+           "m, tracking error that triggers Emergency");
+}
+
 const char* toString(FlightState state) {
   switch (state) {
     case FlightState::kStart:

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "common/fields.hpp"
+
 namespace quadsim::controllers {
 
 /// Flight states. Manual control of the paper's Fig. 13 has no place in simulation: Start hands
@@ -27,6 +29,8 @@ struct SafetyLimits {
   double max_tilt_deg = 60.0;         ///< deg: tilt beyond this is an emergency
   double max_tracking_error_m = 1.5;  ///< m: position error beyond this is an emergency
 };
+/// Declares SafetyLimits' fields (common/fields.hpp).
+void describeFields(SafetyLimits& s, FieldList& f);
 
 /// Emergency reaction once Emergency is entered.
 enum class EmergencyAction { kControlledDescent, kHover };

@@ -6,6 +6,16 @@
 
 namespace quadsim::controllers {
 
+void describeFields(PidGains& g, FieldList& f) {
+  f.number("kp", g.kp, 0, 1e4, "proportional gain: output per unit of error");
+  f.number("ki", g.ki, 0, 1e4, "integral gain: output per unit of error and second");
+  f.number("kd", g.kd, 0, 1e4, "derivative gain: output per unit of error per second");
+  f.number("integral_limit", g.integral_limit, 0, 1e4,
+           "bound on the integral term's output (anti-windup)");
+  f.number("derivative_cutoff_hz", g.derivative_cutoff_hz, 0.1, 1e4,
+           "Hz, low-pass cutoff of the derivative");
+}
+
 double Pid::update(double error, double dt, bool saturated_high, bool saturated_low) {
   // integrate unless the output is saturated in the direction the error pushes
   const bool pushes_high = error > 0.0;

@@ -1,6 +1,8 @@
 #pragma once
 // A PID channel with integrator clamping and conditional integration (anti-windup).
 
+#include "common/fields.hpp"
+
 namespace quadsim::controllers {
 
 /// Gains and limits of one PID channel. Units depend on the loop it serves.
@@ -11,6 +13,8 @@ struct PidGains {
   double integral_limit = 0.0;         ///< |ki * integral| never exceeds this (output units); >= 0
   double derivative_cutoff_hz = 30.0;  ///< first-order low-pass on the derivative term; > 0
 };
+/// Declares PidGains' fields (common/fields.hpp).
+void describeFields(PidGains& g, FieldList& f);
 
 /// One scalar PID channel. Anti-windup: the integral contribution is clamped to
 /// `integral_limit`, and integration stops while the caller reports that the output saturated

@@ -17,13 +17,13 @@ std::vector<std::string> parsePlannerList(const std::string& text, const std::st
   std::stringstream in(text);
   for (std::string name; std::getline(in, name, ',');) {
     if (!planner::manager::isRegisteredPlanner(name))
-      throw worlds::InputError(flag + ": unknown planner '" + name + "'" + choices);
+      throw InputError(flag + ": unknown planner '" + name + "'" + choices);
     if (std::find(names.begin(), names.end(), name) != names.end())
-      throw worlds::InputError(flag + ": '" + name + "' named twice");
+      throw InputError(flag + ": '" + name + "' named twice");
     names.push_back(name);
   }
   if (names.empty() || text.back() == ',')
-    throw worlds::InputError(flag + ": expected one or more comma-separated names" + choices);
+    throw InputError(flag + ": expected one or more comma-separated names" + choices);
   return names;
 }
 
@@ -46,19 +46,19 @@ std::vector<long> parseSeedList(const std::string& text, const std::string& flag
   std::vector<long> seeds;
   std::set<long> seen;
   std::stringstream in(text);
-  if (text.empty() || text.back() == ',') throw worlds::InputError(expected);
+  if (text.empty() || text.back() == ',') throw InputError(expected);
   for (std::string item; std::getline(in, item, ',');) {
     const size_t dash = item.find('-');
     long a = 0, b = 0;
     if (!wholeNumber(item.substr(0, dash), a) ||
         (dash != std::string::npos ? !wholeNumber(item.substr(dash + 1), b) : (b = a, false)) ||
         b < a)
-      throw worlds::InputError(expected);
+      throw InputError(expected);
     if (b - a + static_cast<long>(seeds.size()) > 100000)
-      throw worlds::InputError(flag + ": more than 100,001 seeds");
+      throw InputError(flag + ": more than 100,001 seeds");
     for (long seed = a; seed <= b; ++seed) {
       if (!seen.insert(seed).second)
-        throw worlds::InputError(flag + ": seed " + std::to_string(seed) + " named twice");
+        throw InputError(flag + ": seed " + std::to_string(seed) + " named twice");
       seeds.push_back(seed);
     }
   }
@@ -70,7 +70,7 @@ std::pair<long, long> parseSeedRange(const std::string& text, const std::string&
   long first = 0, last = 0;
   if (dash == std::string::npos || !wholeNumber(text.substr(0, dash), first) ||
       !wholeNumber(text.substr(dash + 1), last) || last < first || last - first > 100000)
-    throw worlds::InputError(flag + ": expected A-B with 0 <= A <= B < 2^53 and at most 100,001 " +
+    throw InputError(flag + ": expected A-B with 0 <= A <= B < 2^53 and at most 100,001 " +
                              "seeds (got '" + text + "')");
   return {first, last};
 }
@@ -80,7 +80,7 @@ std::pair<int, int> parseShard(const std::string& text, const std::string& flag)
   long k = 0, n = 0;
   if (slash == std::string::npos || !wholeNumber(text.substr(0, slash), k) ||
       !wholeNumber(text.substr(slash + 1), n) || k < 1 || n > 10000 || k > n)
-    throw worlds::InputError(flag + ": expected K/N with 1 <= K <= N <= 10000 (got '" + text +
+    throw InputError(flag + ": expected K/N with 1 <= K <= N <= 10000 (got '" + text +
                              "')");
   return {static_cast<int>(k), static_cast<int>(n)};
 }
@@ -91,7 +91,7 @@ void checkForestDensity(double density, const std::string& flag) {
   try {
     worlds::validate(forest);
   } catch (const std::invalid_argument& e) {
-    throw worlds::InputError(flag + ": " + e.what());
+    throw InputError(flag + ": " + e.what());
   }
 }
 
@@ -111,12 +111,12 @@ std::vector<double> parseDensityList(const std::string& text, const std::string&
     const bool plain =
         !item.empty() && (std::isdigit(static_cast<unsigned char>(item[0])) || item[0] == '.');
     if (!plain || used != item.size() || !std::isfinite(d))
-      throw worlds::InputError(flag + ": expected densities like 0.1,0.2,0.3 (got '" + text + "')");
+      throw InputError(flag + ": expected densities like 0.1,0.2,0.3 (got '" + text + "')");
     checkForestDensity(d, flag);
     if (std::find(out.begin(), out.end(), d) != out.end())
-      throw worlds::InputError(flag + ": " + item + " is given twice");
+      throw InputError(flag + ": " + item + " is given twice");
     out.push_back(d);
-    if (out.size() > 100) throw worlds::InputError(flag + ": at most 100 densities");
+    if (out.size() > 100) throw InputError(flag + ": at most 100 densities");
     start = comma + 1;
   }
   return out;

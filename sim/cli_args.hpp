@@ -1,7 +1,7 @@
 #pragma once
 // Command-line values shared by the `quadsim` subcommands: planner lists, seed ranges and lists,
 // shards. Each
-// parser throws worlds::InputError with a one-line reason naming the flag.
+// parser throws InputError with a one-line reason naming the flag.
 
 #include <string>
 #include <utility>

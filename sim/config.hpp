@@ -1,12 +1,16 @@
 #pragma once
 // Run configuration: one struct per component with documented defaults, filled from YAML
 // (--config FILE) and --set key.path=value overrides, strictly (unknown keys, wrong types and
-// out-of-range values are errors naming file, line and key).
+// out-of-range values are errors naming file, line and key). The keys, ranges and meanings are
+// each component's describeFields() (common/fields.hpp): a key is the struct path to the member,
+// with a unit suffix where the member's name has none (planner.local.knot_span_s is
+// Config::planner.local.knot_span).
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "common/fields.hpp"
 #include "controllers/cascade.hpp"
 #include "controllers/flight_state_machine.hpp"
 #include "planner/manager/trajectory_manager.hpp"
@@ -109,28 +113,37 @@ struct Config {
   FaultConfig faults;  ///< fault models, all off by default
 };
 
+/// Declare the configuration's fields (common/fields.hpp).
+void describeFields(LoopConfig& l, FieldList& f);
+void describeFields(ReferenceConfig& r, FieldList& f);
+void describeFields(VideoConfig& v, FieldList& f);
+void describeFields(PerceptionConfig& p, FieldList& f);
+void describeFields(VehicleConfig& v, FieldList& f);
+void describeFields(Config& c, FieldList& f);
+
 /// One configurable field, for listing and documentation.
 struct ConfigField {
   std::string key;          ///< dotted path, e.g. "controller.position_kp_xy"
   std::string value;        ///< current value as text
+  std::string range;        ///< "[lo, hi]" for numbers, "a | b" for choices, "" for flags
   std::string description;  ///< unit and meaning
 };
 
-/// Applies a YAML config file onto `config`. Throws worlds::InputError.
+/// Applies a YAML config file onto `config`. Throws InputError.
 void applyConfigFile(Config& config, const std::string& path);
 
 /// Applies YAML text (used by applyConfigFile and tests); `file` names it in messages.
 void applyConfigText(Config& config, const std::string& text, const std::string& file);
 
 /// A default configuration with the YAML file `file` (none when empty) and then the `sets`
-/// ("key.path=value") applied. Throws worlds::InputError.
+/// ("key.path=value") applied. Throws InputError.
 Config loadConfig(const std::string& file, const std::vector<std::string>& sets);
 
-/// Applies one "key.path=value" override. Throws worlds::InputError naming the key.
+/// Applies one "key.path=value" override. Throws InputError naming the key.
 void applySet(Config& config, const std::string& assignment);
 
-/// Cross-field checks (rates that divide, even video size, controller ranges). Throws
-/// worlds::InputError.
+/// Every field against its declared range, then the rules across fields (rates that divide,
+/// even video size, p_min < p_occupied < p_max, z_min < z_max, ...). Throws InputError.
 void validate(const Config& config);
 
 /// All fields with their current values.

@@ -8,6 +8,28 @@
 
 namespace quadsim::sim {
 
+void describeFields(DepthCameraConfig& c, FieldList& f) {
+  f.integer("width", c.width, 16, 1920, "px");
+  f.integer("height", c.height, 16, 1080, "px");
+  f.number("fovy_deg", c.fovy_deg, 10, 150, "deg, vertical field of view");
+  f.number("rate_hz", c.rate_hz, 0.5, 120, "Hz, frames per simulated second");
+  f.number("min_range_m", c.min_range_m, 0, 10, "m, nearer depths discarded");
+  f.number("max_range_m", c.max_range_m, 0.5, 50, "m, farther is no return");
+  f.number("mount_x_m", c.mount_x_m, -1, 1, "m, body frame");
+  f.number("mount_y_m", c.mount_y_m, -1, 1, "m, body frame");
+  f.number("mount_z_m", c.mount_z_m, -1, 1, "m, body frame");
+  f.number("mount_pitch_deg", c.mount_pitch_deg, -90, 90, "deg, down positive");
+  f.integer("tessellation_slices", c.tessellation_slices, 3, 64, "slices of rendered round shapes");
+  f.flag("noise", c.noise, "stereo noise model");
+  f.number("noise_subpixel", c.noise_subpixel, 0, 2, "px, disparity error");
+  f.number("noise_baseline_m", c.noise_baseline_m, 0.001, 1, "m, stereo baseline");
+  f.number("dropout", c.dropout, 0, 0.99,
+           "probability of a pixel without a measurement (the map skips it)");
+  f.number("quantization_m", c.quantization_m, 0, 0.5, "m, depth step (0: none)");
+  f.number("frame_loss", c.frame_loss, 0, 1,
+           "probability that a whole depth frame is lost (fault model)");
+}
+
 DepthCamera::DepthCamera(MujocoWorld& world, const DepthCameraConfig& config, std::uint64_t seed)
     : world_(world), config_(config), rng_(seed) {
   mjModel* m = world.model();

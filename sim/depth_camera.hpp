@@ -39,6 +39,8 @@ struct DepthCameraConfig {
   /// stalled driver): neither rendered nor integrated; drawn per frame from the flight's seed
   double frame_loss = 0.0;
 };
+/// Declares DepthCameraConfig's fields (common/fields.hpp).
+void describeFields(DepthCameraConfig& c, FieldList& f);
 
 /// One captured frame.
 struct DepthFrame {

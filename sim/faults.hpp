@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 
+#include "common/fields.hpp"
 #include "controllers/cascade.hpp"
 
 namespace quadsim::sim {
@@ -27,41 +28,74 @@ struct EstimateFaults {
   double velocity_bias_mps = 0;        ///< m/s [0, 10]
   double attitude_bias_deg = 0;        ///< deg [0, 30]
   double gyro_bias_dps = 0;            ///< deg/s [0, 100]
-  /// odometry drift: the position error grows by this fraction of each metre flown (0.01: 1 %
-  /// per metre), along a direction that wanders slowly (a random walk of 0.1 rad/√s) [0, 1]
+};
+
+/// Odometry errors that grow or jump, added to the position estimate.
+struct OdometryFaults {
+  /// the position error grows by this fraction of each metre flown (0.01: 1 % per metre), along
+  /// a direction that wanders slowly (a random walk of 0.1 rad/√s) [0, 1]
   double drift_per_m = 0;
-  double jump_rate_hz = 0;  ///< odometry jumps (relocalisations): Poisson rate, 1/s [0, 10]
+  double jump_rate_hz = 0;  ///< jumps (relocalisations): Poisson rate, 1/s [0, 10]
   double jump_m = 0;        ///< m, size of each jump, in a random direction [0, 10]
+};
+
+/// Depth camera timing.
+struct CameraFaults {
+  /// s a depth frame takes from capture (the pose it was taken at) to the map [0, 1]
+  double latency_s = 0;
+};
+
+/// Planner computation time.
+struct PlannerFaults {
+  /// s from a planner update to its plan taking effect: the vehicle flies the old trajectory
+  /// until then and the planner is busy (no update starts) [0, 2]
+  double latency_s = 0;
+  /// add the update's measured wall time to latency_s (flights then depend on the machine's
+  /// speed and are not repeatable)
+  bool measured_latency = false;
+};
+
+/// A motor that loses thrust in flight.
+struct MotorFaults {
+  int index = 0;             ///< rotor that degrades, 0-based [0, 3]
+  double thrust_factor = 1;  ///< its share of the commanded thrust from at_s [0, 1]
+  double at_s = 0;           ///< s of sim time at which it degrades
+};
+
+/// Steady wind: under a linear rotor-drag model F = c (w - v) the wind adds the constant force
+/// c·w while airborne (the still-air part -c·v is not modelled: the vehicle model has none).
+struct WindFaults {
+  double speed_mps = 0;          ///< m/s [0, 20]
+  double direction_deg = 0;      ///< deg, where the wind blows to, from +x towards +y
+  double drag_n_per_mps = 0.25;  ///< N per m/s, c of the drag model [0, 10]
 };
 
 /// Every fault model's settings.
 struct FaultConfig {
   EstimateFaults estimate;
-  /// s a depth frame takes from capture (the pose it was taken at) to the map [0, 1]
-  double camera_latency_s = 0;
-  /// s from a planner update to its plan taking effect: the vehicle flies the old trajectory
-  /// until then and the planner is busy (no update starts) [0, 2]
-  double planner_latency_s = 0;
-  /// add the update's measured wall time to planner_latency_s (flights then depend on the
-  /// machine's speed and are not repeatable)
-  bool planner_measured_latency = false;
-  int motor_index = 0;             ///< rotor that degrades, 0-based [0, 3]
-  double motor_thrust_factor = 1;  ///< its share of the commanded thrust from motor_at_s [0, 1]
-  double motor_at_s = 0;           ///< s of sim time at which it degrades
-  /// steady wind: under a linear rotor-drag model F = c (w - v) the wind adds the constant force
-  /// c·w while airborne (the still-air part -c·v is not modelled: the vehicle model has none)
-  double wind_speed_mps = 0;          ///< m/s [0, 20]
-  double wind_direction_deg = 0;      ///< deg, where the wind blows to, from +x towards +y
-  double wind_drag_n_per_mps = 0.25;  ///< N per m/s, c of the drag model [0, 10]
+  OdometryFaults odometry;
+  CameraFaults camera;
+  PlannerFaults planner;
+  MotorFaults motor;
+  WindFaults wind;
 };
 
-/// The steady wind's force (world frame, N), zero when off.
-Eigen::Vector3d windForce(const FaultConfig& faults);
+/// Declare the fault models' fields (common/fields.hpp).
+void describeFields(EstimateFaults& e, FieldList& f);
+void describeFields(OdometryFaults& o, FieldList& f);
+void describeFields(CameraFaults& c, FieldList& f);
+void describeFields(PlannerFaults& p, FieldList& f);
+void describeFields(MotorFaults& m, FieldList& f);
+void describeFields(WindFaults& w, FieldList& f);
+void describeFields(FaultConfig& c, FieldList& f);
 
-/// The state estimate of a flight under EstimateFaults.
+/// The steady wind's force (world frame, N), zero when off.
+Eigen::Vector3d windForce(const WindFaults& wind);
+
+/// The state estimate of a flight under EstimateFaults and OdometryFaults.
 class StateEstimator {
  public:
-  StateEstimator(const EstimateFaults& faults, std::uint64_t seed);
+  StateEstimator(const EstimateFaults& faults, const OdometryFaults& odometry, std::uint64_t seed);
   /// Whether any error is configured (without, estimate() returns the true state).
   bool active() const { return active_; }
   /// The estimate of `truth`, advancing the error processes by dt (s, the control period).
@@ -78,6 +112,7 @@ class StateEstimator {
   Eigen::Vector3d normal3(std::mt19937_64& rng);
 
   EstimateFaults f_;
+  OdometryFaults odometry_;
   bool active_ = false;
   std::mt19937_64 rng_, jump_rng_;  // noise, biases and drift; jumps
   std::normal_distribution<double> normal_{0.0, 1.0};

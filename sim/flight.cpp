@@ -166,7 +166,7 @@ std::unique_ptr<Reference> makeMission(const FlightSetup& s, const Eigen::Vector
       std::vector<Eigen::Vector3d> points{hover_point};
       for (const auto& p : worlds::missionPoints(s.world)) points.push_back(p);
       if (points.size() < 2)
-        throw worlds::InputError("--reference waypoints: world '" + s.world.name +
+        throw InputError("--reference waypoints: world '" + s.world.name +
                                  "' has neither waypoints nor a goal");
       return makeRestToRest(points, yaw, r.waypoint_max_speed_mps, r.waypoint_max_accel_mps2);
     }
@@ -200,7 +200,7 @@ ReferenceKind parseReferenceKind(const std::string& text) {
   if (text == "figure8") return ReferenceKind::kFigure8;
   if (text == "waypoints") return ReferenceKind::kWaypoints;
   if (text == "planner") return ReferenceKind::kPlanner;
-  throw worlds::InputError("--reference: must be hover, figure8, waypoints or planner (got '" +
+  throw InputError("--reference: must be hover, figure8, waypoints or planner (got '" +
                            text + "')");
 }
 
@@ -339,8 +339,8 @@ Flight::Flight(const FlightSetup& s)
       vehicle_(mw_.vehicleParams()),
       controller_(vehicle_, cfg_.controller, controllers::Mixer(mw_.rotors())),
       autonomous_(s.reference == ReferenceKind::kPlanner),
-      estimator_(cfg_.faults.estimate, s.seed ^ 0x3c6ef372fe94f82bULL),
-      wind_force_(windForce(cfg_.faults)),
+      estimator_(cfg_.faults.estimate, cfg_.faults.odometry, s.seed ^ 0x3c6ef372fe94f82bULL),
+      wind_force_(windForce(cfg_.faults.wind)),
       dt_(mw_.model()->opt.timestep),
       control_every_(static_cast<int>(std::lround(loop_.physics_rate_hz / loop_.control_rate_hz))),
       control_dt_(dt_ * control_every_),
@@ -378,14 +378,14 @@ void Flight::prepareReferences() {
     std::vector<Eigen::Vector3d> points{hover_point_};
     for (const auto& p : worlds::missionPoints(s_.world)) points.push_back(p);
     if (points.size() < 2)
-      throw worlds::InputError("--reference planner: world '" + s_.world.name +
+      throw InputError("--reference planner: world '" + s_.world.name +
                                "' has neither waypoints nor a goal");
     const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
     global_ = planner::trajectory::minimumSnap(points, {hover_point_, zero, zero},
                                                cfg_.reference.waypoint_max_speed_mps,
                                                cfg_.reference.waypoint_max_accel_mps2);
     manager_.setGlobal(*global_, 0.0);
-    const bool delayed = cfg_.faults.planner_latency_s > 0 || cfg_.faults.planner_measured_latency;
+    const bool delayed = cfg_.faults.planner.latency_s > 0 || cfg_.faults.planner.measured_latency;
     auto r = std::make_unique<ManagerReference>(manager_, yaw_, delayed);
     manager_reference_ = r.get();
     mission_ = std::move(r);
@@ -511,9 +511,9 @@ void Flight::continueDescent(double t) {
 
 const std::vector<double>& Flight::deliveredThrusts(double t) {
   const FaultConfig& f = cfg_.faults;
-  if (f.motor_thrust_factor >= 1 || t < f.motor_at_s) return thrusts_;
+  if (f.motor.thrust_factor >= 1 || t < f.motor.at_s) return thrusts_;
   delivered_ = thrusts_;
-  delivered_[static_cast<size_t>(f.motor_index)] *= f.motor_thrust_factor;
+  delivered_[static_cast<size_t>(f.motor.index)] *= f.motor.thrust_factor;
   return delivered_;
 }
 
@@ -697,7 +697,7 @@ void Flight::perceive(double t, const State& st) {
       camera_->capture(frame);
       // registered with the estimated pose (the true one without estimate faults)
       frame.world_from_optical = estimator_.poseError() * frame.world_from_optical;
-      frames_.emplace_back(t + cfg_.faults.camera_latency_s, std::move(frame));
+      frames_.emplace_back(t + cfg_.faults.camera.latency_s, std::move(frame));
     }
   }
   for (; !frames_.empty() && frames_.front().first <= t; frames_.pop_front()) {
@@ -755,7 +755,7 @@ void Flight::plan(double t, const State& st) {
   if (report.outcome != planner::manager::UpdateOutcome::kClear) {
     const FaultConfig& f = cfg_.faults;
     const double latency =
-        f.planner_latency_s + (f.planner_measured_latency ? update_ms / 1000 : 0.0);
+        f.planner.latency_s + (f.planner.measured_latency ? update_ms / 1000 : 0.0);
     manager_reference_->updated(t + latency);
     planner_busy_until_ = t + latency;
   }

@@ -24,7 +24,7 @@ enum class ReferenceKind { kHover, kFigure8, kWaypoints, kPlanner };
 const char* toString(ReferenceKind kind);
 /// Parses "hover", "figure8", "waypoints" or "planner" (the autonomous mission: the trajectory
 /// manager flies a minimum-snap trajectory through the world's waypoints to its goal and
-/// replans around what the depth camera maps); throws worlds::InputError otherwise.
+/// replans around what the depth camera maps); throws InputError otherwise.
 ReferenceKind parseReferenceKind(const std::string& text);
 
 /// One row of timeline.csv.
@@ -178,7 +178,7 @@ inline std::uint64_t packIndex(const planner::map::Index& i) {
          static_cast<std::uint64_t>(i.z() + kOffset);
 }
 
-/// Flies the mission. Throws worlds::InputError for setups that cannot be flown (waypoints
+/// Flies the mission. Throws InputError for setups that cannot be flown (waypoints
 /// reference without waypoints or goal), std::runtime_error for model errors.
 FlightResult fly(const FlightSetup& setup);
 

@@ -11,7 +11,7 @@ namespace quadsim::sim {
 
 void requireGnuplot(const std::string& command) {
   if (std::system("gnuplot --version > /dev/null 2>&1") != 0)
-    throw worlds::InputError(command +
+    throw InputError(command +
                              ": gnuplot not found (the figures need it; "
                              "scripts/setup-deps.sh installs gnuplot-nox)");
 }

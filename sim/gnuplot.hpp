@@ -6,7 +6,7 @@
 
 namespace quadsim::sim {
 
-/// worlds::InputError naming `command` when gnuplot cannot be run.
+/// InputError naming `command` when gnuplot cannot be run.
 void requireGnuplot(const std::string& command);
 
 /// Writes DATA/`name`.gp (DATA: `data_dir`, or `dir`/data when empty), which draws `body`

@@ -71,13 +71,13 @@ sim::FlightSetup flySetup(const FlyOptions& o, bool evaluate_map) {
   setup.reference = sim::parseReferenceKind(o.reference);
   if (o.planner_given) {
     const std::vector<std::string> names = sim::parsePlannerList(o.planner);
-    if (names.size() != 1) throw worlds::InputError("--planner: fly takes one planner");
-    setup.config.planner.planner = names.front();
+    if (names.size() != 1) throw InputError("--planner: fly takes one planner");
+    setup.config.planner.name = names.front();
     setup.reference = sim::ReferenceKind::kPlanner;
   }
   // (NaN fails the comparison: refused too)
   if (!(o.duration >= 0 && o.duration <= 3600))
-    throw worlds::InputError("--duration: must be a number of seconds in [0, 3600] (0: config)");
+    throw InputError("--duration: must be a number of seconds in [0, 3600] (0: config)");
   setup.duration_s = o.duration;
   setup.seed = o.seed;
   if (!o.model.empty()) setup.model_path = o.model;
@@ -92,17 +92,17 @@ void openVideo(const FlyOptions& o, sim::FlightSetup& setup,
                std::optional<sim::FlightVideo>& video) {
   if (o.video.empty()) return;
   if (fs::is_directory(o.video))
-    throw worlds::InputError("--video " + o.video + ": is a directory, not a file");
+    throw InputError("--video " + o.video + ": is a directory, not a file");
   try {
     if (fs::path(o.video).has_parent_path())
       sim::makeDirectory(fs::path(o.video).parent_path().string());
-  } catch (const worlds::InputError& e) {
-    throw worlds::InputError("--video " + o.video + ": " + e.what());
+  } catch (const InputError& e) {
+    throw InputError("--video " + o.video + ": " + e.what());
   }
   if (FILE* f = std::fopen(o.video.c_str(), "ab"))
     std::fclose(f);
   else
-    throw worlds::InputError("--video " + o.video + ": cannot write: " + std::strerror(errno));
+    throw InputError("--video " + o.video + ": cannot write: " + std::strerror(errno));
   video.emplace(o.video, setup.config.video, setup.world);
   setup.frame_rate_hz = setup.config.video.fps;
   setup.on_frame = [&video](const sim::FrameContext& f) { video->onFrame(f); };
@@ -114,7 +114,7 @@ void writeFlightOutputs(const FlyOptions& o, const sim::FlightSetup& setup,
                         const std::optional<sim::FlightVideo>& video, bool evaluate_map) {
   const bool autonomous = setup.reference == sim::ReferenceKind::kPlanner;
   const sim::RunInfo info{o.world, autonomous ? "planner" : o.reference, o.seed,
-                          autonomous ? setup.config.planner.planner : ""};
+                          autonomous ? setup.config.planner.name : ""};
   sim::writeJson(o.out + "/summary.json", sim::summaryJson(result, info));
   nlohmann::json timing = sim::timingJson(result);
   if (video) {
@@ -300,7 +300,7 @@ Command sweepCommand(CLI::App& app, Command& merge) {
             try {
               return sim::runSweep(*o, selfPath());
             } catch (const std::invalid_argument& e) {
-              throw worlds::InputError(e.what());
+              throw InputError(e.what());
             }
           }};
 }
@@ -337,20 +337,20 @@ Command reportCommand(CLI::App& app) {
 
 int runWorldRandom(const std::string& type, const worlds::ForestParams& forest,
                    const std::string& out_file) {
-  if (type != "forest") throw worlds::InputError("--type: only 'forest' is available");
+  if (type != "forest") throw InputError("--type: only 'forest' is available");
   try {
     worlds::validate(forest);
   } catch (const std::invalid_argument& e) {
-    throw worlds::InputError(e.what());
+    throw InputError(e.what());
   }
   const std::string yaml = worlds::toYaml(worlds::randomForest(forest));
   if (out_file.empty()) {
     std::cout << yaml << std::flush;
-    if (!std::cout) throw worlds::InputError("standard output: write failed");
+    if (!std::cout) throw InputError("standard output: write failed");
   } else {
     std::ofstream out(out_file);
     out << yaml;
-    if (!out) throw worlds::InputError(out_file + ": cannot write");
+    if (!out) throw InputError(out_file + ": cannot write");
     std::printf("wrote %s\n", out_file.c_str());
   }
   return kExitOk;
@@ -414,8 +414,8 @@ Command configCommand(CLI::App& app) {
               return std::fflush(stdout) == 0 && !std::ferror(stdout) ? kExitOk : kExitInternal;
             }
             for (const sim::ConfigField& f : sim::listFields(config))
-              std::printf("%-45s %-10s %s\n", f.key.c_str(), f.value.c_str(),
-                          f.description.c_str());
+              std::printf("%-46s %-10s %-16s %s\n", f.key.c_str(), f.value.c_str(),
+                          f.range.c_str(), f.description.c_str());
             return kExitOk;
           }};
 }
@@ -489,7 +489,7 @@ int main(int argc, char** argv) {
   try {
     for (const Command& c : commands)
       if (c.app->parsed()) return c.run();
-  } catch (const worlds::InputError& e) {
+  } catch (const InputError& e) {
     sim::endProgressLine();
     std::fprintf(stderr, "quadsim: error: %s\n", e.what());
     return kExitBadInput;

@@ -38,12 +38,12 @@ void checkVehicleModel(const std::string& path, bool video) {
     if (mj_name2id(mw.model(), mjOBJ_CAMERA, "depth") < 0) problem = "no camera named 'depth'";
     if (video && mj_name2id(mw.model(), mjOBJ_CAMERA, "chase") < 0)
       problem = "no camera named 'chase' (the video's view)";
-  } catch (const worlds::InputError&) {
+  } catch (const InputError&) {
     throw;  // names the file already (cannot open, not a regular file)
   } catch (const std::exception& e) {
     problem = e.what();
   }
-  if (!problem.empty()) throw worlds::InputError(path + ": unsuitable vehicle model: " + problem);
+  if (!problem.empty()) throw InputError(path + ": unsuitable vehicle model: " + problem);
 }
 
 MujocoWorld::MujocoWorld(const worlds::World& world, const std::string& vehicle_model_path,

@@ -24,7 +24,7 @@ std::string defaultModelPath();
 
 /// Checks that the vehicle model at `path` can fly: it compiles (composed with an empty world),
 /// has a body 'quadrotor' with four rotors the mixer can use and a camera 'depth', and, with
-/// `video`, a camera 'chase'. Throws worlds::InputError "PATH: problem" otherwise.
+/// `video`, a camera 'chase'. Throws InputError "PATH: problem" otherwise.
 void checkVehicleModel(const std::string& path, bool video);
 
 /// A contact between the vehicle and the world that is not a landing leg on the ground.

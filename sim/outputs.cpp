@@ -88,7 +88,7 @@ nlohmann::json timingJson(const FlightResult& r) {
 void makeDirectory(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw worlds::InputError(dir + ": cannot create directory: " + ec.message());
+  if (ec) throw InputError(dir + ": cannot create directory: " + ec.message());
 }
 
 extern const char* const kBuildCommit;  // build_commit.cpp, generated at every build

@@ -27,7 +27,7 @@ nlohmann::json timingJson(const FlightResult& result);
 /// when tracked files differed from it, "unknown" when built outside a git checkout.
 std::string sourceCommit();
 
-/// Creates `dir` and its parents. Throws worlds::InputError naming it when that fails.
+/// Creates `dir` and its parents. Throws InputError naming it when that fails.
 void makeDirectory(const std::string& dir);
 
 /// Median of `values` (0 for none).

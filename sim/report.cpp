@@ -25,11 +25,11 @@ const char* colour(size_t k) { return kColours[k % (sizeof kColours / sizeof *kC
 
 json readJsonFile(const fs::path& path) {
   std::ifstream in(path);
-  if (!in) throw worlds::InputError(path.string() + ": cannot read");
+  if (!in) throw InputError(path.string() + ": cannot read");
   try {
     return json::parse(in);
   } catch (const json::exception& e) {
-    throw worlds::InputError(path.string() + ": not JSON (" + e.what() + ")");
+    throw InputError(path.string() + ": not JSON (" + e.what() + ")");
   }
 }
 
@@ -44,7 +44,7 @@ std::vector<json> readJsonLines(const fs::path& path) {
     try {
       out.push_back(json::parse(line));
     } catch (const json::exception&) {
-      throw worlds::InputError(path.string() + ":" + std::to_string(number) + ": not a JSON line");
+      throw InputError(path.string() + ":" + std::to_string(number) + ": not a JSON line");
     }
   }
   return out;
@@ -67,13 +67,13 @@ struct Sample {
 std::vector<Sample> readTimeline(const fs::path& path) {
   std::ifstream in(path);
   std::string header;
-  if (!std::getline(in, header)) throw worlds::InputError(path.string() + ": empty");
+  if (!std::getline(in, header)) throw InputError(path.string() + ": empty");
   std::vector<std::string> names;
   std::stringstream hs(header);
   for (std::string n; std::getline(hs, n, ',');) names.push_back(n);
   const auto column = [&](const std::string& name) {
     const auto it = std::find(names.begin(), names.end(), name);
-    if (it == names.end()) throw worlds::InputError(path.string() + ":1: no column '" + name + "'");
+    if (it == names.end()) throw InputError(path.string() + ":1: no column '" + name + "'");
     return static_cast<size_t>(it - names.begin());
   };
   const size_t t = column("t"), vx = column("vx"), vy = column("vy"), vz = column("vz"),
@@ -92,13 +92,13 @@ std::vector<Sample> readTimeline(const fs::path& path) {
                                                       : std::numeric_limits<double>::quiet_NaN());
     }
     if (v.size() != names.size() || !std::isfinite(v[t]))
-      throw worlds::InputError(path.string() + ":" + std::to_string(number) +
+      throw InputError(path.string() + ":" + std::to_string(number) +
                                ": not a timeline row (" + std::to_string(names.size()) +
                                " columns, a time first)");
     rows.push_back(
         {v[t], std::sqrt(v[vx] * v[vx] + v[vy] * v[vy] + v[vz] * v[vz]), v[err], v[clr]});
   }
-  if (rows.empty()) throw worlds::InputError(path.string() + ": no rows");
+  if (rows.empty()) throw InputError(path.string() + ": no rows");
   return rows;
 }
 
@@ -192,7 +192,7 @@ std::string boxplots(const std::vector<std::string>& planners,
 std::vector<std::string> sweepFigures(const fs::path& dir, const fs::path& out) {
   const json sweep = readJsonFile(dir / "sweep.json");
   if (!sweep.contains("results") || !sweep["results"].is_object())
-    throw worlds::InputError((dir / "sweep.json").string() + ": no results (not a quadsim sweep)");
+    throw InputError((dir / "sweep.json").string() + ": no results (not a quadsim sweep)");
   const std::vector<json> runs = readJsonLines(dir / "runs.jsonl");
   std::vector<std::string> planners;
   for (const auto& [name, block] : sweep["results"].items()) planners.push_back(name);
@@ -282,7 +282,7 @@ std::vector<std::string> sweepFigures(const fs::path& dir, const fs::path& out) 
 std::string densityFigure(const fs::path& dir, const fs::path& out) {
   const json d = readJsonFile(dir / "densities.json");
   if (!d.contains("results") || !d["results"].is_array())
-    throw worlds::InputError((dir / "densities.json").string() +
+    throw InputError((dir / "densities.json").string() +
                              ": no results (not a quadsim density sweep)");
   std::vector<std::string> planners;
   std::map<std::string, std::vector<const json*>> rows;
@@ -321,14 +321,14 @@ std::string densityFigure(const fs::path& dir, const fs::path& out) {
 std::vector<std::string> runReport(const ReportOptions& o) {
   const fs::path dir(o.dir);
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw worlds::InputError(o.dir + ": no such directory");
+  if (!fs::is_directory(dir, ec)) throw InputError(o.dir + ": no such directory");
   const bool flight = fs::exists(dir / "summary.json") && fs::exists(dir / "timeline.csv");
   const bool sweep = fs::exists(dir / "sweep.json") && fs::exists(dir / "runs.jsonl");
   const bool densities = fs::exists(dir / "densities.json");
   // density folders without densities.json (shards merged per density): summarized here
   const std::vector<std::string> density_folders = densityFolders(o.dir);
   if (!flight && !sweep && !densities && density_folders.empty())
-    throw worlds::InputError(o.dir +
+    throw InputError(o.dir +
                              ": not a flight, sweep or density-sweep folder (none of "
                              "summary.json + timeline.csv, sweep.json + runs.jsonl, "
                              "densities.json, density_D/sweep.json)");

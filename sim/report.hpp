@@ -23,7 +23,7 @@ struct ReportOptions {
 /// - a density sweep (densities.json, or density_D/sweep.json folders alone: shards merged per
 ///   density, summarized into OUT/data/densities.json): success_vs_density.png, success rate
 ///   against density per planner with Wilson intervals.
-/// worlds::InputError (before anything is written) when DIR is none of these, a file in it is
+/// InputError (before anything is written) when DIR is none of these, a file in it is
 /// malformed (named with its line) or gnuplot is missing. Returns the figures written.
 std::vector<std::string> runReport(const ReportOptions& options);
 

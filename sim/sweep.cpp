@@ -55,7 +55,7 @@ std::vector<json> readRuns(const fs::path& dir) {
       runs.push_back(json::parse(line));
       keyOf(runs.back());
     } catch (const std::exception&) {
-      throw worlds::InputError((dir / "runs.jsonl").string() + ":" + std::to_string(line_number) +
+      throw InputError((dir / "runs.jsonl").string() + ":" + std::to_string(line_number) +
                                ": not a run of quadsim sweep");
     }
   }
@@ -183,7 +183,7 @@ json flyOne(long seed, const std::string& name, double density, const Config& co
   FlightSetup setup;
   setup.world = worlds::randomForest(forest);
   setup.config = config;
-  setup.config.planner.planner = name;
+  setup.config.planner.name = name;
   setup.reference = ReferenceKind::kPlanner;
   setup.seed = static_cast<std::uint64_t>(seed);
   render::Image topview;
@@ -244,16 +244,16 @@ std::vector<json> prepareSweepDirectory(const SweepOptions& o, const std::string
   std::vector<json> runs;
   if (holdsSweep(out)) {
     if (!o.resume && !o.force)
-      throw worlds::InputError(o.out + ": holds an earlier sweep (--resume to continue it, " +
+      throw InputError(o.out + ": holds an earlier sweep (--resume to continue it, " +
                                "--force to replace it, or another --out)");
     if (o.resume) {
       runs = readRuns(out);
       if (fs::exists(out / "config.yaml") && readText(out / "config.yaml") != config_yaml)
-        throw worlds::InputError(o.out + "/config.yaml: --resume with another configuration " +
+        throw InputError(o.out + "/config.yaml: --resume with another configuration " +
                                  "than the sweep's (give the same --config and --set)");
       for (const json& r : runs)
         if (r.value("density", o.density) != o.density)
-          throw worlds::InputError("--density: the sweep in " + o.out + " has density " +
+          throw InputError("--density: the sweep in " + o.out + " has density " +
                                    std::to_string(r.value("density", 0.0)));
     }
   }
@@ -262,7 +262,7 @@ std::vector<json> prepareSweepDirectory(const SweepOptions& o, const std::string
   {
     std::ofstream cfg(out / "config.yaml");
     cfg << config_yaml;
-    if (!cfg) throw worlds::InputError(o.out + "/config.yaml: cannot write");
+    if (!cfg) throw InputError(o.out + "/config.yaml: cannot write");
   }
   return runs;
 }
@@ -353,13 +353,13 @@ int runDensitySweeps(const SweepOptions& o, const std::string& self) {
   std::set<std::string> names;
   for (double d : densities)
     if (!names.insert(densityDirName(d)).second)
-      throw worlds::InputError("--densities: " + densityDirName(d) +
+      throw InputError("--densities: " + densityDirName(d) +
                                " twice (densities are told apart to 0.01)");
   // every density's directory checked before the first flight
   const fs::path out(o.out);
   for (double d : densities)
     if (holdsSweep(out / densityDirName(d)) && !o.resume && !o.force)
-      throw worlds::InputError((out / densityDirName(d)).string() +
+      throw InputError((out / densityDirName(d)).string() +
                                ": holds an earlier sweep (--resume to continue it, --force to "
                                "replace it, or another --out)");
   int status = 0;
@@ -399,18 +399,18 @@ void writeDensitySummary(const std::vector<std::string>& sweeps, const std::stri
     try {
       sweep = json::parse(readText(fs::path(f) / "sweep.json"));
     } catch (const json::exception&) {
-      throw worlds::InputError((fs::path(f) / "sweep.json").string() + ": not JSON");
+      throw InputError((fs::path(f) / "sweep.json").string() + ": not JSON");
     }
     folders.push_back({sweep.value("density", -1.0), fs::path(f)});
   }
-  if (folders.empty()) throw worlds::InputError(json_path + ": no density sweep to summarize");
+  if (folders.empty()) throw InputError(json_path + ": no density sweep to summarize");
   std::sort(folders.begin(), folders.end());
   json rows = json::array(), densities = json::array();
   std::set<std::string> seeds, commits, planners;
   for (const auto& [d, folder] : folders) {
     const json sweep = json::parse(readText(folder / "sweep.json"));
     if (!sweep.contains("results") || !sweep["results"].is_object())
-      throw worlds::InputError((folder / "sweep.json").string() + ": no results");
+      throw InputError((folder / "sweep.json").string() + ": no results");
     densities.push_back(d);
     seeds.insert(sweep.value("seeds", std::string("?")));
     commits.insert(sweep.value("commit", std::string("unknown")));
@@ -443,11 +443,11 @@ void writeDensitySummary(const std::vector<std::string>& sweeps, const std::stri
 int runSweep(const SweepOptions& o, const std::string& self) {
   if (!o.densities.empty()) return runDensitySweeps(o, self);
   // every input checked before anything is written
-  if (o.type != "forest") throw worlds::InputError("--type: only 'forest' is available");
+  if (o.type != "forest") throw InputError("--type: only 'forest' is available");
   const std::vector<std::string> planners = parsePlannerList(o.planner);
   const std::vector<long> seeds = sweepSeeds(o);
-  if (o.jobs < 1 || o.jobs > 64) throw worlds::InputError("--jobs: must be in [1, 64]");
-  if (o.resume && o.force) throw worlds::InputError("--resume and --force: choose one");
+  if (o.jobs < 1 || o.jobs > 64) throw InputError("--jobs: must be in [1, 64]");
+  if (o.resume && o.force) throw InputError("--resume and --force: choose one");
   checkForestDensity(o.density);
   Config config = loadConfig(o.config, o.sets);
   validate(config);
@@ -461,7 +461,7 @@ int runSweep(const SweepOptions& o, const std::string& self) {
     for (const std::string& p : planners)
       if (!done.count({seed, p})) todo.push_back({seed, p});
   std::ofstream lines(out / "runs.jsonl", std::ios::app);
-  if (!lines) throw worlds::InputError(o.out + "/runs.jsonl: cannot write");
+  if (!lines) throw InputError(o.out + "/runs.jsonl: cannot write");
   const std::string commit = sourceCommit();
   int failed_jobs = 0;
 
@@ -488,7 +488,7 @@ int runSweep(const SweepOptions& o, const std::string& self) {
 
 int mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir, bool force,
                 bool quiet) {
-  if (dirs.empty()) throw worlds::InputError("sweep merge: name the sweep directories to merge");
+  if (dirs.empty()) throw InputError("sweep merge: name the sweep directories to merge");
   const fs::path out(out_dir);
   std::vector<json> all;
   std::set<RunKey> seen;
@@ -498,23 +498,23 @@ int mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir
   for (const std::string& d : dirs) {
     const fs::path dir(d);
     if (!fs::exists(dir / "runs.jsonl"))
-      throw worlds::InputError(d + ": no runs.jsonl (not a quadsim sweep directory)");
+      throw InputError(d + ": no runs.jsonl (not a quadsim sweep directory)");
     std::error_code same_ec;
-    if (fs::equivalent(dir, out, same_ec)) throw worlds::InputError(d + ": is the --out directory");
+    if (fs::equivalent(dir, out, same_ec)) throw InputError(d + ": is the --out directory");
     const std::string yaml = fs::exists(dir / "config.yaml") ? readText(dir / "config.yaml") : "";
     if (!config_yaml.empty() && !yaml.empty() && yaml != config_yaml)
-      throw worlds::InputError(d + "/config.yaml: another configuration than " + dirs.front() +
+      throw InputError(d + "/config.yaml: another configuration than " + dirs.front() +
                                "'s");
     if (config_yaml.empty()) config_yaml = yaml;
     std::set<RunKey> keys;
     for (const json& r : readRuns(dir)) {
       const double rd = r.value("density", 0.0);
       if (density >= 0 && rd != density)
-        throw worlds::InputError(d + "/runs.jsonl: density " + std::to_string(rd) + " against " +
+        throw InputError(d + "/runs.jsonl: density " + std::to_string(rd) + " against " +
                                  std::to_string(density));
       density = rd;
       if (!seen.insert(keyOf(r)).second)
-        throw worlds::InputError(d + "/runs.jsonl: seed " + std::to_string(keyOf(r).first) +
+        throw InputError(d + "/runs.jsonl: seed " + std::to_string(keyOf(r).first) +
                                  " with " + keyOf(r).second + " is in another sweep too");
       keys.insert(keyOf(r));
       all.push_back(r);
@@ -522,7 +522,7 @@ int mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir
     replays.push_back({dir, keys});
   }
   if (holdsSweep(out) && !force)
-    throw worlds::InputError(out_dir + ": holds an earlier sweep (--force to replace it)");
+    throw InputError(out_dir + ": holds an earlier sweep (--force to replace it)");
   if (force) removeSweep(out);
   makeDirectory(out.string());
   std::sort(all.begin(), all.end(),
@@ -530,7 +530,7 @@ int mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir
   {
     std::ofstream lines(out / "runs.jsonl");
     for (const json& r : all) lines << r.dump() << "\n";
-    if (!lines) throw worlds::InputError(out_dir + "/runs.jsonl: cannot write");
+    if (!lines) throw InputError(out_dir + "/runs.jsonl: cannot write");
   }
   if (!config_yaml.empty()) std::ofstream(out / "config.yaml") << config_yaml;
   for (const auto& [dir, keys] : replays) copyReplays(dir, out, keys);

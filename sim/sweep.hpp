@@ -26,7 +26,7 @@ struct SweepOptions {
   bool quiet = false;   ///< no progress line
 };
 
-/// Checks every option (worlds::InputError before anything is written: an earlier sweep in
+/// Checks every option (InputError before anything is written: an earlier sweep in
 /// `out` is refused unless --resume or --force), flies the runs and writes DIR/runs.jsonl (one
 /// summary per run, with its planner, commit and wall time), DIR/sweep.json (statistics of all
 /// runs in runs.jsonl, per planner; the commit, seeds, --set values and full configuration),
@@ -44,7 +44,7 @@ std::vector<std::string> densityFolders(const std::string& dir);
 
 /// The success rates of the sweeps in `sweeps` (folders with a sweep.json, one density each)
 /// into `json_path`: per density and planner the successes, the rate with its Wilson interval,
-/// collisions, envelope touches, the median mission speed. Throws worlds::InputError when there
+/// collisions, envelope touches, the median mission speed. Throws InputError when there
 /// is none or one is malformed.
 void writeDensitySummary(const std::vector<std::string>& sweeps, const std::string& json_path);
 

@@ -77,14 +77,14 @@ void prepareTablesDirectory(const TablesOptions& o) {
   bool earlier = false;
   for (const char* part : kParts) earlier = earlier || fs::exists(fs::path(o.out) / part);
   if (earlier && !o.force)
-    throw worlds::InputError(o.out +
+    throw InputError(o.out +
                              ": holds an earlier tables run (choose another --out, or --force "
                              "to replace it)");
   std::error_code ec;
   for (const char* part : kParts) fs::remove_all(fs::path(o.out) / part, ec);
   for (const char* sub : {"logs", "table1", "table2", "plot"}) {
     fs::create_directories(fs::path(o.out) / sub, ec);
-    if (ec) throw worlds::InputError(o.out + ": cannot create directory: " + ec.message());
+    if (ec) throw InputError(o.out + ": cannot create directory: " + ec.message());
   }
 }
 
@@ -307,7 +307,7 @@ int runTables(const TablesOptions& options, const std::string& self) {
   const worlds::World table1_world = worlds::loadWorld(o.world);
   const Config config = loadConfig(o.config, o.sets);
   worlds::requireClearStartAndGoal(table1_world, o.world, config.vehicle.envelope);
-  if (o.jobs < 1 || o.jobs > 64) throw worlds::InputError("--jobs: must be in [1, 64]");
+  if (o.jobs < 1 || o.jobs > 64) throw InputError("--jobs: must be in [1, 64]");
   validate(config);
   requireGnuplot("tables");
 

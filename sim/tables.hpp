@@ -22,7 +22,7 @@ struct TablesOptions {
   bool force = false;  ///< replace an earlier run in `out` (else such a directory is refused)
 };
 
-/// Checks the options (throws worlds::InputError before anything is written), runs the
+/// Checks the options (throws InputError before anything is written), runs the
 /// flights with `self` (the path of this program) and writes DIR/table1.md, DIR/table2.md,
 /// DIR/tables.json and DIR/tables.png and .svg (with gnuplot), keeping every flight's outputs under
 /// DIR/table1/PLANNER and DIR/table2/shard_K and their logs under DIR/logs. Returns 0, or 1

@@ -5,6 +5,7 @@ function(quadsim_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE QUADSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(QUADSIM_BUILD_SIM)
     target_compile_definitions(${name} PRIVATE QUADSIM_BINARY="$<TARGET_FILE:quadsim>")
@@ -12,6 +13,7 @@ function(quadsim_test name)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+quadsim_test(common_tests SOURCES common/fields_test.cpp)
 quadsim_test(planner_map_tests
   SOURCES planner/map/raycast_test.cpp planner/map/voxel_map_test.cpp planner/map/esdf_test.cpp
   LIBS quadsim_planner_map)

@@ -19,6 +19,14 @@
 
 namespace quadsim::worlds {
 
+void describeFields(VehicleEnvelope& e, FieldList& f) {
+  f.number("radius_m", e.radius, 0.01, 5, "m, the clearance envelope's radius (rotor tips)");
+  f.number("half_height_m", e.half_height, 0.005, 5,
+           "m, half the envelope's height (leg tips to propeller tops)");
+  f.number("z_offset_m", e.z_offset, -5, 5,
+           "m, the envelope's centre along body z from the body origin");
+}
+
 struct ClearanceQuery::Impl {
   std::vector<Primitive> primitives;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;

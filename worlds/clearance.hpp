@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "common/fields.hpp"
 #include "worlds/world.hpp"
 
 namespace quadsim::worlds {
@@ -16,6 +17,8 @@ struct VehicleEnvelope {
   double half_height = 0.052;  ///< m: from the leg tips (-0.075 m) to the propeller tops (+0.029 m)
   double z_offset = -0.023;    ///< m: centre of the cylinder along body z
 };
+/// Declares VehicleEnvelope's fields (common/fields.hpp).
+void describeFields(VehicleEnvelope& e, FieldList& f);
 
 /// Result of a clearance query.
 struct ClearanceResult {

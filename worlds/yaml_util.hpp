@@ -8,15 +8,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/input_error.hpp"
+
 namespace quadsim::worlds {
 
-/// Bad input in a YAML file. what() reads "FILE:LINE:COL: KEY: problem".
-class InputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-/// A YAML node with the file it came from and the dotted key path that leads to it.
+/// A YAML node with the file it came from and the dotted key path that leads to it. Errors are
+/// InputError (common/input_error.hpp), whose what() reads "FILE:LINE:COL: KEY: problem".
 struct YamlContext {
   std::string file;
   std::string key;  ///< dotted path, e.g. "cylinders[2].radius"

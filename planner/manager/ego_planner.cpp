@@ -8,7 +8,6 @@
 namespace quadsim::planner::manager {
 
 EgoPlanner::EgoPlanner(const LocalPlannerParams& p) : params_(p) {
-  optimize::validate(p.ego);
   validateShared(p, "ego");
 }
 

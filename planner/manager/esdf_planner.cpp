@@ -7,7 +7,6 @@
 namespace quadsim::planner::manager {
 
 EsdfPlanner::EsdfPlanner(EsdfInit init, const LocalPlannerParams& p) : init_(init), params_(p) {
-  optimize::validate(p.esdf);
   validateShared(p, "esdf");
 }
 

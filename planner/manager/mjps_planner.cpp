@@ -25,25 +25,7 @@ constexpr double kShapeRounding = 1e-9;
 }  // namespace
 
 MJpsPlanner::MJpsPlanner(const LocalPlannerParams& p) : params_(p), mjps_(p.frontend) {
-  if (!(p.knot_span > 0)) throw std::invalid_argument("local planner: knot_span must be > 0");
-  if (!(p.reference_speed > 0 && p.reference_speed <= 1))
-    throw std::invalid_argument("local planner: reference_speed must be in (0, 1]");
-  if (p.max_attempts < 1) throw std::invalid_argument("local planner: max_attempts must be >= 1");
-  if (p.max_reallocations < 0)
-    throw std::invalid_argument("local planner: max_reallocations must be >= 0");
-  if (!(p.reallocation_tolerance >= 0))
-    throw std::invalid_argument("local planner: reallocation_tolerance must be >= 0");
-  if (!(p.optimizer.max_velocity > 0 && p.optimizer.max_acceleration > 0))
-    throw std::invalid_argument("local planner: velocity and acceleration limits must be > 0");
-  if (p.optimizer.lbfgs_memory < 1)
-    throw std::invalid_argument("local planner: lbfgs_memory must be >= 1");
-  if (!(p.optimizer.gradient_tolerance > 0) ||
-      !(p.optimizer.objective_tolerance >= 0 && p.optimizer.objective_tolerance < 1))
-    throw std::invalid_argument(
-        "local planner: need gradient_tolerance > 0 and 0 <= objective_tolerance < 1");
-  if (!(p.optimizer.collision_escalation >= 1) || p.optimizer.max_escalations < 0)
-    throw std::invalid_argument(
-        "local planner: need collision_escalation >= 1 and max_escalations >= 0");
+  validateShared(p, "local planner");
 }
 
 double MJpsPlanner::guessSpeed(int attempt) const {

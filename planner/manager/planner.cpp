@@ -118,15 +118,28 @@ std::unique_ptr<Planner> makePlanner(const std::string& name, const LocalPlanner
                               ")");
 }
 
+void describeFields(LocalPlannerParams& p, FieldList& f) {
+  f.group("frontend", p.frontend);
+  f.group("search", p.search);
+  f.group("optimizer", p.optimizer);
+  f.group("ego", p.ego);
+  f.group("esdf", p.esdf);
+  f.number("knot_span_s", p.knot_span, 0.02, 2, "s, B-spline knot span t_s");
+  f.number("reference_speed", p.reference_speed, 0.05, 1,
+           "fraction of the speed limit for initial guesses");
+  f.integer("max_attempts", p.max_attempts, 1, 20,
+            "back-end attempts per plan (λ raised after each failure)");
+  f.integer("max_reallocations", p.max_reallocations, 0, 20, "time reallocations per attempt");
+  f.number("reallocation_tolerance_m", p.reallocation_tolerance, 0, 1,
+           "m a reallocation may move the trajectory without a re-optimization");
+}
+
 // ---- building blocks (planner_tools.hpp) ----------------------------------------------------
 
 void validateShared(const LocalPlannerParams& p, const std::string& who) {
-  if (!(p.knot_span > 0 && p.reference_speed > 0 && p.reference_speed <= 1))
-    throw std::invalid_argument(who + ": need knot_span > 0 and reference_speed in (0, 1]");
+  checkFields(p, who);
   if (!(p.optimizer.max_velocity > 0 && p.optimizer.max_acceleration > 0))
-    throw std::invalid_argument(who + ": velocity and acceleration limits must be > 0");
-  if (p.max_reallocations < 0)
-    throw std::invalid_argument(who + ": max_reallocations must be >= 0");
+    throw InputError(who + ": velocity and acceleration limits must be > 0");
 }
 
 trajectory::UniformBspline splineAlongPath(const std::vector<Eigen::Vector3d>& path, double speed,

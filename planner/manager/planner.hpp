@@ -57,6 +57,8 @@ struct LocalPlannerParams {
   /// 0.02 m let more trajectories pass close to pillars (planner/optimize/README.md)
   double reallocation_tolerance = 0.0;
 };
+/// Declares LocalPlannerParams' fields (common/fields.hpp).
+void describeFields(LocalPlannerParams& p, FieldList& f);
 
 enum class LocalPlanStatus {
   kSuccess,

@@ -11,9 +11,8 @@
 
 namespace quadsim::planner::manager {
 
-/// Checks the parameters every planner shares (knot_span > 0, reference_speed in (0, 1],
-/// velocity and acceleration limits > 0, max_reallocations >= 0); throws std::invalid_argument
-/// naming `who` otherwise.
+/// Checks every field of `params` against its declared range (describeFields) and the velocity
+/// and acceleration limits > 0; throws InputError naming `who` and the field otherwise.
 void validateShared(const LocalPlannerParams& params, const std::string& who);
 
 /// A spline through `path` (polyline, m) at `speed` m/s with knot span `knot_span`, from state

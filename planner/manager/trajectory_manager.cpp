@@ -393,16 +393,52 @@ PieceKind Timeline::kindAt(double t) const {
 
 // ---- TrajectoryManager ----------------------------------------------------------------------
 
+void describeFields(ManagerParams& p, FieldList& f) {
+  std::vector<std::string> names;
+  for (const PlannerInfo& info : registeredPlanners()) names.push_back(info.name);
+  f.choice("name", p.name, names,
+           "local planner of the autonomous mission (see `quadsim fly --planner`)");
+  f.group("local", p.local);
+  f.number("horizon_s", p.horizon_s, 0.5, 30, "s of trajectory ahead checked against the map");
+  f.number("check_step_s", p.check_step_s, 0.001, 1,
+           "s between the samples of a trajectory checked against the map");
+  f.number("lead_s", p.lead_s, 0, 2, "s: a replaced part starts this far ahead");
+  f.number("margin_before_s", p.margin_before_s, 0, 5,
+           "s of free trajectory kept before a collision");
+  f.number("margin_after_s", p.margin_after_s, 0, 5, "s of free trajectory required after it");
+  f.number("emergency_time_s", p.emergency_time_s, 0, 10,
+           "s: brake when no plan exists and the collision is this close");
+  f.number("box_margin_m", p.box_margin_m, 0.5, 20,
+           "m, local search grid beyond the colliding part (x, y)");
+  f.number("z_min_m", p.z_min, -1000, 1000, "m, lowest planned altitude");
+  f.number("z_max_m", p.z_max, -1000, 1000, "m, highest planned altitude");
+  f.number("unknown_near_m", p.unknown_near_m, 0, 20,
+           "m: unknown space nearer than this counts as blocked");
+  f.number("unknown_clear_m", p.unknown_clear_m, 0, 20,
+           "m: ... but not nearer than this (outside the camera's view)");
+  f.number("unknown_radius_m", p.unknown_radius_m, 0, 2,
+           "m: ... and so does space with unknown space this near (0: the point only)");
+  f.number("start_clear_m", p.start_clear_m, 0, 2,
+           "m a vehicle inside the inflated map may move to leave it");
+  f.number("vertical_margin_m", p.vertical_margin_m, 0.1, 20,
+           "m, local search grid above and below the colliding part");
+  f.number("esdf_half_extent_m", p.esdf_half_extent_m, 1, 50,
+           "m, eni/ei: the distance field rebuilt after each map update spans the vehicle's "
+           "position ± this horizontally");
+}
+
+void validate(const ManagerParams& p) {
+  // the planner's own fields are checked by the planner (its name may be one of one's own)
+  ManagerParams own = p;
+  own.name = "mjps";
+  own.local = LocalPlannerParams{};
+  checkFields(own, "trajectory manager");
+  if (!(p.z_max > p.z_min)) throw InputError("trajectory manager: need z_min_m < z_max_m");
+}
+
 TrajectoryManager::TrajectoryManager(const ManagerParams& p, std::unique_ptr<Planner> planner)
-    : params_(p), local_(planner ? std::move(planner) : makePlanner(p.planner, p.local)) {
-  if (!(p.horizon_s > 0 && p.check_step_s > 0 && p.lead_s >= 0 && p.margin_before_s >= 0 &&
-        p.margin_after_s >= 0 && p.emergency_time_s >= 0 && p.box_margin_m > 0 &&
-        p.z_max > p.z_min))
-    throw std::invalid_argument("trajectory manager: horizon, steps and margins out of range");
-  if (!(p.unknown_radius_m >= 0 && p.unknown_radius_m <= 2))
-    throw std::invalid_argument("trajectory manager: unknown_radius_m must be in [0, 2] m");
-  if (!(p.esdf_half_extent_m >= 1 && p.esdf_half_extent_m <= 50))
-    throw std::invalid_argument("trajectory manager: esdf_half_extent_m must be in [1, 50] m");
+    : params_(p), local_(planner ? std::move(planner) : makePlanner(p.name, p.local)) {
+  validate(p);
 }
 
 void TrajectoryManager::setGlobal(const trajectory::PiecewisePolynomial& global, double t0) {

@@ -68,7 +68,7 @@ class Timeline {
 
 struct ManagerParams {
   /// the local planner, by registry name (makePlanner(); "mjps", "ego", "eni", "ei" or one's own)
-  std::string planner = "mjps";
+  std::string name = "mjps";
   LocalPlannerParams local;
   double horizon_s = 3.0;           ///< s of trajectory ahead of t_cur checked at each replan
   double check_step_s = 0.02;       ///< s between collision-check samples
@@ -103,6 +103,10 @@ struct ManagerParams {
   /// plans' altitude band (Fast-Planner's local update range, 5.5 m)
   double esdf_half_extent_m = 5.5;
 };
+/// Declares ManagerParams' fields (common/fields.hpp).
+void describeFields(ManagerParams& p, FieldList& f);
+/// Checks the declared ranges and z_min < z_max; throws InputError naming the first bad field.
+void validate(const ManagerParams& p);
 
 /// What one update did.
 /// kRepositioned: held after a stop, the vehicle moves to a point of the remaining trajectory
@@ -167,7 +171,7 @@ struct LocalProblem {
 /// Not thread-safe; the caller owns time (manager time = the caller's clock).
 class TrajectoryManager {
  public:
-  /// Plans with `planner`, or without one with makePlanner(params.planner, params.local).
+  /// Plans with `planner`, or without one with makePlanner(params.name, params.local).
   /// Throws std::invalid_argument for out-of-range parameters or an unknown planner name.
   explicit TrajectoryManager(const ManagerParams& params = {},
                              std::unique_ptr<Planner> planner = nullptr);

@@ -141,21 +141,34 @@ const char* toString(Occupancy o) {
   return "?";
 }
 
+void describeFields(VoxelMapParams& p, FieldList& f) {
+  f.number("resolution_m", p.resolution, 0.01, 1, "m, voxel side");
+  f.vector3("window_size_m", p.window_size.data(), 1, 200,
+            "m, the local window [x, y, z] (each rounded up to 2^n voxels)");
+  f.number("p_hit", p.p_hit, 0.501, 0.999, "probability update at a ray's end");
+  f.number("p_miss", p.p_miss, 0.001, 0.499, "probability update along a ray");
+  f.number("p_min", p.p_min, 0.001, 0.499, "lower clamp");
+  f.number("p_max", p.p_max, 0.501, 0.999, "upper clamp");
+  f.number("p_occupied", p.p_occupied, 0.5, 0.999, "occupied above this probability");
+  f.derived("min_range", "the camera's nearest depth");
+  f.derived("max_range", "the camera's range");
+  f.integer("pixel_stride", p.pixel_stride, 1, 16, "integrate every n-th pixel");
+  f.integer("threads", p.threads, 1, 16,
+            "threads (bands of image rows) one frame is integrated on");
+  f.flag("early_termination", p.early_termination,
+         "stop rays at voxels already cleared this frame");
+  f.flag("core_clearing", p.core_clearing, "clear occupied voxels only by rays through their core");
+  f.number("inflation_radius_m", p.inflation_radius, 0, 2, "m, vehicle radius + margin");
+  f.number("recenter_distance_m", p.recenter_distance, 0, 20, "m, window moves beyond this");
+}
+
 void validate(const VoxelMapParams& p) {
+  checkFields(p, "voxel map");
   auto require = [](bool ok, const std::string& what) {
-    if (!ok) throw std::invalid_argument("voxel map: " + what);
+    if (!ok) throw InputError("voxel map: " + what);
   };
-  require(p.resolution > 0.005 && p.resolution <= 2.0, "resolution must be in (0.005, 2] m");
-  require(p.p_hit > 0.5 && p.p_hit < 1 && p.p_miss > 0 && p.p_miss < 0.5,
-          "need 0.5 < p_hit < 1, 0 < p_miss < 0.5");
-  require(p.p_min > 0 && p.p_min < p.p_occupied && p.p_occupied < p.p_max && p.p_max < 1,
-          "need 0 < p_min < p_occupied < p_max < 1");
+  require(p.p_min < p.p_occupied && p.p_occupied < p.p_max, "need p_min < p_occupied < p_max");
   require(p.min_range >= 0 && p.max_range > p.min_range, "need 0 <= min_range < max_range");
-  require(p.pixel_stride >= 1, "pixel_stride must be >= 1");
-  require(p.threads >= 1 && p.threads <= 16, "threads must be in [1, 16]");
-  require(p.inflation_radius >= 0 && p.inflation_radius < 5,
-          "inflation_radius must be in [0, 5) m");
-  require(p.recenter_distance >= 0, "recenter_distance must be >= 0");
   int shifts = 0;
   for (int i = 0; i < 3; ++i) {
     require(p.window_size[i] >= 4 * p.resolution, "window_size must span at least 4 voxels");

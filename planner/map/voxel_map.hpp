@@ -8,6 +8,7 @@
 #include <functional>
 #include <vector>
 
+#include "common/fields.hpp"
 #include "planner/map/depth_image.hpp"
 #include "planner/map/raycast.hpp"
 
@@ -53,7 +54,7 @@ struct VoxelMapParams {
   /// Clear an occupied voxel only by a ray through its core (within half a voxel of its
   /// centre). Rays grazing an obstacle's edge cross the empty corner of its surface voxels and
   /// can erase the side of a pillar the vehicle flies along (seen in a replay of forest seed 66
-  /// with `planner.frontend.lambda_heur: 1`, which collides with this off and succeeds with it
+  /// with `planner.local.frontend.lambda_heur: 1`, which collides with this off and succeeds with it
   /// on). `quadsim eval-map --world worlds/default.yaml --set perception.map.core_clearing=true`:
   /// recall 0.951 against 0.931 off, precision 1.000 both. Off by default: over 100 random
   /// forests (`quadsim sweep`, seeds 1-50 and 51-100) it gave 96/100 (1 collision, 3 timeouts)
@@ -102,9 +103,13 @@ class FrameMarks {
   std::vector<std::uint32_t> touched_;  // words set since the last clear
 };
 
-/// Throws std::invalid_argument for out-of-range parameters (as the VoxelMap constructor does),
-/// among them a window of more than 2^27 voxels (window_size / resolution per axis, each
-/// rounded up to a power of two).
+/// Declares VoxelMapParams' fields (common/fields.hpp); min_range and max_range are the
+/// camera's, which the map's user sets.
+void describeFields(VoxelMapParams& p, FieldList& f);
+
+/// Throws InputError for out-of-range parameters (as the VoxelMap constructor does), among them
+/// a window of more than 2^27 voxels (window_size / resolution per axis, each rounded up to a
+/// power of two).
 void validate(const VoxelMapParams& params);
 
 /// The voxel map.

@@ -11,6 +11,43 @@ namespace quadsim::planner::optimize {
 
 const char* toString(Solver s) { return s == Solver::kLbfgs ? "lbfgs" : "gradient_descent"; }
 
+void describeFields(OptimizerParams& p, FieldList& f) {
+  f.number("lambda_smoothness", p.lambda_smoothness, 0, 1e9, "λ1 of eq. 13 (jerk)");
+  f.number("lambda_collision", p.lambda_collision, 1e-6, 1e12, "λ2 of eq. 13 (collision)");
+  f.number("lambda_feasibility", p.lambda_feasibility, 0, 1e12,
+           "λ3 of eq. 13 (velocity, acceleration)");
+  f.number("velocity_weight", p.velocity_weight, 0, 1e6,
+           "ϖ_v of eq. 18: the velocity share of the feasibility term");
+  f.number("acceleration_weight", p.acceleration_weight, 0, 1e6,
+           "ϖ_a of eq. 18: the acceleration share of the feasibility term");
+  f.number("d_safe_m", p.d_safe, 0, 2, "m kept beyond the inflated obstacles, eq. 16");
+  f.derived("max_velocity", "the plan's speed limit");
+  f.derived("max_acceleration", "the plan's acceleration limit");
+  f.number("elastic", p.elastic, 0.01, 0.99,
+           "λ of eq. 20: the feasibility penalty starts at this share of the limit");
+  f.choice("solver", p.solver,
+           {{"lbfgs", Solver::kLbfgs}, {"gradient_descent", Solver::kGradientDescent}},
+           "lbfgs or gradient_descent");
+  f.integer("max_iterations", p.max_iterations, 1, 100000, "iterations per round");
+  f.integer("lbfgs_memory", p.lbfgs_memory, 1, 100, "L-BFGS corrections kept (m)");
+  f.integer("max_rounds", p.max_rounds, 1, 100, "rounds (new collisions get guide pairs)");
+  f.number("gradient_tolerance", p.gradient_tolerance, 1e-12, 1e6,
+           "a round stops when |grad J| (max norm) is below this");
+  f.number("objective_tolerance", p.objective_tolerance, 0, 0.5,
+           "a round stops when J fell by less than this fraction over 3 iterations (0: off)");
+  f.number("collision_escalation", p.collision_escalation, 1, 1e6,
+           "factor on λ2 when a round ends in a collision no new pair addresses");
+  f.integer("max_escalations", p.max_escalations, 0, 10, "times λ2 may be raised per optimization");
+  f.number("guide_step_m", p.guide_step, 1e-4, 1,
+           "m, step of the walk from a control point to its guide point");
+}
+
+void validate(const OptimizerParams& p) {
+  checkFields(p, "optimizer");
+  if (!(p.max_velocity > 0 && p.max_acceleration > 0))
+    throw InputError("optimizer: velocity and acceleration limits must be > 0");
+}
+
 const char* toString(OptimizerStatus s) {
   switch (s) {
     case OptimizerStatus::kSuccess:

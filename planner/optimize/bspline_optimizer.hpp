@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "common/fields.hpp"
 #include "planner/optimize/safety_zero_points.hpp"
 #include "planner/trajectory/uniform_bspline.hpp"
 
@@ -42,6 +43,11 @@ struct OptimizerParams {
   int max_escalations = 1;
   double guide_step = 0.02;  ///< m, step of the walk from a control point to its guide
 };
+/// Declares OptimizerParams' fields (common/fields.hpp); max_velocity and max_acceleration are
+/// the plan's limits, which the planner's user sets.
+void describeFields(OptimizerParams& p, FieldList& f);
+/// Checks the declared ranges and limits > 0; throws InputError naming the first bad field.
+void validate(const OptimizerParams& p);
 
 enum class OptimizerStatus { kSuccess, kCollision, kSolverFailure };
 const char* toString(OptimizerStatus s);

@@ -7,18 +7,24 @@
 
 namespace quadsim::planner::optimize {
 
-void validate(const EgoParams& p) {
-  if (!(p.lambda_smoothness >= 0 && p.lambda_collision > 0 && p.lambda_feasibility >= 0))
-    throw std::invalid_argument(
-        "ego: need lambda_smoothness >= 0, lambda_collision > 0 and "
-        "lambda_feasibility >= 0");
-  if (!(p.dist0 > 0)) throw std::invalid_argument("ego: dist0 must be > 0");
-  if (p.max_restarts < 0 || p.max_rebounds < 0 || p.max_iterations < 1 || p.lbfgs_memory < 1)
-    throw std::invalid_argument(
-        "ego: need max_restarts, max_rebounds >= 0 and max_iterations, lbfgs_memory >= 1");
-  if (!(p.gradient_tolerance > 0))
-    throw std::invalid_argument("ego: gradient_tolerance must be > 0");
+void describeFields(EgoParams& p, FieldList& f) {
+  f.number("lambda_smoothness", p.lambda_smoothness, 0, 1e9,
+           "ego: weight of the raw-jerk smoothness");
+  f.number("lambda_collision", p.lambda_collision, 1e-9, 1e9,
+           "ego: weight of the clearance penalty (doubled per restart)");
+  f.number("lambda_feasibility", p.lambda_feasibility, 0, 1e9,
+           "ego: weight of the feasibility penalty");
+  f.number("dist0_m", p.dist0, 1e-3, 2, "ego: m of clearance beyond the inflated map");
+  f.integer("max_restarts", p.max_restarts, 0, 20,
+            "ego: restarts with the collision weight doubled");
+  f.integer("max_rebounds", p.max_rebounds, 0, 200, "ego: solves again after new collisions");
+  f.integer("max_iterations", p.max_iterations, 1, 100000, "ego: L-BFGS iterations per solve");
+  f.integer("lbfgs_memory", p.lbfgs_memory, 1, 100, "ego: L-BFGS corrections kept");
+  f.number("gradient_tolerance", p.gradient_tolerance, 1e-12, 1e6,
+           "ego: a solve stops when |grad J| (max norm) is below this");
 }
+
+void validate(const EgoParams& p) { checkFields(p, "ego"); }
 
 double egoFeasibilityCost(const ControlPoints& q, double ts, double vmax, double amax,
                           ControlPoints* gradient) {

@@ -39,7 +39,9 @@ struct EgoParams {
   double gradient_tolerance = 0.01;  ///< stop when |∇J|∞ is below this, > 0
 };
 
-/// Throws std::invalid_argument for out-of-range parameters.
+/// Declares EgoParams' fields (common/fields.hpp).
+void describeFields(EgoParams& p, FieldList& f);
+/// Throws InputError for out-of-range parameters.
 void validate(const EgoParams& params);
 
 /// A collision-free path (polyline, m) between two points, or empty when there is none: the

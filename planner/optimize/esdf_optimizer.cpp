@@ -7,18 +7,23 @@
 
 namespace quadsim::planner::optimize {
 
-void validate(const EsdfOptimizerParams& p) {
-  if (!(p.lambda_smoothness >= 0 && p.lambda_distance > 0 && p.lambda_feasibility >= 0))
-    throw std::invalid_argument(
-        "esdf: need lambda_smoothness >= 0, lambda_distance > 0 and "
-        "lambda_feasibility >= 0");
-  if (!(p.dist0 > 0)) throw std::invalid_argument("esdf: dist0 must be > 0");
-  if (p.max_restarts < 0 || p.max_iterations < 1 || p.lbfgs_memory < 1)
-    throw std::invalid_argument(
-        "esdf: need max_restarts >= 0 and max_iterations, lbfgs_memory >= 1");
-  if (!(p.gradient_tolerance > 0))
-    throw std::invalid_argument("esdf: gradient_tolerance must be > 0");
+void describeFields(EsdfOptimizerParams& p, FieldList& f) {
+  f.number("lambda_smoothness", p.lambda_smoothness, 0, 1e9,
+           "eni/ei: weight of the raw-jerk smoothness");
+  f.number("lambda_distance", p.lambda_distance, 1e-9, 1e9,
+           "eni/ei: weight of the ESDF distance penalty (doubled per restart)");
+  f.number("lambda_feasibility", p.lambda_feasibility, 0, 1e9,
+           "eni/ei: weight of the feasibility penalty");
+  f.number("dist0_m", p.dist0, 1e-3, 2, "eni/ei: m of clearance beyond the inflated map");
+  f.integer("max_restarts", p.max_restarts, 0, 20,
+            "eni/ei: restarts with the distance weight doubled");
+  f.integer("max_iterations", p.max_iterations, 1, 100000, "eni/ei: L-BFGS iterations per solve");
+  f.integer("lbfgs_memory", p.lbfgs_memory, 1, 100, "eni/ei: L-BFGS corrections kept");
+  f.number("gradient_tolerance", p.gradient_tolerance, 1e-12, 1e6,
+           "eni/ei: a solve stops when |grad J| (max norm) is below this");
 }
+
+void validate(const EsdfOptimizerParams& p) { checkFields(p, "esdf"); }
 
 double esdfFeasibilityCost(const ControlPoints& q, double ts, double vmax, double amax,
                            ControlPoints* gradient) {

@@ -39,7 +39,9 @@ struct EsdfOptimizerParams {
   double gradient_tolerance = 1e-4;  ///< stop when |∇J|∞ is below this, > 0
 };
 
-/// Throws std::invalid_argument for out-of-range parameters.
+/// Declares EsdfOptimizerParams' fields (common/fields.hpp).
+void describeFields(EsdfOptimizerParams& p, FieldList& f);
+/// Throws InputError for out-of-range parameters.
 void validate(const EsdfOptimizerParams& params);
 
 /// Signed distance (m) to the nearest obstacle at a point, with its gradient when the pointer

@@ -68,27 +68,39 @@ class DensityHeuristic final : public Jps::Heuristic {
   int adjustments_ = 0;
 };
 
-int checkedLattice(int lattice) {
-  if (!Jps::validLattice(lattice))
-    throw std::invalid_argument("M-JPS: lattice must be a power of two in [2, 64]");
-  return lattice;
+// the parameters checked before the members are built from them
+const MJpsParams& checked(const MJpsParams& p) {
+  validate(p);
+  return p;
 }
 
 }  // namespace
 
+void describeFields(MJpsParams& p, FieldList& f) {
+  f.number("lambda", p.lambda, 0, 100, "initial density weight λ of eq. 10 (at most lambda_max)");
+  f.number("lambda_heur", p.lambda_heur, 0.1, 100, "λ_Heur of eq. 10");
+  f.integer("density_half_size", p.density_half_size, 1, 10,
+            "voxels: region R of eq. 9 is a (2h+1)^3 cube");
+  f.integer("lattice", p.lattice, 2, 64,
+            "jump-point lattice period bounding JPS runs (a power of two)");
+  f.number("lambda_max", p.lambda_max, 0, 100, "feedback never raises λ above this");
+  f.number("lambda_step", p.lambda_step, 0.01, 100, "feedback raises λ by this");
+  f.number("lambda_heur_feedback", p.lambda_heur_feedback, 0.1, 100,
+           "λ_Heur after back-end feedback (at least lambda_heur)");
+}
+
+void validate(const MJpsParams& p) {
+  checkFields(p, "M-JPS");
+  if (!Jps::validLattice(p.lattice)) throw InputError("M-JPS: lattice must be a power of two");
+  if (!(p.lambda <= p.lambda_max)) throw InputError("M-JPS: need lambda <= lambda_max");
+}
+
 MJps::MJps(const MJpsParams& p)
-    : params_(p),
-      jps_(checkedLattice(p.lattice)),
+    : params_(checked(p)),
+      jps_(p.lattice),
       table_(p.density_half_size),
       lambda_(p.lambda),
-      lambda_heur_(p.lambda_heur) {
-  if (!(p.lambda >= 0 && p.lambda <= p.lambda_max))
-    throw std::invalid_argument("M-JPS: need 0 <= lambda <= lambda_max");
-  if (!(p.lambda_heur > 0)) throw std::invalid_argument("M-JPS: lambda_heur must be > 0");
-  if (!(p.lambda_heur_feedback > 0))
-    throw std::invalid_argument("M-JPS: lambda_heur_feedback must be > 0");
-  if (!(p.lambda_step > 0)) throw std::invalid_argument("M-JPS: lambda_step must be > 0");
-}
+      lambda_heur_(p.lambda_heur) {}
 
 SearchResult MJps::search(const Grid3& grid, const Index& start, const Index& goal,
                           const SearchParams& params) {

@@ -30,6 +30,11 @@ struct MJpsParams {
   /// as farther from obstacles
   double lambda_heur_feedback = 2.0;
 };
+/// Declares MJpsParams' fields (common/fields.hpp).
+void describeFields(MJpsParams& p, FieldList& f);
+/// Checks the declared ranges, lambda <= lambda_max and a lattice that is a power of two (as the
+/// MJps constructor does); throws InputError naming the first bad field.
+void validate(const MJpsParams& p);
 
 /// M-JPS. Not thread-safe; one instance per planner.
 class MJps final : public FrontEnd {

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "common/fields.hpp"
 #include "planner/search/grid.hpp"
 
 namespace quadsim::planner::search {
@@ -24,6 +25,8 @@ struct SearchParams {
   long max_expansions = 5'000'000;  ///< nodes taken from the open list at most (> 0)
   double max_time_ms = 0.0;  ///< wall-clock budget, ms (0: none); checked every 1024 expansions
 };
+/// Declares SearchParams' fields (common/fields.hpp).
+void describeFields(SearchParams& p, FieldList& f);
 
 /// Result of one search.
 struct SearchResult {

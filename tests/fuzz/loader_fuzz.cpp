@@ -14,7 +14,7 @@ FuzzOutcome fuzzWorld(const std::string& text, bool compile_model) {
   try {
     w = worlds::parseWorld(text, "fuzz.yaml");
     if (!worlds::startGoalProblem(w).empty()) return FuzzOutcome::kRefused;
-  } catch (const worlds::InputError&) {
+  } catch (const InputError&) {
     return FuzzOutcome::kRefused;
   }
   // the loader reads back what it writes
@@ -22,7 +22,7 @@ FuzzOutcome fuzzWorld(const std::string& text, bool compile_model) {
   worlds::World again;
   try {
     again = worlds::parseWorld(yaml, "fuzz-roundtrip.yaml");
-  } catch (const worlds::InputError& e) {
+  } catch (const InputError& e) {
     throw std::logic_error(std::string("toYaml() wrote what the loader refuses: ") + e.what());
   }
   if (worlds::toYaml(again) != yaml)
@@ -35,14 +35,14 @@ FuzzOutcome fuzzConfig(const std::string& text) {
   sim::Config config;
   try {
     sim::applyConfigText(config, text, "fuzz.yaml");
-  } catch (const worlds::InputError&) {
+  } catch (const InputError&) {
     return FuzzOutcome::kRefused;
   }
   const std::string yaml = sim::configYaml(config);
   sim::Config again;
   try {
     sim::applyConfigText(again, yaml, "fuzz-roundtrip.yaml");
-  } catch (const worlds::InputError& e) {
+  } catch (const InputError& e) {
     throw std::logic_error(std::string("config --yaml wrote what --config refuses: ") + e.what());
   }
   if (sim::configYaml(again) != yaml)

@@ -1,6 +1,6 @@
 #pragma once
 // The fuzz targets of the world and configuration loaders: one input text each, checked the way
-// the program uses it. Bad input must end as worlds::InputError; any other exception, a crash
+// the program uses it. Bad input must end as InputError; any other exception, a crash
 // or a hang is a bug. Shared by the deterministic mutation test (CI) and the libFuzzer target
 // (scripts/fuzz.sh).
 

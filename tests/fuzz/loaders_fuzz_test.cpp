@@ -72,7 +72,7 @@ TEST(LoaderFuzz, MutatedConfigurationsAreReadOrRefusedCleanly) {
   const std::vector<std::string> seeds = {
       sim::configYaml(defaults),
       "planner:\n  name: ego\n  horizon_s: 3\nperception:\n  map:\n    resolution_m: 0.1\n"
-      "    window_x_m: 20\nloop:\n  extra_time_s: 30\n"};
+      "    window_size_m: [20, 20, 6]\nloop:\n  extra_time_s: 30\n"};
   const Tally t = fuzz(
       seeds, [](const std::string& s, int) { return fuzzConfig(s); }, 2);
   EXPECT_EQ(t.failures, 0);

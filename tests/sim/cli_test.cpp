@@ -123,7 +123,7 @@ TEST_F(Cli, TheClearanceEnvelopeComesFromTheConfiguration) {
                       "start: {position: [0, 0, 0], yaw_deg: 0}\n"
                       "cylinders:\n  - {center: [0.7, 0], radius: 0.25, z_max: 3}\n";
   EXPECT_EQ(quadsim("world check " + w).code, 0);
-  const CliRun big = quadsim("world check " + w + " --set vehicle.envelope_radius_m=0.5");
+  const CliRun big = quadsim("world check " + w + " --set vehicle.envelope.radius_m=0.5");
   EXPECT_EQ(big.code, 2) << big.output;
   EXPECT_NE(big.output.find("start pose overlaps obstacle cylinders[0]"), std::string::npos)
       << big.output;
@@ -131,7 +131,7 @@ TEST_F(Cli, TheClearanceEnvelopeComesFromTheConfiguration) {
   auto clearance = [&](const std::string& radius, const std::string& name) {
     const std::string out = (dir_ / name).string();
     const CliRun r = quadsim("fly --world " + w + " --reference hover --duration 1 --quiet --out " +
-                             out + " --set vehicle.envelope_radius_m=" + radius);
+                             out + " --set vehicle.envelope.radius_m=" + radius);
     EXPECT_EQ(r.code, 0) << r.output;
     std::ifstream in(fs::path(out) / "summary.json");
     return nlohmann::json::parse(in).at("min_clearance_m").get<double>();

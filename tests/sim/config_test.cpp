@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
+#include "tests/common/member_count.hpp"
 #include "worlds/yaml_util.hpp"
 
 namespace quadsim::sim {
@@ -11,7 +14,7 @@ std::string errorOf(const std::string& text) {
   Config c;
   try {
     applyConfigText(c, text, "cfg.yaml");
-  } catch (const worlds::InputError& e) {
+  } catch (const InputError& e) {
     return e.what();
   }
   return "";
@@ -21,7 +24,7 @@ std::string setError(const std::string& assignment) {
   Config c;
   try {
     applySet(c, assignment);
-  } catch (const worlds::InputError& e) {
+  } catch (const InputError& e) {
     return e.what();
   }
   return "";
@@ -88,7 +91,106 @@ TEST(ConfigErrors, SetErrors) {
 
 TEST(ConfigErrors, MissingFile) {
   Config c;
-  EXPECT_THROW(applyConfigFile(c, "/nonexistent/config.yaml"), worlds::InputError);
+  EXPECT_THROW(applyConfigFile(c, "/nonexistent/config.yaml"), InputError);
+}
+
+// every member of every parameter struct declared exactly once, each with one range
+template <class S>
+void expectEveryMemberDeclared(const char* name) {
+  S s{};
+  FieldList list;
+  describeFields(s, list);
+  EXPECT_EQ(static_cast<size_t>(list.declarations()), testing::memberCount<S>())
+      << name << ": a member without a declaration, or one declared twice";
+}
+
+TEST(Config, EveryMemberOfEveryParameterStructIsDeclaredOnce) {
+  expectEveryMemberDeclared<Config>("Config");
+  expectEveryMemberDeclared<LoopConfig>("LoopConfig");
+  expectEveryMemberDeclared<controllers::SafetyLimits>("SafetyLimits");
+  expectEveryMemberDeclared<VehicleConfig>("VehicleConfig");
+  expectEveryMemberDeclared<worlds::VehicleEnvelope>("VehicleEnvelope");
+  expectEveryMemberDeclared<controllers::CascadeParams>("CascadeParams");
+  expectEveryMemberDeclared<controllers::PidGains>("PidGains");
+  expectEveryMemberDeclared<ReferenceConfig>("ReferenceConfig");
+  expectEveryMemberDeclared<VideoConfig>("VideoConfig");
+  expectEveryMemberDeclared<PerceptionConfig>("PerceptionConfig");
+  expectEveryMemberDeclared<DepthCameraConfig>("DepthCameraConfig");
+  expectEveryMemberDeclared<planner::map::VoxelMapParams>("VoxelMapParams");
+  expectEveryMemberDeclared<planner::manager::ManagerParams>("ManagerParams");
+  expectEveryMemberDeclared<planner::manager::LocalPlannerParams>("LocalPlannerParams");
+  expectEveryMemberDeclared<planner::search::MJpsParams>("MJpsParams");
+  expectEveryMemberDeclared<planner::search::SearchParams>("SearchParams");
+  expectEveryMemberDeclared<planner::optimize::OptimizerParams>("OptimizerParams");
+  expectEveryMemberDeclared<planner::optimize::EgoParams>("EgoParams");
+  expectEveryMemberDeclared<planner::optimize::EsdfOptimizerParams>("EsdfOptimizerParams");
+  expectEveryMemberDeclared<FaultConfig>("FaultConfig");
+  expectEveryMemberDeclared<EstimateFaults>("EstimateFaults");
+  expectEveryMemberDeclared<OdometryFaults>("OdometryFaults");
+  expectEveryMemberDeclared<CameraFaults>("CameraFaults");
+  expectEveryMemberDeclared<PlannerFaults>("PlannerFaults");
+  expectEveryMemberDeclared<MotorFaults>("MotorFaults");
+  expectEveryMemberDeclared<WindFaults>("WindFaults");
+
+  // one key per member, no member under two keys, every range a range holding its default
+  Config c;
+  const std::vector<Field> fields = fieldsOf(c);
+  std::set<std::string> keys;
+  std::set<const void*> members;
+  for (const Field& f : fields) {
+    EXPECT_TRUE(keys.insert(f.key).second) << f.key << " declared twice";
+    const void* member = f.number  ? static_cast<const void*>(f.number)
+                         : f.int32 ? static_cast<const void*>(f.int32)
+                         : f.int64 ? static_cast<const void*>(f.int64)
+                         : f.flag  ? static_cast<const void*>(f.flag)
+                                   : nullptr;
+    if (member) {
+      EXPECT_TRUE(members.insert(member).second) << f.key << ": a member with two keys";
+    }
+    EXPECT_LE(f.lo, f.hi) << f.key;
+    EXPECT_TRUE(f.inRange()) << f.key << ": default " << f.text() << " outside " << f.rangeText();
+    EXPECT_FALSE(f.meaning.empty()) << f.key;
+  }
+}
+
+TEST(Config, RenamedKeysSayTheirNewName) {
+  EXPECT_NE(setError("planner.knot_span_s=0.3").find("it is now planner.local.knot_span_s"),
+            std::string::npos)
+      << setError("planner.knot_span_s=0.3");
+  EXPECT_NE(errorOf("planner: {frontend: {max_time_ms: 5}}\n")
+                .find("cfg.yaml:1:35: planner.frontend.max_time_ms: unknown key: it is now "
+                      "planner.local.search.max_time_ms"),
+            std::string::npos)
+      << errorOf("planner: {frontend: {max_time_ms: 5}}\n");
+  EXPECT_NE(setError("vehicle.envelope_radius_m=0.2").find("vehicle.envelope.radius_m"),
+            std::string::npos);
+}
+
+TEST(Config, VectorFieldsAreListsOfThree) {
+  Config c;
+  applySet(c, "perception.map.window_size_m=[12, 14, 5]");
+  EXPECT_EQ(c.perception.map.window_size, Eigen::Vector3d(12, 14, 5));
+  applyConfigText(c, "perception: {map: {window_size_m: [10, 11, 4]}}\n", "cfg.yaml");
+  EXPECT_EQ(c.perception.map.window_size, Eigen::Vector3d(10, 11, 4));
+  EXPECT_NE(setError("perception.map.window_size_m=[1, 2]").find("expected a list [x, y, z]"),
+            std::string::npos);
+  EXPECT_NE(setError("perception.map.window_size_m=[10, 10, 500]").find("must be in [1, 200]"),
+            std::string::npos)
+      << setError("perception.map.window_size_m=[10, 10, 500]");
+  EXPECT_NE(configYaml(c).find("window_size_m: [10, 11, 4]"), std::string::npos);
+}
+
+TEST(Config, ACodeBuiltConfigOutOfRangeIsRefusedByName) {
+  Config c;
+  c.planner.local.knot_span = 5;
+  try {
+    validate(c);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("planner.local.knot_span_s = 5 is outside [0.02, 2]"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Config, ListsEveryField) {
@@ -107,8 +209,9 @@ namespace {
 TEST(Config, PlannerSettings) {
   Config c;
   applyConfigText(c,
-                  "planner:\n  horizon_s: 4\n  max_attempts: 6\n  frontend: {lambda: 2}\n"
-                  "  optimizer: {solver: gradient_descent, d_safe_m: 0.1}\n",
+                  "planner:\n  horizon_s: 4\n  local:\n    max_attempts: 6\n"
+                  "    frontend: {lambda: 2}\n"
+                  "    optimizer: {solver: gradient_descent, d_safe_m: 0.1}\n",
                   "cfg.yaml");
   EXPECT_DOUBLE_EQ(c.planner.horizon_s, 4);
   EXPECT_EQ(c.planner.local.max_attempts, 6);
@@ -117,18 +220,18 @@ TEST(Config, PlannerSettings) {
   EXPECT_DOUBLE_EQ(c.planner.local.optimizer.d_safe, 0.1);
   EXPECT_NE(errorOf("planner: {z_min_m: 2, z_max_m: 1}\n").find("need z_min_m < z_max_m"),
             std::string::npos);
-  EXPECT_NE(errorOf("planner: {frontend: {lambda: 5}}\n").find("lambda <= lambda_max"),
+  EXPECT_NE(errorOf("planner: {local: {frontend: {lambda: 5}}}\n").find("lambda <= lambda_max"),
             std::string::npos);
-  EXPECT_NE(errorOf("planner: {optimizer: {solver: newton}}\n")
-                .find("cfg.yaml:1:31: planner.optimizer.solver: must be one of"),
+  EXPECT_NE(errorOf("planner: {local: {optimizer: {solver: newton}}}\n")
+                .find("cfg.yaml:1:39: planner.local.optimizer.solver: must be one of"),
             std::string::npos)
-      << errorOf("planner: {optimizer: {solver: newton}}\n");
-  EXPECT_NE(setError("planner.max_attempts=0").find("must be in [1, 20]"), std::string::npos);
+      << errorOf("planner: {local: {optimizer: {solver: newton}}}\n");
+  EXPECT_NE(setError("planner.local.max_attempts=0").find("must be in [1, 20]"), std::string::npos);
   // the settings that once had no key
   applyConfigText(c,
                   "loop: {replan_period_s: 0.2}\nplanner:\n  check_step_s: 0.05\n"
-                  "  frontend: {max_expansions: 1000}\n"
-                  "  optimizer: {velocity_weight: 2, acceleration_weight: 3, elastic: 0.8, "
+                  "  local:\n    search: {max_expansions: 1000}\n"
+                  "    optimizer: {velocity_weight: 2, acceleration_weight: 3, elastic: 0.8, "
                   "guide_step_m: 0.01}\n",
                   "cfg.yaml");
   EXPECT_DOUBLE_EQ(c.loop.replan_period_s, 0.2);
@@ -138,24 +241,25 @@ TEST(Config, PlannerSettings) {
   EXPECT_DOUBLE_EQ(c.planner.local.optimizer.acceleration_weight, 3);
   EXPECT_DOUBLE_EQ(c.planner.local.optimizer.elastic, 0.8);
   EXPECT_DOUBLE_EQ(c.planner.local.optimizer.guide_step, 0.01);
-  EXPECT_NE(setError("planner.optimizer.elastic=1").find("must be in [0.01, 0.99]"),
+  EXPECT_NE(setError("planner.local.optimizer.elastic=1").find("must be in [0.01, 0.99]"),
             std::string::npos)
-      << setError("planner.optimizer.elastic=1");
-  EXPECT_NE(setError("planner.frontend.max_expansions=0").find("must be in"), std::string::npos);
+      << setError("planner.local.optimizer.elastic=1");
+  EXPECT_NE(setError("planner.local.search.max_expansions=0").find("must be in"),
+            std::string::npos);
 }
 
 // the planner by name, and the baselines' own settings
 TEST(Config, PlannerNameAndBaselineSettings) {
   Config c;
   applySet(c, "planner.name=ego");
-  applySet(c, "planner.ego.dist0_m=0.3");
-  applySet(c, "planner.esdf.lambda_distance=7");
-  EXPECT_EQ(c.planner.planner, "ego");
+  applySet(c, "planner.local.ego.dist0_m=0.3");
+  applySet(c, "planner.local.esdf.lambda_distance=7");
+  EXPECT_EQ(c.planner.name, "ego");
   EXPECT_DOUBLE_EQ(c.planner.local.ego.dist0, 0.3);
   EXPECT_DOUBLE_EQ(c.planner.local.esdf.lambda_distance, 7);
   const std::string unknown = setError("planner.name=nope");
   EXPECT_NE(unknown.find("must be one of: mjps, ego, eni, ei"), std::string::npos) << unknown;
-  EXPECT_NE(setError("planner.esdf.dist0_m=0").find("must be in"), std::string::npos);
+  EXPECT_NE(setError("planner.local.esdf.dist0_m=0").find("must be in"), std::string::npos);
 }
 
 }  // namespace

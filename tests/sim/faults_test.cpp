@@ -35,7 +35,7 @@ FlightSetup hover(double seconds) {
 }
 
 TEST(StateEstimator, WithoutFaultsTheEstimateIsTheTruth) {
-  StateEstimator e(EstimateFaults{}, 1);
+  StateEstimator e(EstimateFaults{}, OdometryFaults{}, 1);
   EXPECT_FALSE(e.active());
   const controllers::VehicleState s = still();
   const controllers::VehicleState est = e.estimate(s, kDt);
@@ -48,7 +48,7 @@ TEST(StateEstimator, NoiseHasTheConfiguredStdAndCorrelationTime) {
   EstimateFaults f;
   f.position_noise_m = 0.02;
   f.noise_time_constant_s = 0.2;
-  StateEstimator e(f, 7);
+  StateEstimator e(f, {}, 7);
   const controllers::VehicleState s = still();
   const int n = 200000, lag = 100;  // 400 s; the lag is one correlation time
   std::vector<double> x(n);
@@ -65,7 +65,7 @@ TEST(StateEstimator, BiasesAreConstantPerFlightAndSeeded) {
   EstimateFaults f;
   f.position_bias_m = 0.05;
   const controllers::VehicleState s = still();
-  StateEstimator a(f, 3), b(f, 3), c(f, 4);
+  StateEstimator a(f, {}, 3), b(f, {}, 3), c(f, {}, 4);
   const Eigen::Vector3d bias = a.estimate(s, kDt).position - s.position;
   EXPECT_GT(bias.norm(), 1e-4);
   for (int i = 0; i < 1000; ++i) EXPECT_EQ(a.estimate(s, kDt).position - s.position, bias);
@@ -74,9 +74,9 @@ TEST(StateEstimator, BiasesAreConstantPerFlightAndSeeded) {
 }
 
 TEST(StateEstimator, DriftIsAShareOfTheDistanceFlown) {
-  EstimateFaults f;
+  OdometryFaults f;
   f.drift_per_m = 0.01;
-  StateEstimator e(f, 5);
+  StateEstimator e({}, f, 5);
   controllers::VehicleState s = still();
   // standing still: no drift
   for (int i = 0; i < 5000; ++i) e.estimate(s, kDt);
@@ -92,10 +92,10 @@ TEST(StateEstimator, DriftIsAShareOfTheDistanceFlown) {
 }
 
 TEST(StateEstimator, JumpsArriveAtTheirRateWithTheirSize) {
-  EstimateFaults f;
+  OdometryFaults f;
   f.jump_rate_hz = 0.5;
   f.jump_m = 0.1;
-  StateEstimator e(f, 9);
+  StateEstimator e({}, f, 9);
   const controllers::VehicleState s = still();
   Eigen::Vector3d last = s.position;
   for (int i = 0; i < 500000; ++i) {  // 1000 s
@@ -113,7 +113,7 @@ TEST(StateEstimator, ThePoseErrorMapsTheTruePoseOntoTheEstimate) {
   f.position_noise_m = 0.05;
   f.attitude_noise_deg = 2;
   f.attitude_bias_deg = 1;
-  StateEstimator e(f, 11);
+  StateEstimator e(f, {}, 11);
   const controllers::VehicleState s = still();
   const controllers::VehicleState est = e.estimate(s, kDt);
   Eigen::Isometry3d truth = Eigen::Isometry3d::Identity(), estimated = truth;
@@ -126,10 +126,10 @@ TEST(StateEstimator, ThePoseErrorMapsTheTruePoseOntoTheEstimate) {
 }
 
 TEST(Faults, WindForceIsTheDragTimesTheWindAlongItsDirection) {
-  FaultConfig f;
+  WindFaults f;
   EXPECT_EQ(windForce(f), Eigen::Vector3d::Zero());
-  f.wind_speed_mps = 2;
-  f.wind_direction_deg = 90;
+  f.speed_mps = 2;
+  f.direction_deg = 90;
   EXPECT_TRUE(windForce(f).isApprox(Eigen::Vector3d(0, 0.5, 0), 1e-12)) << windForce(f);
 }
 
@@ -157,7 +157,7 @@ TEST(Faults, OdometryDriftGrowsAlongTheWaypointFlight) {
   FlightSetup s;
   s.world = world("default");
   s.reference = ReferenceKind::kWaypoints;
-  s.config.faults.estimate.drift_per_m = 0.01;
+  s.config.faults.odometry.drift_per_m = 0.01;
   const FlightResult r = fly(s);
   ASSERT_TRUE(r.success) << toString(r.failure_reason);
   EXPECT_GT(r.estimate_error_max_m, 0.5 * 0.01 * r.path_length_m);
@@ -166,8 +166,8 @@ TEST(Faults, OdometryDriftGrowsAlongTheWaypointFlight) {
 
 TEST(Faults, OdometryJumpsMoveTheEstimate) {
   FlightSetup s = hover(10);
-  s.config.faults.estimate.jump_rate_hz = 0.3;
-  s.config.faults.estimate.jump_m = 0.1;
+  s.config.faults.odometry.jump_rate_hz = 0.3;
+  s.config.faults.odometry.jump_m = 0.1;
   const FlightResult r = fly(s);
   ASSERT_TRUE(r.success) << toString(r.failure_reason);
   EXPECT_GT(r.odometry_jumps, 0);
@@ -212,9 +212,9 @@ TEST(Faults, ANoisySpeedEstimateStillTouchesDown) {
 
 TEST(Faults, AMotorAt80PercentIsCompensatedAndADeadOneIsNot) {
   FlightSetup s = hover(8);  // the mission phase: 5.0-13.0 s
-  s.config.faults.motor_index = 1;
-  s.config.faults.motor_at_s = 5.5;
-  s.config.faults.motor_thrust_factor = 0.8;
+  s.config.faults.motor.index = 1;
+  s.config.faults.motor.at_s = 5.5;
+  s.config.faults.motor.thrust_factor = 0.8;
   const FlightResult weak = fly(s);
   ASSERT_TRUE(weak.success) << toString(weak.failure_reason);
   // a dip when the thrust goes, then held again (the integrators take the torque)
@@ -227,15 +227,15 @@ TEST(Faults, AMotorAt80PercentIsCompensatedAndADeadOneIsNot) {
   EXPECT_GT(dip, 0.03);
   EXPECT_LT(dip, 0.3);
   EXPECT_LT(after, 0.04);
-  s.config.faults.motor_thrust_factor = 0.0;
+  s.config.faults.motor.thrust_factor = 0.0;
   const FlightResult dead = fly(s);
   EXPECT_FALSE(dead.success);
 }
 
 TEST(Faults, SteadyWindTiltsTheHoveringVehicleIntoIt) {
   FlightSetup s = hover(6);
-  s.config.faults.wind_speed_mps = 2;
-  s.config.faults.wind_direction_deg = 90;  // towards +y: 0.5 N
+  s.config.faults.wind.speed_mps = 2;
+  s.config.faults.wind.direction_deg = 90;  // towards +y: 0.5 N
   const FlightResult r = fly(s);
   ASSERT_TRUE(r.success) << toString(r.failure_reason);
   // the last seconds of the mission: roll to lean into the wind (thrust towards -y), by about
@@ -260,7 +260,7 @@ TEST(Faults, CameraLatencyDelaysTheMap) {
     FlightSetup s = hover(1);
     s.world = world("default");
     s.config.perception.enabled = true;
-    s.config.faults.camera_latency_s = latency;
+    s.config.faults.camera.latency_s = latency;
     s.frame_rate_hz = 1000;
     double first = -1;
     s.on_frame = [&first](const FrameContext& f) {
@@ -278,7 +278,7 @@ TEST(Faults, PlannerLatencyKeepsThePlannerBusy) {
   FlightSetup s;
   s.world = world("demo");
   s.reference = ReferenceKind::kPlanner;
-  s.config.faults.planner_latency_s = 0.3;
+  s.config.faults.planner.latency_s = 0.3;
   const FlightResult r = fly(s);
   ASSERT_TRUE(r.success) << toString(r.failure_reason);
   ASSERT_GE(r.planner_events.size(), 2u);

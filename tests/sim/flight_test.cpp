@@ -114,7 +114,7 @@ TEST(Flight, WaypointsNeedAMission) {
   FlightSetup s;
   s.world = worlds::World{};
   s.reference = ReferenceKind::kWaypoints;
-  EXPECT_THROW(fly(s), worlds::InputError);
+  EXPECT_THROW(fly(s), InputError);
 }
 
 TEST(Flight, SameSeedSameSummaryDifferentSeedDifferent) {

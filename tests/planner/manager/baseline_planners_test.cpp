@@ -146,10 +146,10 @@ TEST(PlannerRegistry, NamesUnknownPlannersAndTakesOnesOwn) {
        [](const LocalPlannerParams&) { return std::make_unique<StraightLinePlanner>(); }});
   EXPECT_TRUE(isRegisteredPlanner("straight_test"));
   ManagerParams mp;
-  mp.planner = "straight_test";
+  mp.name = "straight_test";
   TrajectoryManager manager(mp);
   EXPECT_EQ(manager.planner().name(), "straight_test");
-  mp.planner = "nope";
+  mp.name = "nope";
   EXPECT_THROW(TrajectoryManager{mp}, std::invalid_argument);
 }
 

@@ -183,7 +183,7 @@ namespace {
 // ± esdf_half_extent_m and the altitude band, and no longer per plan; other planners get none
 TEST(TrajectoryManager, DistanceFieldPlannersGetAFieldRebuiltAfterEachMapUpdate) {
   ManagerParams p = params();
-  p.planner = "eni";
+  p.name = "eni";
   TrajectoryManager m(p);
   m.setGlobal(straightLine(), 0.0);
   const auto pillar = [](const Eigen::Vector3d& q) {
