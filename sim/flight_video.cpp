@@ -302,17 +302,30 @@ void FlightVideo::rethrowEncodingError() {
   if (error_) std::rethrow_exception(error_);
 }
 
+void FlightVideo::bind(mjModel* model) {
+  if (model == model_) return;
+  gl_->makeCurrent();
+  renderer_ = std::make_unique<render::SceneRenderer>(model, config_.width, config_.height);
+  model_ = model;
+  chase_camera_ = mj_name2id(model, mjOBJ_CAMERA, "chase");
+  if (chase_camera_ < 0) throw std::runtime_error("video: the model has no camera named 'chase'");
+}
+
+void FlightVideo::submit(render::Image image) {
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [this] { return queue_.size() < 2 || error_; });
+    if (error_) std::rethrow_exception(error_);
+    queue_.push_back(std::move(image));
+    ++submitted_;
+  }
+  changed_.notify_all();
+}
+
 void FlightVideo::onFrame(const FrameContext& frame) {
   const auto start = std::chrono::steady_clock::now();
-  mjModel* model = frame.world->model();
   // the renderer is bound to the model of the flight, made on its first frame
-  if (model != model_) {
-    gl_->makeCurrent();
-    renderer_ = std::make_unique<render::SceneRenderer>(model, config_.width, config_.height);
-    model_ = model;
-    chase_camera_ = mj_name2id(model, mjOBJ_CAMERA, "chase");
-    if (chase_camera_ < 0) throw std::runtime_error("video: the model has no camera named 'chase'");
-  }
+  bind(frame.world->model());
   const Eigen::Vector3d here = frame.world->state().position;
   // the map's occupied voxels, collected again only when the map changed
   std::vector<render::Box> boxes;
@@ -372,14 +385,7 @@ void FlightVideo::onFrame(const FrameContext& frame) {
     pasteRect(hud_, hud_rect_, image);
   }
   const auto read = std::chrono::steady_clock::now();
-  {
-    std::unique_lock<std::mutex> lock(mutex_);
-    changed_.wait(lock, [this] { return queue_.size() < 2 || error_; });
-    if (error_) std::rethrow_exception(error_);
-    queue_.push_back(std::move(image));
-    ++submitted_;
-  }
-  changed_.notify_all();
+  submit(std::move(image));  // to the encoder thread
   const auto end = std::chrono::steady_clock::now();
   using Seconds = std::chrono::duration<double>;
   split_.voxels_s += Seconds(collected - start).count();

@@ -56,6 +56,11 @@ class FlightVideo {
   long topViewDraws() const { return top_view_draws_; }
 
  private:
+  // makes the renderer for `model` (the flight's, on its first frame)
+  void bind(mjModel* model);
+  // hands a frame to the encoder thread (waiting while two are queued)
+  void submit(render::Image image);
+
   VideoConfig config_;
   worlds::World world_;
   std::unique_ptr<render::GlContext> gl_;

@@ -92,9 +92,8 @@ std::vector<Sample> readTimeline(const fs::path& path) {
                                                       : std::numeric_limits<double>::quiet_NaN());
     }
     if (v.size() != names.size() || !std::isfinite(v[t]))
-      throw InputError(path.string() + ":" + std::to_string(number) +
-                               ": not a timeline row (" + std::to_string(names.size()) +
-                               " columns, a time first)");
+      throw InputError(path.string() + ":" + std::to_string(number) + ": not a timeline row (" +
+                       std::to_string(names.size()) + " columns, a time first)");
     rows.push_back(
         {v[t], std::sqrt(v[vx] * v[vx] + v[vy] * v[vy] + v[vz] * v[vz]), v[err], v[clr]});
   }
@@ -189,6 +188,33 @@ std::string boxplots(const std::vector<std::string>& planners,
   return gp.str();
 }
 
+// the success rate per planner with its interval: success.png
+std::string successFigure(const json& sweep, const std::vector<std::string>& planners,
+                          const fs::path& data, const fs::path& out, const std::string& where) {
+  std::ofstream f(data / "success.dat");
+  for (size_t k = 0; k < planners.size(); ++k) {
+    const json& b = sweep["results"].at(planners[k]);
+    f << k << ' ' << b.at("success_rate").get<double>() << ' '
+      << b.at("success_rate_ci95")[0].get<double>() << ' '
+      << b.at("success_rate_ci95")[1].get<double>() << ' ' << b.at("successes").get<int>() << ' '
+      << b.at("runs").get<int>() << '\n';
+  }
+  f.close();  // before gnuplot reads it
+  std::ostringstream gp, xtics;
+  for (size_t k = 0; k < planners.size(); ++k)
+    xtics << (k ? ", " : "") << gnuplotQuoted(planners[k]) << ' ' << k;
+  const std::string file = gnuplotQuoted((data / "success.dat").string());
+  gp << "set title " << gnuplotQuoted("Success rate, " + where + " (Wilson 95 % interval)")
+     << "\nset yrange [0:1.1]\nset xrange [-0.6:" << planners.size() - 0.4 << "]\nset xtics ("
+     << xtics.str() << ")\nset style fill solid 0.6 border -1\nset boxwidth 0.6\nunset key\n"
+     << "set grid ytics\nset ylabel 'success rate'\nplot " << file
+     << " using 1:2 with boxes lc rgb '#4477aa', '' using 1:2:3:4 with yerrorbars lc rgb "
+        "'black' pt 0 lw 2, '' using 1:(0.05):(sprintf('%d/%d', $5, $6)) with labels "
+        "tc rgb 'white'\n";
+  drawFigure(out.string(), "success", 900, 560, gp.str());
+  return (out / "success.png").string();
+}
+
 std::vector<std::string> sweepFigures(const fs::path& dir, const fs::path& out) {
   const json sweep = readJsonFile(dir / "sweep.json");
   if (!sweep.contains("results") || !sweep["results"].is_object())
@@ -204,29 +230,7 @@ std::vector<std::string> sweepFigures(const fs::path& dir, const fs::path& out) 
                             text(sweep.value("density", 0.0)) + " pillars/m²";
   std::vector<std::string> written;
 
-  {  // success rate per planner with its interval
-    std::ofstream f(data / "success.dat");
-    for (size_t k = 0; k < planners.size(); ++k) {
-      const json& b = sweep["results"].at(planners[k]);
-      f << k << ' ' << b.at("success_rate").get<double>() << ' '
-        << b.at("success_rate_ci95")[0].get<double>() << ' '
-        << b.at("success_rate_ci95")[1].get<double>() << ' ' << b.at("successes").get<int>() << ' '
-        << b.at("runs").get<int>() << '\n';
-    }
-    std::ostringstream gp, xtics;
-    for (size_t k = 0; k < planners.size(); ++k)
-      xtics << (k ? ", " : "") << gnuplotQuoted(planners[k]) << ' ' << k;
-    const std::string file = gnuplotQuoted((data / "success.dat").string());
-    gp << "set title " << gnuplotQuoted("Success rate, " + where + " (Wilson 95 % interval)")
-       << "\nset yrange [0:1.1]\nset xrange [-0.6:" << planners.size() - 0.4 << "]\nset xtics ("
-       << xtics.str() << ")\nset style fill solid 0.6 border -1\nset boxwidth 0.6\nunset key\n"
-       << "set grid ytics\nset ylabel 'success rate'\nplot " << file
-       << " using 1:2 with boxes lc rgb '#4477aa', '' using 1:2:3:4 with yerrorbars lc rgb "
-          "'black' pt 0 lw 2, '' using 1:(0.05):(sprintf('%d/%d', $5, $6)) with labels "
-          "tc rgb 'white'\n";
-    drawFigure(out.string(), "success", 900, 560, gp.str());
-    written.push_back((out / "success.png").string());
-  }
+  written.push_back(successFigure(sweep, planners, data, out, where));
 
   // per local plan: optimize time; per replanning step: its whole time
   std::vector<std::pair<std::string, bool>> optimize, step, speed, clearance;
@@ -283,7 +287,7 @@ std::string densityFigure(const fs::path& dir, const fs::path& out) {
   const json d = readJsonFile(dir / "densities.json");
   if (!d.contains("results") || !d["results"].is_array())
     throw InputError((dir / "densities.json").string() +
-                             ": no results (not a quadsim density sweep)");
+                     ": no results (not a quadsim density sweep)");
   std::vector<std::string> planners;
   std::map<std::string, std::vector<const json*>> rows;
   for (const json& r : d["results"]) {
@@ -329,9 +333,9 @@ std::vector<std::string> runReport(const ReportOptions& o) {
   const std::vector<std::string> density_folders = densityFolders(o.dir);
   if (!flight && !sweep && !densities && density_folders.empty())
     throw InputError(o.dir +
-                             ": not a flight, sweep or density-sweep folder (none of "
-                             "summary.json + timeline.csv, sweep.json + runs.jsonl, "
-                             "densities.json, density_D/sweep.json)");
+                     ": not a flight, sweep or density-sweep folder (none of "
+                     "summary.json + timeline.csv, sweep.json + runs.jsonl, "
+                     "densities.json, density_D/sweep.json)");
   requireGnuplot("report");
   const fs::path out = o.out.empty() ? dir / "report" : fs::path(o.out);
   // each kind's files are read and checked before its figures are drawn
