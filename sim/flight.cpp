@@ -167,7 +167,7 @@ std::unique_ptr<Reference> makeMission(const FlightSetup& s, const Eigen::Vector
       for (const auto& p : worlds::missionPoints(s.world)) points.push_back(p);
       if (points.size() < 2)
         throw InputError("--reference waypoints: world '" + s.world.name +
-                                 "' has neither waypoints nor a goal");
+                         "' has neither waypoints nor a goal");
       return makeRestToRest(points, yaw, r.waypoint_max_speed_mps, r.waypoint_max_accel_mps2);
     }
   }
@@ -200,8 +200,8 @@ ReferenceKind parseReferenceKind(const std::string& text) {
   if (text == "figure8") return ReferenceKind::kFigure8;
   if (text == "waypoints") return ReferenceKind::kWaypoints;
   if (text == "planner") return ReferenceKind::kPlanner;
-  throw InputError("--reference: must be hover, figure8, waypoints or planner (got '" +
-                           text + "')");
+  throw InputError("--reference: must be hover, figure8, waypoints or planner (got '" + text +
+                   "')");
 }
 
 namespace {
@@ -379,7 +379,7 @@ void Flight::prepareReferences() {
     for (const auto& p : worlds::missionPoints(s_.world)) points.push_back(p);
     if (points.size() < 2)
       throw InputError("--reference planner: world '" + s_.world.name +
-                               "' has neither waypoints nor a goal");
+                       "' has neither waypoints nor a goal");
     const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
     global_ = planner::trajectory::minimumSnap(points, {hover_point_, zero, zero},
                                                cfg_.reference.waypoint_max_speed_mps,
@@ -787,6 +787,9 @@ void Flight::recordPlannerReport(double t, const State& st,
     result_.optimizer_ms.push_back(report.plan->optimizer_ms);
     // the whole step: the check, the local grids read from the map, front and back end
     result_.replan_ms.push_back(update_ms);
+    result_.runs_computed.push_back(static_cast<double>(report.plan->runs_computed));
+    result_.local_plans = manager_.localPlans();
+    result_.grid_reuses = manager_.gridReuses();
   }
   if (report.outcome == UpdateOutcome::kReplanned || report.outcome == UpdateOutcome::kResumed ||
       report.outcome == UpdateOutcome::kRepositioned) {

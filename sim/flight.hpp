@@ -164,6 +164,10 @@ struct FlightResult {
   /// wall time of each manager update that planned: the trajectory check, the local search
   /// grids read from the voxel map, and the local plans (front and back end, all tries)
   std::vector<double> replan_ms;
+  /// per manager update that planned: M-JPS's jump point runs computed (not in its table)
+  std::vector<double> runs_computed;
+  long local_plans = 0;  ///< local plans made (every try of every update)
+  long grid_reuses = 0;  ///< of those, on the search grid kept from an earlier plan
   std::vector<Eigen::Vector3d> global_path;               ///< the global trajectory, sampled
   std::vector<std::vector<Eigen::Vector3d>> local_paths;  ///< each spliced local part, sampled
   std::vector<std::vector<Eigen::Vector3d>> guide_paths;  ///< their front-end paths

@@ -72,6 +72,12 @@ nlohmann::json summaryJson(const FlightResult& r, const RunInfo& info) {
   j["frontend_ms_median"] = median(r.frontend_ms);
   j["optimize_ms_median"] = median(r.optimizer_ms);
   j["replan_ms_median"] = median(r.replan_ms);
+  // the search grid kept across plans (planner.grid_slack_m), and with it M-JPS's tables
+  j["local_plans"] = r.local_plans;
+  j["grid_reuse_share"] =
+      r.local_plans > 0 ? static_cast<double>(r.grid_reuses) / static_cast<double>(r.local_plans)
+                        : 0.0;
+  j["jps_runs_computed_median"] = median(r.runs_computed);
   j["mapping_ms_median"] = median(r.map_integrate_ms);
   // the distance field's time per plan (ESDF planners only, 0 for the others): the mapping time
   // of the paper's Table I

@@ -31,12 +31,16 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 // the Table I columns summarized over runs in sweep.json
-const char* const kColumns[] = {
-    "path_length_m",         "avg_speed_mps",     "max_speed_mps",    "optimize_ms_median",
-    "frontend_ms_median",    "mapping_ms_median", "esdf_ms_median",   "replans",
-    "min_clearance_m",       "tracking_rms_m",    "replan_ms_median", "mission_time_s",
-    "avg_mission_speed_mps", "time_braking_s",    "time_holding_s",   "time_below_half_speed_s",
-    "emergency_stops"};
+const char* const kColumns[] = {"path_length_m",           "avg_speed_mps",
+                                "max_speed_mps",           "optimize_ms_median",
+                                "frontend_ms_median",      "mapping_ms_median",
+                                "esdf_ms_median",          "replans",
+                                "min_clearance_m",         "tracking_rms_m",
+                                "replan_ms_median",        "mission_time_s",
+                                "avg_mission_speed_mps",   "time_braking_s",
+                                "time_holding_s",          "time_below_half_speed_s",
+                                "emergency_stops",         "grid_reuse_share",
+                                "jps_runs_computed_median"};
 // m: a flight whose envelope came nearer an obstacle than this is a close pass (sweep.json)
 constexpr double kClosePassM = 0.10;
 
@@ -56,7 +60,7 @@ std::vector<json> readRuns(const fs::path& dir) {
       keyOf(runs.back());
     } catch (const std::exception&) {
       throw InputError((dir / "runs.jsonl").string() + ":" + std::to_string(line_number) +
-                               ": not a run of quadsim sweep");
+                       ": not a run of quadsim sweep");
     }
   }
   return runs;
@@ -245,16 +249,16 @@ std::vector<json> prepareSweepDirectory(const SweepOptions& o, const std::string
   if (holdsSweep(out)) {
     if (!o.resume && !o.force)
       throw InputError(o.out + ": holds an earlier sweep (--resume to continue it, " +
-                               "--force to replace it, or another --out)");
+                       "--force to replace it, or another --out)");
     if (o.resume) {
       runs = readRuns(out);
       if (fs::exists(out / "config.yaml") && readText(out / "config.yaml") != config_yaml)
         throw InputError(o.out + "/config.yaml: --resume with another configuration " +
-                                 "than the sweep's (give the same --config and --set)");
+                         "than the sweep's (give the same --config and --set)");
       for (const json& r : runs)
         if (r.value("density", o.density) != o.density)
           throw InputError("--density: the sweep in " + o.out + " has density " +
-                                   std::to_string(r.value("density", 0.0)));
+                           std::to_string(r.value("density", 0.0)));
     }
   }
   if (o.force) removeSweep(out);
@@ -354,14 +358,14 @@ int runDensitySweeps(const SweepOptions& o, const std::string& self) {
   for (double d : densities)
     if (!names.insert(densityDirName(d)).second)
       throw InputError("--densities: " + densityDirName(d) +
-                               " twice (densities are told apart to 0.01)");
+                       " twice (densities are told apart to 0.01)");
   // every density's directory checked before the first flight
   const fs::path out(o.out);
   for (double d : densities)
     if (holdsSweep(out / densityDirName(d)) && !o.resume && !o.force)
       throw InputError((out / densityDirName(d)).string() +
-                               ": holds an earlier sweep (--resume to continue it, --force to "
-                               "replace it, or another --out)");
+                       ": holds an earlier sweep (--resume to continue it, --force to "
+                       "replace it, or another --out)");
   int status = 0;
   std::vector<std::string> flown;  // only these: not earlier density folders in the same --out
   for (double d : densities) {
@@ -503,19 +507,18 @@ int mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir
     if (fs::equivalent(dir, out, same_ec)) throw InputError(d + ": is the --out directory");
     const std::string yaml = fs::exists(dir / "config.yaml") ? readText(dir / "config.yaml") : "";
     if (!config_yaml.empty() && !yaml.empty() && yaml != config_yaml)
-      throw InputError(d + "/config.yaml: another configuration than " + dirs.front() +
-                               "'s");
+      throw InputError(d + "/config.yaml: another configuration than " + dirs.front() + "'s");
     if (config_yaml.empty()) config_yaml = yaml;
     std::set<RunKey> keys;
     for (const json& r : readRuns(dir)) {
       const double rd = r.value("density", 0.0);
       if (density >= 0 && rd != density)
         throw InputError(d + "/runs.jsonl: density " + std::to_string(rd) + " against " +
-                                 std::to_string(density));
+                         std::to_string(density));
       density = rd;
       if (!seen.insert(keyOf(r)).second)
-        throw InputError(d + "/runs.jsonl: seed " + std::to_string(keyOf(r).first) +
-                                 " with " + keyOf(r).second + " is in another sweep too");
+        throw InputError(d + "/runs.jsonl: seed " + std::to_string(keyOf(r).first) + " with " +
+                         keyOf(r).second + " is in another sweep too");
       keys.insert(keyOf(r));
       all.push_back(r);
     }

@@ -44,6 +44,7 @@ LocalPlanResult MJpsPlanner::plan(const search::Grid3& grid, const GridFrame& fr
     return std::chrono::duration<double, std::milli>(Clock::now() - a).count();
   };
   LocalPlanResult r;
+  const long runs_before = mjps_.jps().runsComputed();
   const Index s = frame.toIndex(start.position), g = frame.toIndex(end.position);
   const optimize::OccupiedFn occupied = [&](const Eigen::Vector3d& p) {
     return grid.blocked(frame.toIndex(p));
@@ -70,11 +71,10 @@ LocalPlanResult MJpsPlanner::plan(const search::Grid3& grid, const GridFrame& fr
       r.lambda = mjps_.lastLambdaUsed();
       if (sr.status != search::SearchStatus::kFound) {
         r.frontend_ms += ms(tf);
-        r.status = sr.status == search::SearchStatus::kStartOccupied
-                       ? LocalPlanStatus::kStartOccupied
-                   : sr.status == search::SearchStatus::kGoalOccupied
-                       ? LocalPlanStatus::kGoalOccupied
-                       : LocalPlanStatus::kNoPath;
+        r.status =
+            sr.status == search::SearchStatus::kStartOccupied  ? LocalPlanStatus::kStartOccupied
+            : sr.status == search::SearchStatus::kGoalOccupied ? LocalPlanStatus::kGoalOccupied
+                                                               : LocalPlanStatus::kNoPath;
         break;
       }
       r.guide.clear();
@@ -134,6 +134,7 @@ LocalPlanResult MJpsPlanner::plan(const search::Grid3& grid, const GridFrame& fr
       r.status = LocalPlanStatus::kCollision;
     }
   }
+  r.runs_computed = mjps_.jps().runsComputed() - runs_before;
   r.total_ms = ms(t0);
   return r;
 }

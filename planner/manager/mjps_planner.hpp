@@ -31,6 +31,12 @@ class MJpsPlanner final : public Planner {
                        const trajectory::BoundaryState& start, const trajectory::BoundaryState& end,
                        const std::optional<trajectory::UniformBspline>& initial) override;
 
+  /// Tells the front end (its obstacle and jump point tables) what changed.
+  void mapChanged(const search::Grid3& grid, const search::Index& lo,
+                  const search::Index& hi) override {
+    mjps_.mapChanged(grid, lo, hi);
+  }
+
   search::MJps& frontend() { return mjps_; }
   const LocalPlannerParams& params() const { return params_; }
 

@@ -87,6 +87,12 @@ struct LocalPlanResult {
   /// field only, and only without one from the caller: in flight the manager builds it after
   /// each map update, UpdateReport::esdf_ms; the paper's Table I counts it as mapping time)
   double frontend_ms = 0, optimizer_ms = 0, esdf_ms = 0, total_ms = 0;
+  /// M-JPS: jump point runs its searches computed, not found in the jump point table (the
+  /// table's work saved shows as fewer of them)
+  long runs_computed = 0;
+  /// set by the trajectory manager: the plan's grid was the one kept from an earlier plan,
+  /// updated where the map changed (ManagerParams::grid_slack_m)
+  bool grid_reused = false;
   /// M-JPS: the last optimization (terms, status); its spline is `spline` before the time
   /// reallocations that followed it without a re-optimization
   std::optional<optimize::OptimizerResult> last;
@@ -116,6 +122,16 @@ class Planner {
   /// The field plan() reads from now on; nullptr: plan() builds one over each plan's own grid
   /// (a plan on its own, as in `bench optimizer`).
   virtual void useDistanceField(std::shared_ptr<const map::Esdf> field) { (void)field; }
+  /// The caller changed the voxels of `grid` within [lo, hi] (inclusive) since the planner last
+  /// saw it, and nothing else: a planner that keeps tables on a grid updates them there only
+  /// (M-JPS: its obstacle and jump point tables), so the next plan on the grid reuses the rest.
+  /// The default does nothing (tables keyed on the grid's version are then rebuilt).
+  virtual void mapChanged(const search::Grid3& grid, const search::Index& lo,
+                          const search::Index& hi) {
+    (void)grid;
+    (void)lo;
+    (void)hi;
+  }
 };
 
 /// Makes a planner from the parameters (throws std::invalid_argument for bad ones).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -259,6 +260,7 @@ void addTimes(LocalPlanResult& r, const LocalPlanResult& earlier) {
   r.frontend_ms += earlier.frontend_ms;
   r.optimizer_ms += earlier.optimizer_ms;
   r.total_ms += earlier.total_ms;
+  r.runs_computed += earlier.runs_computed;
 }
 
 std::shared_ptr<const TrajectoryPiece> brakeWithin(const trajectory::BoundaryState& s,
@@ -422,6 +424,8 @@ void describeFields(ManagerParams& p, FieldList& f) {
            "m a vehicle inside the inflated map may move to leave it");
   f.number("vertical_margin_m", p.vertical_margin_m, 0.1, 20,
            "m, local search grid above and below the colliding part");
+  f.number("grid_slack_m", p.grid_slack_m, 0, 10,
+           "m a local search grid extends beyond its plan's box, kept for later plans (0: none)");
   f.number("esdf_half_extent_m", p.esdf_half_extent_m, 1, 50,
            "m, eni/ei: the distance field rebuilt after each map update spans the vehicle's "
            "position ± this horizontally");
@@ -489,7 +493,7 @@ double TrajectoryManager::rebuildDistanceField(double now, const MapView& map) {
   lo.z() = std::min(lo.z(), at.z() - res);
   hi.z() = std::max(hi.z(), at.z() + res);
   GridFrame frame;
-  search::Grid3 grid = localGrid(map, lo, hi, frame);
+  search::Grid3 grid(localFrame(map, lo, hi, frame));
   // the map itself, without the rules the manager adds near the vehicle
   readGrid(map, frame, grid);
   if (!field_) field_ = std::make_shared<map::Esdf>();
@@ -553,13 +557,69 @@ void TrajectoryManager::readGrid(const MapView& m, const GridFrame& frame, searc
     if (cells_[static_cast<size_t>(k)]) grid.setBlocked(grid.fromLinear(k), true);
 }
 
-search::Grid3 TrajectoryManager::localGrid(const MapView& map, const Eigen::Vector3d& lo,
-                                           const Eigen::Vector3d& hi, GridFrame& frame) {
+search::Index TrajectoryManager::localFrame(const MapView& map, const Eigen::Vector3d& lo,
+                                            const Eigen::Vector3d& hi, GridFrame& frame) {
   const double res = map.resolution();
   frame.resolution = res;
   frame.origin = map.origin() + ((lo - map.origin()) / res).array().floor().matrix() * res;
-  return search::Grid3(
-      (((hi - frame.origin) / res).array().ceil().matrix()).cast<int>().cwiseMax(1));
+  return (((hi - frame.origin) / res).array().ceil().matrix()).cast<int>().cwiseMax(1);
+}
+
+const search::Grid3& TrajectoryManager::searchGrid(const MapView& view, const Eigen::Vector3d& lo,
+                                                   const Eigen::Vector3d& hi, GridFrame& frame,
+                                                   bool& reused) {
+  const double res = view.resolution(), slack = params_.grid_slack_m;
+  GridFrame need;
+  const search::Index need_size = localFrame(view, lo, hi, need);
+  // the kept grid serves when it is on the same voxels, spans the same altitudes and holds the
+  // box with at most twice the slack to spare on each side (a larger one would search farther
+  // than planBetween's margins say)
+  reused = false;
+  if (slack > 0 && kept_grid_ && kept_frame_.resolution == res) {
+    const Eigen::Vector3d shift = (need.origin - kept_frame_.origin) / res;
+    const Eigen::Vector3d whole = shift.array().round().matrix();
+    if ((shift - whole).cwiseAbs().maxCoeff() < 1e-6) {
+      const search::Index first = whole.cast<int>(), end = first + need_size;
+      const search::Index& size = kept_grid_->size();
+      const int spare = static_cast<int>(std::ceil(2 * slack / res - 1e-9));
+      reused = first.z() == 0 && end.z() == size.z();
+      for (int i = 0; i < 2; ++i)
+        reused = reused && first[i] >= 0 && end[i] <= size[i] && first[i] <= spare &&
+                 size[i] - end[i] <= spare;
+    }
+  }
+  if (reused) {
+    updateGrid(view, kept_frame_, *kept_grid_);
+  } else {
+    // a new grid, the slack larger than the box on each side horizontally
+    const Eigen::Vector3d grow(slack, slack, 0);
+    kept_grid_.emplace(localFrame(view, lo - grow, hi + grow, kept_frame_));
+    readGrid(view, kept_frame_, *kept_grid_);
+  }
+  ++grid_plans_;
+  if (reused) ++grid_reuses_;
+  frame = kept_frame_;
+  return *kept_grid_;
+}
+
+void TrajectoryManager::updateGrid(const MapView& m, const GridFrame& frame, search::Grid3& grid) {
+  const size_t n = static_cast<size_t>(grid.cellCount());
+  cells_.resize(n);
+  m.blockedBox(frame, grid.size(), cells_.data());
+  if (std::memcmp(cells_.data(), grid.data(), n) == 0) return;
+  // the voxels that changed, and their bounding box for the planner's tables
+  search::Index lo = grid.size(), hi = search::Index::Constant(-1);
+  const std::uint8_t* old = grid.data();
+  std::vector<long> changed;
+  for (size_t k = 0; k < n; ++k)
+    if (old[k] != cells_[k]) changed.push_back(static_cast<long>(k));
+  for (long k : changed) {
+    const search::Index i = grid.fromLinear(k);
+    grid.setBlocked(i, cells_[static_cast<size_t>(k)] != 0);
+    lo = lo.cwiseMin(i);
+    hi = hi.cwiseMax(i);
+  }
+  local_->mapChanged(grid, lo, hi);
 }
 
 LocalPlanResult TrajectoryManager::planInBox(const trajectory::BoundaryState& a,
@@ -583,13 +643,14 @@ LocalPlanResult TrajectoryManager::planInBox(const trajectory::BoundaryState& a,
                     std::min(a.position.z(), b.position.z()) - res);
   hi.z() = std::max(std::min(global_z_max_ + params_.vertical_margin_m, params_.z_max),
                     std::max(a.position.z(), b.position.z()) + res);
-  GridFrame frame;
-  search::Grid3 grid = localGrid(map, lo, hi, frame);
   // a start within the inflated map (after braking near an obstacle, or a map that grew around
   // the vehicle) may lead out of it: see escapeView()
   std::optional<EscapeView> escape;
   if (map.blocked(a.position)) escape.emplace(map, a.position, params_.start_clear_m);
-  readGrid(escape ? static_cast<const MapView&>(*escape) : map, frame, grid);
+  GridFrame frame;
+  bool reused = false;
+  const search::Grid3& grid =
+      searchGrid(escape ? static_cast<const MapView&>(*escape) : map, lo, hi, frame, reused);
   // initial trajectory: the current one between the joints (`through` is uniform in time over
   // through_duration), re-fitted with the ends' states kept (eq. 6-8)
   std::optional<trajectory::UniformBspline> initial;
@@ -605,7 +666,8 @@ LocalPlanResult TrajectoryManager::planInBox(const trajectory::BoundaryState& a,
     initial = trajectory::fitBspline(points, through_duration / K, a, b);
   }
   LocalPlanResult r = local_->plan(grid, frame, a, b, initial);
-  last_problem_ = LocalProblem{std::move(grid), frame, a, b, initial, r};
+  r.grid_reused = reused;
+  last_problem_ = LocalProblem{search::Grid3(grid), frame, a, b, initial, r};
   return r;
 }
 

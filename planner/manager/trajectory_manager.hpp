@@ -70,9 +70,9 @@ struct ManagerParams {
   /// the local planner, by registry name (makePlanner(); "mjps", "ego", "eni", "ei" or one's own)
   std::string name = "mjps";
   LocalPlannerParams local;
-  double horizon_s = 3.0;           ///< s of trajectory ahead of t_cur checked at each replan
-  double check_step_s = 0.02;       ///< s between collision-check samples
-  double lead_s = 0.25;             ///< s: a replaced part starts at least this far ahead (latency)
+  double horizon_s = 3.0;      ///< s of trajectory ahead of t_cur checked at each replan
+  double check_step_s = 0.02;  ///< s between collision-check samples
+  double lead_s = 0.25;        ///< s: a replaced part starts at least this far ahead (latency)
   /// s of free trajectory kept before a collision, and required after it: the local part
   /// spans them, so they are its room to turn away and back at speed (README.md, "Pace")
   double margin_before_s = 1.0;
@@ -102,6 +102,14 @@ struct ManagerParams {
   /// rebuilt after each map update over the vehicle's position ± this horizontally, and the local
   /// plans' altitude band (Fast-Planner's local update range, 5.5 m)
   double esdf_half_extent_m = 5.5;
+  /// m: a local plan's search grid is made this much larger than its box on each side
+  /// horizontally and kept; later plans whose boxes fit it (with at most twice this to spare on
+  /// each side, and the same altitudes) plan on it again, updated where the map changed, so
+  /// that the planner's tables on it carry over (M-JPS's obstacle and jump point tables).
+  /// 0 (the default): a new grid of the box alone for every plan. In forest flights 1 m reuses
+  /// about half the grids and saves a tenth of the front end's time, but reading the larger
+  /// grids costs more than that (planner/manager/README.md)
+  double grid_slack_m = 0.0;
 };
 /// Declares ManagerParams' fields (common/fields.hpp).
 void describeFields(ManagerParams& p, FieldList& f);
@@ -192,6 +200,11 @@ class TrajectoryManager {
   /// Local parts spliced in so far (each report with a plan carries its guide path and times).
   int replans() const { return replans_; }
 
+  /// Local plans made so far, and how many of them reused the kept search grid (and with it
+  /// the planner's tables on it; ManagerParams::grid_slack_m).
+  long localPlans() const { return grid_plans_; }
+  long gridReuses() const { return grid_reuses_; }
+
   /// The last local problem posed (grid, ends, initial guess, result), if any.
   const std::optional<LocalProblem>& lastProblem() const { return last_problem_; }
 
@@ -219,12 +232,18 @@ class TrajectoryManager {
   LocalPlanResult planInBox(const trajectory::BoundaryState& a, const trajectory::BoundaryState& b,
                             const std::vector<Eigen::Vector3d>& through, double through_duration,
                             const MapView& map, double box_margin);
-  // an empty grid over [lo, hi] on the map's voxels (its origin on the map's lattice, its size
-  // rounded up); `frame` set to it
-  static search::Grid3 localGrid(const MapView& map, const Eigen::Vector3d& lo,
-                                 const Eigen::Vector3d& hi, GridFrame& frame);
-  // the search grid of `frame` from the map (MapView::blockedBox)
+  // the frame of a grid over [lo, hi] on the map's voxels (its origin on the map's lattice, its
+  // size rounded up): `frame` set, the size returned
+  static search::Index localFrame(const MapView& map, const Eigen::Vector3d& lo,
+                                  const Eigen::Vector3d& hi, GridFrame& frame);
+  // the search grid for a plan whose box is [lo, hi], read from `view`: the kept one when the
+  // box fits it (grid_slack_m), updated where the view changed; otherwise a new one kept
+  const search::Grid3& searchGrid(const MapView& view, const Eigen::Vector3d& lo,
+                                  const Eigen::Vector3d& hi, GridFrame& frame, bool& reused);
+  // the search grid of `frame` from the map (MapView::blockedBox) into an empty grid
   void readGrid(const MapView& m, const GridFrame& frame, search::Grid3& grid);
+  // the same into a grid read before: the voxels that differ are changed and the planner told
+  void updateGrid(const MapView& m, const GridFrame& frame, search::Grid3& grid);
 
   ManagerParams params_;
   std::unique_ptr<Planner> local_;
@@ -236,7 +255,10 @@ class TrajectoryManager {
   int resume_tries_ = 0;                        // plans tried since the stop
   int replans_ = 0;
   std::optional<LocalProblem> last_problem_;
-  std::vector<std::uint8_t> cells_;   // readGrid's scratch
+  std::vector<std::uint8_t> cells_;         // readGrid's scratch
+  std::optional<search::Grid3> kept_grid_;  // the last plan's search grid (searchGrid())
+  GridFrame kept_frame_;
+  long grid_plans_ = 0, grid_reuses_ = 0;
   std::shared_ptr<map::Esdf> field_;  // the planner's distance field, if it uses one
   std::uint64_t field_version_ = 0;   // the map version it was built from
 };

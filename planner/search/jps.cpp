@@ -337,28 +337,22 @@ void Jps::invalidate(const Grid3& grid, const Index& lo, const Index& hi) {
   // A run continued from a later voxel's entry (see straightRun) depends on that entry's
   // cells, which lie on its own way within these bounds. (Test
   // JumpPointTableForgetsWhatAChangeCanReachOnSparseMaps fails with one voxel less either way.)
+  // All of those lie within the box grown by L along every axis. Per direction, the entries
+  // are forgotten in the direction's region (a pass each: few voxels for a small box); when
+  // that touches more voxels than the whole region holds (a large box), one pass over the
+  // region forgets every entry of its voxels instead (a little more than needed); when the
+  // region is most of the grid, a new generation forgets everything at once.
   const Index last = grid.size() - Index::Ones();
-  // Entries of an earlier generation are cleared too (harmless: they read as unknown anyway,
-  // and are reset on first use), so the loops do not branch per cell.
-  const auto forget = [&](Index a, Index b, int slot) {
-    a = a.cwiseMax(Index::Zero());
-    b = b.cwiseMin(last);
-    const int n = b.x() - a.x() + 1;
-    for (int z = a.z(); z <= b.z(); ++z)
-      for (int y = a.y(); y <= b.y(); ++y) {
-        RunCell* row = cells_.data() + grid.linear(Index(a.x(), y, z));
-        for (int x = 0; x < n; ++x) row[x].run[slot] = 0;
-      }
+  const auto clipped = [&](Index a, Index b, Index& ca, Index& cb) {
+    ca = a.cwiseMax(Index::Zero());
+    cb = b.cwiseMin(last);
+    const Index e = (cb - ca + Index::Ones()).cwiseMax(Index::Zero());
+    return static_cast<long>(e.x()) * e.y() * e.z();
   };
-  {  // openness: computed again for the voxels within one voxel of the box
-    const Index a = (lo - Index::Ones()).cwiseMax(Index::Zero()),
-                b = (hi + Index::Ones()).cwiseMin(last);
-    for (int z = a.z(); z <= b.z(); ++z)
-      for (int y = a.y(); y <= b.y(); ++y)
-        for (int x = a.x(); x <= b.x(); ++x)
-          openness_[static_cast<size_t>(grid.linear(Index(x, y, z)))] =
-              openAt(grid, Index(x, y, z));
-  }
+  // the directions' regions
+  std::vector<std::pair<Index, Index>> regions;
+  std::vector<int> slots;
+  long per_direction = 0;
   for (const Index& d : directions26()) {
     const int n = dims(d);
     if (n == 3) continue;  // 3D diagonal runs are not memoized
@@ -368,8 +362,51 @@ void Jps::invalidate(const Grid3& grid, const Index& lo, const Index& hi) {
       if (d[i] < 0) b[i] += lattice_;
       if (d[i] == 0) --a[i], ++b[i];
     }
-    forget(a, b, n == 1 ? axisSlot(d) : planeSlot(d));
+    Index ca, cb;
+    per_direction += clipped(a, b, ca, cb);
+    regions.push_back({ca, cb});
+    slots.push_back(n == 1 ? axisSlot(d) : planeSlot(d));
   }
+  Index ra, rb;
+  const long region =
+      clipped(lo - Index::Constant(lattice_), hi + Index::Constant(lattice_), ra, rb);
+  if (region == 0) return;
+  if (2 * region > grid.cellCount()) {
+    if (++generation_ == 0) {
+      for (RunCell& c : cells_) c.stamp = 0;
+      generation_ = 1;
+    }
+    computeOpenness(grid);
+    return;
+  }
+  if (region < per_direction) {
+    const int n = rb.x() - ra.x() + 1;
+    for (int z = ra.z(); z <= rb.z(); ++z)
+      for (int y = ra.y(); y <= rb.y(); ++y) {
+        RunCell* row = cells_.data() + grid.linear(Index(ra.x(), y, z));
+        for (int x = 0; x < n; ++x) row[x].stamp = 0;  // 0: no generation's
+      }
+  } else {
+    // entries of an earlier generation are cleared too (harmless: they read as unknown anyway,
+    // and are reset on first use), so the loops do not branch per cell
+    for (size_t k = 0; k < regions.size(); ++k) {
+      const auto& [a, b] = regions[k];
+      if ((a.array() > b.array()).any()) continue;
+      const int n = b.x() - a.x() + 1;
+      for (int z = a.z(); z <= b.z(); ++z)
+        for (int y = a.y(); y <= b.y(); ++y) {
+          RunCell* row = cells_.data() + grid.linear(Index(a.x(), y, z));
+          for (int x = 0; x < n; ++x) row[x].run[slots[k]] = 0;
+        }
+    }
+  }
+  // openness: computed again for the voxels within one voxel of the box
+  const Index oa = (lo - Index::Ones()).cwiseMax(Index::Zero()),
+              ob = (hi + Index::Ones()).cwiseMin(last);
+  for (int z = oa.z(); z <= ob.z(); ++z)
+    for (int y = oa.y(); y <= ob.y(); ++y)
+      for (int x = oa.x(); x <= ob.x(); ++x)
+        openness_[static_cast<size_t>(grid.linear(Index(x, y, z)))] = openAt(grid, Index(x, y, z));
 }
 
 void Jps::adoptVersion(const Grid3& grid) {

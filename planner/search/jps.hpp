@@ -70,8 +70,10 @@ class Jps final : public FrontEnd {
   long runsComputed() const { return runs_computed_; }
   /// Forgets the run-table entries whose runs may look at the voxels in [lo, hi] (inclusive):
   /// per direction, the starts up to one lattice period behind the box along the direction's
-  /// axes and within one voxel of it across them, and the openness of the voxels within one
-  /// voxel of the box (see jps.cpp).
+  /// axes and within one voxel of it across them (see jps.cpp), or, when that is more work, all
+  /// entries of the voxels within a period of the box, or the whole table when those are more
+  /// than half the grid; and computes the openness of the voxels within one voxel of the box
+  /// again.
   void invalidate(const Grid3& grid, const Index& lo, const Index& hi);
   /// Declares the table valid for the grid's current version (after invalidate() covered every
   /// change). Without it, a changed grid version rebuilds the whole table.

@@ -1,10 +1,12 @@
 #include "planner/manager/trajectory_manager.hpp"
 
 #include "planner/manager/esdf_planner.hpp"
+#include "planner/manager/mjps_planner.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 namespace quadsim::planner::manager {
 namespace {
@@ -467,8 +469,7 @@ TEST(TrajectoryManager, ABrakeRunningIntoNewlySeenSpaceIsReplacedByAHarderOne) {
   EXPECT_EQ(r.outcome, UpdateOutcome::kEmergencyStop) << r.detailText();
   EXPECT_EQ(r.detail, UpdateDetail::kHeldTrajectoryBlocked);
   expectSameState(m.timeline(), t_seen, before, t_seen, 1e-6);
-  for (double t = t_seen; t <= t_seen + 5; t += 0.01)
-    EXPECT_LT(m.evaluate(t, 0).x(), x_new) << t;
+  for (double t = t_seen; t <= t_seen + 5; t += 0.01) EXPECT_LT(m.evaluate(t, 0).x(), x_new) << t;
 }
 
 // local grids read in bulk (MapView::blockedBox) equal the grids read voxel by voxel, with the
@@ -533,6 +534,93 @@ TEST(TrajectoryManager, LocalGridsReadInBulkEqualThoseReadVoxelByVoxel) {
       EXPECT_EQ(ra.detailText(), rb.detailText());
     }
   }
+}
+
+// M-JPS behind a recorder: every plan's problem and result, and the changes it was told of
+class RecordingPlanner final : public Planner {
+ public:
+  struct Plan {
+    search::Grid3 grid;
+    GridFrame frame;
+    BoundaryState start, end;
+    std::optional<trajectory::UniformBspline> initial;
+    LocalPlanResult result;
+  };
+  explicit RecordingPlanner(const LocalPlannerParams& p) : inner_(p) {}
+  std::string name() const override { return "mjps"; }
+  LocalPlanResult plan(const search::Grid3& grid, const GridFrame& frame, const BoundaryState& a,
+                       const BoundaryState& b,
+                       const std::optional<trajectory::UniformBspline>& initial) override {
+    LocalPlanResult r = inner_.plan(grid, frame, a, b, initial);
+    plans.push_back({search::Grid3(grid), frame, a, b, initial, r});
+    return r;
+  }
+  void mapChanged(const search::Grid3& grid, const search::Index& lo,
+                  const search::Index& hi) override {
+    ++changes;
+    inner_.mapChanged(grid, lo, hi);
+  }
+  std::vector<Plan> plans;
+  int changes = 0;
+
+ private:
+  MJpsPlanner inner_;
+};
+
+// the kept search grid, updated where the map changed, and M-JPS's tables on it: every plan
+// equals a plan by a new planner on a new grid holding the same voxels
+TEST(TrajectoryManager, PlansOnTheKeptGridEqualPlansOnAFreshGridAfterRandomMapChanges) {
+  long reused = 0, plans = 0, changes = 0, searched = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<Eigen::Vector3d> pillars;  // x, y, radius
+    FunctionMapView map = view([&pillars](const Eigen::Vector3d& p) {
+      for (const Eigen::Vector3d& c : pillars)
+        if ((p.head<2>() - c.head<2>()).norm() < c.z()) return true;
+      return false;
+    });
+    ManagerParams p = params();
+    p.grid_slack_m = 1.0;
+    auto recorder = std::make_unique<RecordingPlanner>(p.local);
+    RecordingPlanner* rec = recorder.get();
+    TrajectoryManager m(p, std::move(recorder));
+    m.setGlobal(straightLine(), 0.0);
+    for (double t = 0; t < 7; t += 0.1) {
+      // pillars appear (not on the vehicle) and disappear at random
+      const Eigen::Vector3d here = m.evaluate(t, 0);
+      if (u(rng) < 0.35) {
+        const Eigen::Vector3d c(here.x() + 1.5 + 4 * u(rng), 1.4 * (2 * u(rng) - 1),
+                                0.3 + 0.2 * u(rng));
+        if ((c.head<2>() - here.head<2>()).norm() > c.z() + 0.8) pillars.push_back(c);
+      }
+      if (!pillars.empty() && u(rng) < 0.15)
+        pillars.erase(pillars.begin() + static_cast<long>(u(rng) * pillars.size()));
+      ++map.version_number;
+      m.update(t, map);
+    }
+    EXPECT_EQ(m.localPlans(), static_cast<long>(rec->plans.size()));
+    reused += m.gridReuses();
+    plans += m.localPlans();
+    changes += rec->changes;
+    for (const RecordingPlanner::Plan& kept : rec->plans) {
+      MJpsPlanner fresh(p.local);
+      const LocalPlanResult r =
+          fresh.plan(search::Grid3(kept.grid), kept.frame, kept.start, kept.end, kept.initial);
+      searched += r.runs_computed > 0;
+      ASSERT_EQ(r.status, kept.result.status) << "seed " << seed;
+      ASSERT_EQ(r.guide, kept.result.guide) << "seed " << seed;
+      ASSERT_EQ(r.spline.has_value(), kept.result.spline.has_value());
+      if (r.spline) {
+        EXPECT_EQ(r.spline->controlPoints(), kept.result.spline->controlPoints())
+            << "seed " << seed;
+      }
+    }
+  }
+  // the case is exercised: plans that searched, on kept grids changed in between
+  EXPECT_GT(searched, 5);
+  EXPECT_GT(reused, plans / 4) << reused << " of " << plans;
+  EXPECT_GT(changes, 5);
 }
 
 }  // namespace
