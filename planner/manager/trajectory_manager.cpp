@@ -553,8 +553,7 @@ LocalPlanResult TrajectoryManager::planBetween(const trajectory::BoundaryState& 
 void TrajectoryManager::readGrid(const MapView& m, const GridFrame& frame, search::Grid3& grid) {
   cells_.resize(static_cast<size_t>(grid.cellCount()));
   m.blockedBox(frame, grid.size(), cells_.data());
-  for (long k = 0; k < grid.cellCount(); ++k)
-    if (cells_[static_cast<size_t>(k)]) grid.setBlocked(grid.fromLinear(k), true);
+  grid.assign(cells_.data());
 }
 
 search::Index TrajectoryManager::localFrame(const MapView& map, const Eigen::Vector3d& lo,
@@ -610,15 +609,13 @@ void TrajectoryManager::updateGrid(const MapView& m, const GridFrame& frame, sea
   // the voxels that changed, and their bounding box for the planner's tables
   search::Index lo = grid.size(), hi = search::Index::Constant(-1);
   const std::uint8_t* old = grid.data();
-  std::vector<long> changed;
   for (size_t k = 0; k < n; ++k)
-    if (old[k] != cells_[k]) changed.push_back(static_cast<long>(k));
-  for (long k : changed) {
-    const search::Index i = grid.fromLinear(k);
-    grid.setBlocked(i, cells_[static_cast<size_t>(k)] != 0);
-    lo = lo.cwiseMin(i);
-    hi = hi.cwiseMax(i);
-  }
+    if (old[k] != cells_[k]) {
+      const search::Index i = grid.fromLinear(static_cast<long>(k));
+      lo = lo.cwiseMin(i);
+      hi = hi.cwiseMax(i);
+    }
+  grid.assign(cells_.data());
   local_->mapChanged(grid, lo, hi);
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstring>
 #include <stdexcept>
 
 namespace quadsim::planner::search {
@@ -9,6 +10,12 @@ namespace quadsim::planner::search {
 std::uint64_t Grid3::newId() {
   static std::atomic<std::uint64_t> next{1};
   return next.fetch_add(1, std::memory_order_relaxed);
+}
+
+void Grid3::assign(const std::uint8_t* cells) {
+  if (cells_.empty() || std::memcmp(cells_.data(), cells, cells_.size()) == 0) return;
+  std::memcpy(cells_.data(), cells, cells_.size());
+  ++version_;
 }
 
 Grid3::Grid3(const Index& size) : size_(size), id_(newId()) {

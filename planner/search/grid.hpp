@@ -47,9 +47,13 @@ class Grid3 {
     if (c != (b ? 1 : 0)) ++version_;
     c = b ? 1 : 0;
   }
+  /// Sets every voxel from `cells` (cellCount() values as data() holds them: x fastest, then
+  /// y, then z; 0 free, 1 blocked), the version changed once if any voxel changed.
+  void assign(const std::uint8_t* cells);
   /// The cells, x fastest, then y, then z (0 free, 1 blocked).
   const std::uint8_t* data() const { return cells_.data(); }
-  /// Increases with every change of a voxel (caches built on the grid compare it).
+  /// Increases with every change of a voxel, or once with an assign() that changes any (caches
+  /// built on the grid compare it).
   std::uint64_t version() const { return version_; }
   /// Unique among all grids of the process, also those created after this one is gone (at
   /// the same address): caches key on (id, version), never on the grid's address.

@@ -7,6 +7,26 @@
 namespace quadsim::planner::search {
 namespace {
 
+// a grid read in bulk: the voxels as given, the version changed once when anything changed
+TEST(Grid3, AssignSetsEveryVoxelAndChangesTheVersionOnceIfAnyChanged) {
+  Grid3 g(Index(4, 3, 2));
+  std::vector<std::uint8_t> cells(static_cast<size_t>(g.cellCount()), 0);
+  const std::uint64_t v0 = g.version();
+  g.assign(cells.data());
+  EXPECT_EQ(g.version(), v0);  // nothing changed
+  cells[5] = cells[17] = cells[23] = 1;
+  g.assign(cells.data());
+  EXPECT_EQ(g.version(), v0 + 1);
+  for (long k = 0; k < g.cellCount(); ++k)
+    EXPECT_EQ(g.blocked(g.fromLinear(k)), cells[static_cast<size_t>(k)] == 1) << k;
+  g.assign(cells.data());
+  EXPECT_EQ(g.version(), v0 + 1);
+  // the same voxels set one by one: the same cells
+  Grid3 h(Index(4, 3, 2));
+  for (long k : {5L, 17L, 23L}) h.setBlocked(h.fromLinear(k), true);
+  EXPECT_EQ(std::vector<std::uint8_t>(h.data(), h.data() + h.cellCount()), cells);
+}
+
 TEST(AStar, StraightAndDiagonalCostsInFreeSpace) {
   Grid3 g(Index(10, 10, 10));
   AStar a;
