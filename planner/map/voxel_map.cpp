@@ -263,7 +263,7 @@ bool VoxelMap::inflatedOccupied(const Index& i) const {
 
 template <typename Fn>
 void VoxelMap::readBox(const Index& first, const Index& size, std::uint8_t outside,
-                       std::uint8_t* out, Fn&& at_slot) const {
+                       std::uint8_t* out, Fn&& read) const {
   const int shift_z = shift_.x() + shift_.y();
   // x within the window, the same for every row
   const int x0 = std::max(first.x(), origin_.x()),
@@ -278,17 +278,30 @@ void VoxelMap::readBox(const Index& first, const Index& size, std::uint8_t outsi
         continue;
       const size_t base = (static_cast<size_t>(gy & mask_.y()) << shift_.x()) |
                           (static_cast<size_t>(gz & mask_.z()) << shift_z);
-      for (int gx = x0; gx < x1; ++gx)
-        row[gx - first.x()] = at_slot(base | static_cast<size_t>(gx & mask_.x())) ? 1 : 0;
+      // the row's slots are consecutive but where x wraps round the rolling storage: at most
+      // two runs of consecutive slots
+      for (int gx = x0; gx < x1;) {
+        const int run_end = std::min(x1, (gx | mask_.x()) + 1);
+        read(base + static_cast<size_t>(gx & mask_.x()), run_end - gx, row + (gx - first.x()));
+        gx = run_end;
+      }
     }
 }
 
 void VoxelMap::inflatedOccupiedBox(const Index& first, const Index& size, std::uint8_t* out) const {
-  readBox(first, size, 0, out, [this](size_t sl) { return inflation_[sl] > 0; });
+  const std::uint16_t* inflation = inflation_.data();
+  readBox(first, size, 0, out, [inflation](size_t sl, int n, std::uint8_t* __restrict o) {
+    const std::uint16_t* __restrict in = inflation + sl;
+    for (int k = 0; k < n; ++k) o[k] = in[k] > 0;
+  });
 }
 
 void VoxelMap::unknownBox(const Index& first, const Index& size, std::uint8_t* out) const {
-  readBox(first, size, 1, out, [this](size_t sl) { return log_odds_[sl] == kUnknown; });
+  const std::int16_t* log_odds = log_odds_.data();
+  readBox(first, size, 1, out, [log_odds](size_t sl, int n, std::uint8_t* __restrict o) {
+    const std::int16_t* __restrict in = log_odds + sl;
+    for (int k = 0; k < n; ++k) o[k] = in[k] == kUnknown;
+  });
 }
 
 double VoxelMap::obstacleDistance(const Index& i) const {

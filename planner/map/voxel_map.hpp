@@ -54,11 +54,12 @@ struct VoxelMapParams {
   /// Clear an occupied voxel only by a ray through its core (within half a voxel of its
   /// centre). Rays grazing an obstacle's edge cross the empty corner of its surface voxels and
   /// can erase the side of a pillar the vehicle flies along (seen in a replay of forest seed 66
-  /// with `planner.local.frontend.lambda_heur: 1`, which collides with this off and succeeds with it
-  /// on). `quadsim eval-map --world worlds/default.yaml --set perception.map.core_clearing=true`:
-  /// recall 0.951 against 0.931 off, precision 1.000 both. Off by default: over 100 random
-  /// forests (`quadsim sweep`, seeds 1-50 and 51-100) it gave 96/100 (1 collision, 3 timeouts)
-  /// against 100/100 off, in one sweep each (within what changing seeds gives, but no gain).
+  /// with `planner.local.frontend.lambda_heur: 1`, which collides with this off and succeeds with
+  /// it on). `quadsim eval-map --world worlds/default.yaml --set
+  /// perception.map.core_clearing=true`: recall 0.951 against 0.931 off, precision 1.000 both. Off
+  /// by default: over 100 random forests (`quadsim sweep`, seeds 1-50 and 51-100) it gave 96/100 (1
+  /// collision, 3 timeouts) against 100/100 off, in one sweep each (within what changing seeds
+  /// gives, but no gain).
   bool core_clearing = false;
   double inflation_radius = 0.4;  ///< m: vehicle radius (0.19) + margin (0.21: surfaces seen
                                   ///< at grazing angles leave free voxels up to a voxel deep)
@@ -188,10 +189,12 @@ class VoxelMap {
 
  private:
   size_t slot(const Index& i) const;  // rolling storage: global index -> array slot
-  // the box reads: at_slot(slot) for the voxels in the window, `outside` for the others
+  // the box reads: `outside` for the voxels beyond the window; within it, per run of
+  // consecutive slots, read(first slot, count, out) writes their 0 / 1 values (flat loops over
+  // the storage, vectorized)
   template <typename Fn>
   void readBox(const Index& first, const Index& size, std::uint8_t outside, std::uint8_t* out,
-               Fn&& at_slot) const;
+               Fn&& read) const;
   Index indexOf(size_t slot) const;  // and back, within the window
   bool occupiedAt(size_t slot) const { return log_odds_[slot] > l_occupied_; }
   void occupancyChanged(const Index& i, bool now_occupied);  // inflation counts and box
