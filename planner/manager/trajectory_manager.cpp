@@ -564,22 +564,23 @@ search::Index TrajectoryManager::localFrame(const MapView& map, const Eigen::Vec
   return (((hi - frame.origin) / res).array().ceil().matrix()).cast<int>().cwiseMax(1);
 }
 
-const search::Grid3& TrajectoryManager::searchGrid(const MapView& view, const Eigen::Vector3d& lo,
-                                                   const Eigen::Vector3d& hi, GridFrame& frame,
-                                                   bool& reused) {
+search::Grid3 TrajectoryManager::searchGrid(const MapView& view, const Eigen::Vector3d& lo,
+                                            const Eigen::Vector3d& hi, GridFrame& frame,
+                                            bool& reused) {
   const double res = view.resolution(), slack = params_.grid_slack_m;
   GridFrame need;
   const search::Index need_size = localFrame(view, lo, hi, need);
   // the kept grid serves when it is on the same voxels, spans the same altitudes and holds the
   // box with at most twice the slack to spare on each side (a larger one would search farther
   // than planBetween's margins say)
+  // (the kept grid is the last problem's)
   reused = false;
-  if (slack > 0 && kept_grid_ && kept_frame_.resolution == res) {
-    const Eigen::Vector3d shift = (need.origin - kept_frame_.origin) / res;
+  if (slack > 0 && last_problem_ && last_problem_->frame.resolution == res) {
+    const Eigen::Vector3d shift = (need.origin - last_problem_->frame.origin) / res;
     const Eigen::Vector3d whole = shift.array().round().matrix();
     if ((shift - whole).cwiseAbs().maxCoeff() < 1e-6) {
       const search::Index first = whole.cast<int>(), end = first + need_size;
-      const search::Index& size = kept_grid_->size();
+      const search::Index& size = last_problem_->grid.size();
       const int spare = static_cast<int>(std::ceil(2 * slack / res - 1e-9));
       reused = first.z() == 0 && end.z() == size.z();
       for (int i = 0; i < 2; ++i)
@@ -587,18 +588,20 @@ const search::Grid3& TrajectoryManager::searchGrid(const MapView& view, const Ei
                  size[i] - end[i] <= spare;
     }
   }
-  if (reused) {
-    updateGrid(view, kept_frame_, *kept_grid_);
-  } else {
-    // a new grid, the slack larger than the box on each side horizontally
-    const Eigen::Vector3d grow(slack, slack, 0);
-    kept_grid_.emplace(localFrame(view, lo - grow, hi + grow, kept_frame_));
-    readGrid(view, kept_frame_, *kept_grid_);
-  }
   ++grid_plans_;
-  if (reused) ++grid_reuses_;
-  frame = kept_frame_;
-  return *kept_grid_;
+  if (reused) {
+    ++grid_reuses_;
+    // moved out (keeping its id, which the planner's tables know it by) and back with the plan
+    search::Grid3 grid = std::move(last_problem_->grid);
+    frame = last_problem_->frame;
+    updateGrid(view, frame, grid);
+    return grid;
+  }
+  // a new grid, the slack larger than the box on each side horizontally
+  const Eigen::Vector3d grow(slack, slack, 0);
+  search::Grid3 grid(localFrame(view, lo - grow, hi + grow, frame));
+  readGrid(view, frame, grid);
+  return grid;
 }
 
 void TrajectoryManager::updateGrid(const MapView& m, const GridFrame& frame, search::Grid3& grid) {
@@ -646,7 +649,7 @@ LocalPlanResult TrajectoryManager::planInBox(const trajectory::BoundaryState& a,
   if (map.blocked(a.position)) escape.emplace(map, a.position, params_.start_clear_m);
   GridFrame frame;
   bool reused = false;
-  const search::Grid3& grid =
+  search::Grid3 grid =
       searchGrid(escape ? static_cast<const MapView&>(*escape) : map, lo, hi, frame, reused);
   // initial trajectory: the current one between the joints (`through` is uniform in time over
   // through_duration), re-fitted with the ends' states kept (eq. 6-8)
@@ -664,7 +667,7 @@ LocalPlanResult TrajectoryManager::planInBox(const trajectory::BoundaryState& a,
   }
   LocalPlanResult r = local_->plan(grid, frame, a, b, initial);
   r.grid_reused = reused;
-  last_problem_ = LocalProblem{search::Grid3(grid), frame, a, b, initial, r};
+  last_problem_ = LocalProblem{std::move(grid), frame, a, b, initial, r};
   return r;
 }
 

@@ -107,8 +107,8 @@ struct ManagerParams {
   /// each side, and the same altitudes) plan on it again, updated where the map changed, so
   /// that the planner's tables on it carry over (M-JPS's obstacle and jump point tables).
   /// 0 (the default): a new grid of the box alone for every plan. In forest flights 1 m reuses
-  /// about half the grids and saves a tenth of the front end's time, but reading the larger
-  /// grids costs more than that (planner/manager/README.md)
+  /// about half the grids, but the replanning step and the mission are slower with it
+  /// (planner/manager/README.md)
   double grid_slack_m = 0.0;
 };
 /// Declares ManagerParams' fields (common/fields.hpp).
@@ -236,10 +236,10 @@ class TrajectoryManager {
   // size rounded up): `frame` set, the size returned
   static search::Index localFrame(const MapView& map, const Eigen::Vector3d& lo,
                                   const Eigen::Vector3d& hi, GridFrame& frame);
-  // the search grid for a plan whose box is [lo, hi], read from `view`: the kept one when the
-  // box fits it (grid_slack_m), updated where the view changed; otherwise a new one kept
-  const search::Grid3& searchGrid(const MapView& view, const Eigen::Vector3d& lo,
-                                  const Eigen::Vector3d& hi, GridFrame& frame, bool& reused);
+  // the search grid for a plan whose box is [lo, hi], read from `view`: the last problem's
+  // when the box fits it (grid_slack_m), updated where the view changed; otherwise a new one
+  search::Grid3 searchGrid(const MapView& view, const Eigen::Vector3d& lo,
+                           const Eigen::Vector3d& hi, GridFrame& frame, bool& reused);
   // the search grid of `frame` from the map (MapView::blockedBox) into an empty grid
   void readGrid(const MapView& m, const GridFrame& frame, search::Grid3& grid);
   // the same into a grid read before: the voxels that differ are changed and the planner told
@@ -255,9 +255,7 @@ class TrajectoryManager {
   int resume_tries_ = 0;                        // plans tried since the stop
   int replans_ = 0;
   std::optional<LocalProblem> last_problem_;
-  std::vector<std::uint8_t> cells_;         // readGrid's scratch
-  std::optional<search::Grid3> kept_grid_;  // the last plan's search grid (searchGrid())
-  GridFrame kept_frame_;
+  std::vector<std::uint8_t> cells_;  // readGrid's scratch
   long grid_plans_ = 0, grid_reuses_ = 0;
   std::shared_ptr<map::Esdf> field_;  // the planner's distance field, if it uses one
   std::uint64_t field_version_ = 0;   // the map version it was built from
