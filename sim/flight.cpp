@@ -802,6 +802,9 @@ void Flight::recordPlannerReport(double t, const State& st,
   } else if (report.outcome == UpdateOutcome::kEmergencyStop) {
     ++result_.emergency_stops;
     last_plan_problem_ = report.detailText();
+  } else if (report.outcome == UpdateOutcome::kKeptInMargin) {
+    ++result_.margin_keeps;
+    last_plan_problem_ = report.detailText();
   } else if (report.outcome != UpdateOutcome::kClear) {
     last_plan_problem_ = report.detailText();
   }

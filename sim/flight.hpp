@@ -159,6 +159,9 @@ struct FlightResult {
   // autonomous missions: replans (local parts spliced in) and wall times per local plan
   int replans = 0;
   int emergency_stops = 0;
+  /// updates with no plan that kept a trajectory crossing only the inflated margin
+  /// (planner.brake_clearance_m) instead of braking
+  int margin_keeps = 0;
   std::vector<double> frontend_ms, optimizer_ms;
   std::vector<double> esdf_ms;  ///< per map update: rebuilding the distance field (eni / ei)
   /// wall time of each manager update that planned: the trajectory check, the local search

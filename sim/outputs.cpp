@@ -69,6 +69,7 @@ nlohmann::json summaryJson(const FlightResult& r, const RunInfo& info) {
   j["failure_detail"] = r.failure_detail;
   j["replans"] = r.replans;
   j["emergency_stops"] = r.emergency_stops;
+  j["margin_keeps"] = r.margin_keeps;
   j["frontend_ms_median"] = median(r.frontend_ms);
   j["optimize_ms_median"] = median(r.optimizer_ms);
   j["replan_ms_median"] = median(r.replan_ms);

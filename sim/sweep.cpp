@@ -31,16 +31,12 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 // the Table I columns summarized over runs in sweep.json
-const char* const kColumns[] = {"path_length_m",           "avg_speed_mps",
-                                "max_speed_mps",           "optimize_ms_median",
-                                "frontend_ms_median",      "mapping_ms_median",
-                                "esdf_ms_median",          "replans",
-                                "min_clearance_m",         "tracking_rms_m",
-                                "replan_ms_median",        "mission_time_s",
-                                "avg_mission_speed_mps",   "time_braking_s",
-                                "time_holding_s",          "time_below_half_speed_s",
-                                "emergency_stops",         "grid_reuse_share",
-                                "jps_runs_computed_median"};
+const char* const kColumns[] = {
+    "path_length_m",         "avg_speed_mps",     "max_speed_mps",    "optimize_ms_median",
+    "frontend_ms_median",    "mapping_ms_median", "esdf_ms_median",   "replans",
+    "min_clearance_m",       "tracking_rms_m",    "replan_ms_median", "mission_time_s",
+    "avg_mission_speed_mps", "time_braking_s",    "time_holding_s",   "time_below_half_speed_s",
+    "emergency_stops",       "margin_keeps",      "grid_reuse_share", "jps_runs_computed_median"};
 // m: a flight whose envelope came nearer an obstacle than this is a close pass (sweep.json)
 constexpr double kClosePassM = 0.10;
 

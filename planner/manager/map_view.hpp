@@ -33,6 +33,15 @@ class MapView {
   /// (ManagerParams::start_clear_m); without it, anywhere within start_clear_m.
   virtual bool knowsClearance() const { return false; }
   virtual double clearance(const Eigen::Vector3d& p) const;
+  /// Whether p is blocked other than by the outer part of the inflation: a point blocked only
+  /// because an occupied voxel lies within the inflation radius, but none nearer than
+  /// `clearance` and no unobserved voxel either, is not (the trajectory manager keeps a
+  /// trajectory through such points rather than brake, ManagerParams::brake_clearance_m). The
+  /// default: every blocked point is.
+  virtual bool blockedNearer(const Eigen::Vector3d& p, double clearance) const {
+    (void)clearance;
+    return blocked(p);
+  }
   /// blocked() for the voxels 0 .. size - 1 of `frame` (whose voxels are the view's, offset by
   /// a whole number) into `out`, 1 or 0, x fastest, then y, then z: the local search grids are
   /// read this way. The default asks blocked() voxel by voxel; the voxel map reads in bulk.

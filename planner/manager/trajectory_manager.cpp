@@ -94,6 +94,9 @@ class UnknownNearVehicleView final : public NearPointView {
   bool blocked(const Eigen::Vector3d& p) const override {
     return inner().blocked(p) || (inShell(p) && unknownNear(p));
   }
+  bool blockedNearer(const Eigen::Vector3d& p, double clearance) const override {
+    return inner().blockedNearer(p, clearance) || (inShell(p) && unknownNear(p));
+  }
 
  protected:
   // the rule with unknown() read in bulk (over the box grown by the reach, then dilated by a
@@ -181,6 +184,9 @@ class EscapeView final : public NearPointView {
     if (!inner().knowsClearance()) return inner().blocked(p) && (p - at_).norm() > reach_;
     return inner().blocked(p) && ((p - at_).norm() > reach_ || inner().clearance(p) < depth_);
   }
+  bool blockedNearer(const Eigen::Vector3d& p, double clearance) const override {
+    return blocked(p) && inner().blockedNearer(p, clearance);
+  }
 
  private:
   Eigen::Vector3d at_;
@@ -233,6 +239,8 @@ const char* toString(UpdateOutcome o) {
       return "replan_failed";
     case UpdateOutcome::kEmergencyStop:
       return "emergency_stop";
+    case UpdateOutcome::kKeptInMargin:
+      return "kept_in_margin";
     case UpdateOutcome::kResumed:
       return "resumed";
     case UpdateOutcome::kRepositioned:
@@ -410,6 +418,9 @@ void describeFields(ManagerParams& p, FieldList& f) {
   f.number("margin_after_s", p.margin_after_s, 0, 5, "s of free trajectory required after it");
   f.number("emergency_time_s", p.emergency_time_s, 0, 10,
            "s: brake when no plan exists and the collision is this close");
+  f.number("brake_clearance_m", p.brake_clearance_m, 0.05, 5,
+           "m: ... and the trajectory comes this near an occupied voxel (or into unknown space "
+           "or out of bounds); through the inflation beyond it the trajectory is kept");
   f.number("box_margin_m", p.box_margin_m, 0.5, 20,
            "m, local search grid beyond the colliding part (x, y)");
   f.number("z_min_m", p.z_min, -1000, 1000, "m, lowest planned altitude");
@@ -725,6 +736,12 @@ UpdateReport TrajectoryManager::replaceCollision(double now, double t_hit, const
     timeline_.replace(t_a, t_b, makePiece(*plan->spline), PieceKind::kLocal);
     ++replans_;
     report.outcome = UpdateOutcome::kReplanned;
+  } else if (t_hit - now <= params_.emergency_time_s && onlyThroughMargin(t_hit, now, map)) {
+    // no plan, but the trajectory only crosses the outer part of the inflated margin (an
+    // obstacle seen a voxel thicker than when it was planned), in space the camera has seen:
+    // it still keeps brake_clearance_m from the obstacle, which a brake straight ahead need
+    // not; kept, planned again next update
+    report.outcome = UpdateOutcome::kKeptInMargin;
   } else if (t_hit - now <= params_.emergency_time_s) {
     // no plan and the collision is close: brake to a stop and hover; the rest waits
     suspended_ = timeline_.tail(now);
@@ -735,6 +752,14 @@ UpdateReport TrajectoryManager::replaceCollision(double now, double t_hit, const
   }
   report.plan = std::move(plan);
   return report;
+}
+
+bool TrajectoryManager::onlyThroughMargin(double t_hit, double now, const MapView& map) const {
+  const double to = std::min(now + params_.emergency_time_s, timeline_.endTime());
+  for (double t = t_hit; t <= to + 1e-9; t += params_.check_step_s)
+    if (map.blockedNearer(timeline_.evaluate(std::min(t, to), 0), params_.brake_clearance_m))
+      return false;
+  return true;
 }
 
 void TrajectoryManager::brakeAndHold(double now, const MapView& map) {

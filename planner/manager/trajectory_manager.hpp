@@ -77,7 +77,14 @@ struct ManagerParams {
   /// spans them, so they are its room to turn away and back at speed (README.md, "Pace")
   double margin_before_s = 1.0;
   double margin_after_s = 1.2;
-  double emergency_time_s = 2.0;    ///< s: a collision this close with no plan brakes to a stop
+  double emergency_time_s = 2.0;  ///< s: a collision this close with no plan brakes to a stop
+  /// m: ... unless the trajectory, up to emergency_time_s ahead, stays this far from every
+  /// occupied and every unobserved voxel (between voxel centres; MapView::blockedNearer), out
+  /// of the unknown space the manager blocks and within the bounds: it only crosses the outer
+  /// part of the inflated margin, as when an obstacle it was planned round is seen a voxel
+  /// thicker; it is then kept (kKeptInMargin) and planned again at the next update. Above the
+  /// map's inflation radius the vehicle always brakes
+  double brake_clearance_m = 0.35;
   double box_margin_m = 3.5;        ///< m: the search grid spans the colliding part plus this
                                     ///< (and twice this when no path lies within)
   double z_min = 0.3, z_max = 3.0;  ///< m: altitude band of local plans (grid outside: blocked)
@@ -126,7 +133,8 @@ enum class UpdateOutcome {
   kEmergencyStop,
   kResumed,
   kHolding,
-  kRepositioned
+  kRepositioned,
+  kKeptInMargin  ///< no plan, the collision ahead only in the inflated margin: trajectory kept
 };
 const char* toString(UpdateOutcome o);
 
@@ -172,7 +180,8 @@ struct LocalProblem {
 ///   replaced by a local plan between free joints margin_before_s / margin_after_s around it
 ///   (1 s and 2 s farther out when that fails; the far joint always on the global trajectory),
 ///   continuous in position, velocity and acceleration at both; with no plan and the collision
-///   within emergency_time_s it brakes (harder where the brake would hit something) and holds;
+///   within emergency_time_s it brakes (harder where the brake would hit something) and holds,
+///   unless the trajectory only crosses the inflated margin beyond brake_clearance_m (kept);
 /// - held: rejoin tries at points 0-3 s past the blocked part of the rest of the trajectory;
 ///   every other round of four tries moves rest-to-rest to that point instead (kRepositioned),
 ///   and a move under way is checked like any trajectory and let finish.
@@ -220,7 +229,10 @@ class TrajectoryManager {
   UpdateReport replaceCollision(double now, double t_hit, const MapView& map);
   UpdateReport resume(double now, const MapView& map);
   void brakeAndHold(double now, const MapView& map);  // from the state at `now`
-  double endOfMotion() const;                         // start of the final hold (or the end)
+  // whether the trajectory from t_hit to now + emergency_time_s is blocked only within the
+  // inflated margin beyond brake_clearance_m (MapView::blockedNearer)
+  bool onlyThroughMargin(double t_hit, double now, const MapView& map) const;
+  double endOfMotion() const;  // start of the final hold (or the end)
   // a local plan from a to b on a grid around `through` (positions uniform in time over
   // through_duration > 0: the initial guess; 0: the guess is fitted to the front-end path)
   LocalPlanResult planBetween(const trajectory::BoundaryState& a,

@@ -16,6 +16,22 @@ bool VoxelMapView::blocked(const Eigen::Vector3d& p) const {
   return (keep_within_ && !keep_within_->contains(p)) || map_.inflatedOccupied(p);
 }
 
+bool VoxelMapView::blockedNearer(const Eigen::Vector3d& p, double clearance) const {
+  if (keep_within_ && !keep_within_->contains(p)) return true;
+  if (!map_.inflatedOccupied(p)) return false;
+  if (map_.obstacleDistance(p) < clearance) return true;
+  const double res = map_.resolution();
+  const int reach = static_cast<int>(std::floor(clearance / res + 1e-9));
+  const map::Index at = map_.toIndex(p);
+  for (int z = -reach; z <= reach; ++z)
+    for (int y = -reach; y <= reach; ++y)
+      for (int x = -reach; x <= reach; ++x)
+        if ((x * x + y * y + z * z) * res * res < clearance * clearance &&
+            map_.state(map::Index(at + map::Index(x, y, z))) == map::Occupancy::kUnknown)
+          return true;
+  return false;
+}
+
 bool VoxelMapView::unknown(const Eigen::Vector3d& p) const {
   return map_.state(p) == map::Occupancy::kUnknown;
 }

@@ -26,6 +26,10 @@ class VoxelMapView final : public MapView {
   bool unknown(const Eigen::Vector3d& p) const override;
   bool knowsClearance() const override { return true; }
   double clearance(const Eigen::Vector3d& p) const override { return map_.obstacleDistance(p); }
+  /// Outside `keep_within`, or within the inflation with an occupied or unknown voxel nearer than
+  /// `clearance` (between voxel centres: the side of an obstacle the camera has not seen may be
+  /// nearer than the voxels it has).
+  bool blockedNearer(const Eigen::Vector3d& p, double clearance) const override;
   void blockedBox(const GridFrame& frame, const search::Index& size,
                   std::uint8_t* out) const override;
   void unknownBox(const GridFrame& frame, const search::Index& size,

@@ -88,5 +88,83 @@ TEST(VoxelMapView, TheManagerReplansRoundWhatTheMapHolds) {
   EXPECT_LT(manager.firstCollision(0, manager.endTime(), view), 0);
 }
 
+// a planner that finds nothing: what the manager does with no plan
+class NoPlanPlanner final : public Planner {
+ public:
+  std::string name() const override { return "none"; }
+  LocalPlanResult plan(const search::Grid3&, const GridFrame&, const trajectory::BoundaryState&,
+                       const trajectory::BoundaryState&,
+                       const std::optional<trajectory::UniformBspline>&) override {
+    LocalPlanResult r;
+    r.status = LocalPlanStatus::kNoPath;
+    return r;
+  }
+};
+
+// a column of occupied voxels at x = 3, `voxels` voxel rows beside the line y = 0 (between
+// voxel centres: voxels x 0.1 m), the space round it observed free unless `unknown_around`;
+// `unseen_side`: the column of voxels two rows nearer the line never observed
+map::VoxelMap columnBeside(int voxels, bool unknown_around = false, bool unseen_side = false) {
+  map::VoxelMapParams p;
+  p.window_size = Eigen::Vector3d(12.8, 12.8, 6.4);
+  map::VoxelMap m(p, Eigen::Vector3d(0, 0, 1));
+  if (!unknown_around)
+    for (int x = -10; x < 70; ++x)
+      for (int y = -20; y <= 20; ++y)
+        for (int z = 0; z < 20; ++z) m.setState(map::Index(x, y, z), map::Occupancy::kFree);
+  for (int z = 0; z < 20; ++z) {
+    m.setState(map::Index(30, voxels, z), map::Occupancy::kOccupied);
+    if (unseen_side) m.setState(map::Index(30, voxels - 2, z), map::Occupancy::kUnknown);
+  }
+  return m;
+}
+
+// with no plan and the collision close, the vehicle brakes, unless its trajectory only crosses
+// the inflated margin farther than brake_clearance_m from the obstacle: then it is kept
+TEST(VoxelMapView, NoPlanBrakesUnlessTheTrajectoryOnlyCrossesTheOuterMargin) {
+  const auto outcome = [](const map::VoxelMap& m, double brake_clearance,
+                          const std::optional<Eigen::AlignedBox3d>& bounds = std::nullopt) {
+    const VoxelMapView view = voxelMapView(m, bounds);
+    ManagerParams p;
+    p.local.optimizer.max_velocity = 2.0;
+    p.local.optimizer.max_acceleration = 3.0;
+    p.brake_clearance_m = brake_clearance;
+    TrajectoryManager manager(p, std::make_unique<NoPlanPlanner>());
+    manager.setGlobal(trajectory::minimumSnap({{0, 0, 1}, {6, 0, 1}},
+                                              trajectory::BoundaryState{{0, 0, 1}, Z, Z}, 2.0, 3.0),
+                      0.0);
+    const double t_hit = manager.firstCollision(0, manager.endTime(), view);
+    EXPECT_GT(t_hit, 1.0);
+    const double now = t_hit - 1.0;
+    const Eigen::Vector3d ahead = manager.evaluate(now + 1.5, 0);
+    const UpdateReport r = manager.update(now, view);
+    if (r.outcome == UpdateOutcome::kKeptInMargin) {
+      // the trajectory is the one it was
+      EXPECT_FALSE(manager.braking());
+      EXPECT_NEAR((manager.evaluate(now + 1.5, 0) - ahead).norm(), 0, 1e-12);
+    }
+    if (r.outcome == UpdateOutcome::kEmergencyStop) {
+      EXPECT_TRUE(manager.braking());
+    }
+    return r.outcome;
+  };
+  // 0.4 m from the line: within the inflation (0.4), beyond 0.3
+  const map::VoxelMap outer = columnBeside(4);
+  EXPECT_EQ(outcome(outer, 0.35), UpdateOutcome::kKeptInMargin);
+  EXPECT_EQ(outcome(outer, 0.45), UpdateOutcome::kEmergencyStop);
+  // 0.2 m from it
+  EXPECT_EQ(outcome(columnBeside(2), 0.3), UpdateOutcome::kEmergencyStop);
+  // unknown space near the vehicle or near the margin crossed (the obstacle's side may be
+  // nearer than seen), or bounds the trajectory leaves, are no margin
+  EXPECT_EQ(outcome(columnBeside(4, true), 0.3), UpdateOutcome::kEmergencyStop);
+  EXPECT_EQ(outcome(columnBeside(4, false, true), 0.3), UpdateOutcome::kEmergencyStop);
+  const VoxelMapView bounded = voxelMapView(
+      outer, Eigen::AlignedBox3d(Eigen::Vector3d(-1, -5, 0), Eigen::Vector3d(4, 5, 3)));
+  EXPECT_TRUE(bounded.blockedNearer(Eigen::Vector3d(4.5, 0, 1), 0.3));
+  EXPECT_FALSE(bounded.blockedNearer(Eigen::Vector3d(3, 0, 1), 0.3));
+  EXPECT_TRUE(bounded.blocked(Eigen::Vector3d(3, 0, 1)));
+  EXPECT_TRUE(bounded.blockedNearer(Eigen::Vector3d(3, 0.2, 1), 0.3));
+}
+
 }  // namespace
 }  // namespace quadsim::planner::manager
