@@ -236,6 +236,8 @@ class Flight {
   void advanceStateMachine(double t, const State& st, double tracking_error);
   // a landing or emergency descent that ended in the air goes on until touchdown
   void continueDescent(double t);
+  // landing with the legs on the ground: no horizontal position control (see the definition)
+  void holdOnGround(const State& est);
   // the rotors' thrusts as the motors deliver them (faults.motor.*)
   const std::vector<double>& deliveredThrusts(double t);
   // gusts (loop.disturbance_*) and steady wind (faults.wind.*)
@@ -480,6 +482,7 @@ bool Flight::controlTick(double t, const State& st) {
   if (manager_reference_) manager_reference_->advance(t);
   if (active_) setpoint_ = active_->sample(t - phase_start_);
   continueDescent(t);
+  holdOnGround(est);
   if (fsm_.state() == FlightState::kStart || fsm_.state() == FlightState::kLanded) {
     std::fill(thrusts_.begin(), thrusts_.end(), 0.0);
   } else {
@@ -507,6 +510,22 @@ void Flight::continueDescent(double t) {
   setpoint_.position.z() -= 0.5 * loop_.land_speed_mps * over;
   setpoint_.velocity.z() = -0.5 * loop_.land_speed_mps;
   setpoint_.acceleration.z() = 0;
+}
+
+void Flight::holdOnGround(const State& est) {
+  // the legs on the ground hold the vehicle where it is: correcting a horizontal error (of the
+  // estimate, or a wind's drift) by tilting would pivot it on a leg, the velocity loop's
+  // integral growing while the ground keeps it from moving, until a propeller strikes the
+  // ground. So, landing, the horizontal setpoint is wherever the vehicle is (as a flight
+  // controller's land detector switches off horizontal control on ground contact)
+  const FlightState state = fsm_.state();
+  const bool descending = state == FlightState::kLand ||
+                          (state == FlightState::kEmergency && loop_.emergency_action == "descend");
+  if (!descending || !mw_.legsOnGround()) return;
+  setpoint_.position.head<2>() = est.position.head<2>();
+  setpoint_.velocity.head<2>().setZero();
+  setpoint_.acceleration.head<2>().setZero();
+  setpoint_.jerk.head<2>().setZero();
 }
 
 const std::vector<double>& Flight::deliveredThrusts(double t) {

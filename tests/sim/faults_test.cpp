@@ -193,6 +193,38 @@ TEST(Faults, ABiasedPositionEstimateStillLands) {
   EXPECT_GT(continued, 0);
 }
 
+// landing on an estimate that jumps (odometry jumps at 3 Hz): with the legs on the ground the
+// horizontal setpoint is where the vehicle is, so that the position loop does not tilt it about
+// a leg towards where the estimate says it should be (its integral growing while the ground
+// holds the vehicle) until a propeller strikes the ground (it did, 43 degrees, before)
+TEST(Faults, ALandingOnAJumpingEstimateStaysLevel) {
+  double worst_tilt = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    FlightSetup s = hover(1);
+    s.seed = seed;
+    s.config.faults.odometry.jump_rate_hz = 3.0;
+    s.config.faults.odometry.jump_m = 0.15;
+    const FlightResult r = fly(s);
+    // (the jumps add up to a random walk: where it lands may be off the goal)
+    EXPECT_FALSE(r.collided) << "seed " << seed << ": " << r.collision_with;
+    EXPECT_EQ(
+        r.failure_reason == FailureReason::kNone || r.failure_reason == FailureReason::kNotAtGoal,
+        true)
+        << "seed " << seed << ": " << toString(r.failure_reason);
+    // from 0.2 s after the first contact on (the legs' rest height is the take-off height)
+    double contact = -1;
+    for (const TimelineRow& row : r.timeline) {
+      if (row.state != controllers::FlightState::kLand) continue;
+      if (contact < 0 && row.position.z() < r.timeline.front().position.z() + 0.01)
+        contact = row.time;
+      if (contact >= 0 && row.time >= contact + 0.2)
+        worst_tilt =
+            std::max(worst_tilt, std::max(std::abs(row.rpy_deg.x()), std::abs(row.rpy_deg.y())));
+    }
+  }
+  EXPECT_LT(worst_tilt, 20.0);
+}
+
 TEST(Faults, ANoisySpeedEstimateStillTouchesDown) {
   // 0.2 m/s of noise per axis: the estimated speed is seldom below loop.landed_speed_mps
   // (0.1 m/s) for 0.3 s, so touchdown also counts a second on the legs
