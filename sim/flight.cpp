@@ -236,6 +236,8 @@ class Flight {
   void advanceStateMachine(double t, const State& st, double tracking_error);
   // a landing or emergency descent that ended in the air goes on until touchdown
   void continueDescent(double t);
+  // landing, or descending in an emergency (loop.emergency_action "descend")
+  bool descending() const;
   // landing with the legs on the ground: no horizontal position control (see the definition)
   void holdOnGround(const State& est);
   // the rotors' thrusts as the motors deliver them (faults.motor.*)
@@ -495,13 +497,16 @@ bool Flight::controlTick(double t, const State& st) {
   return true;
 }
 
+bool Flight::descending() const {
+  const FlightState state = fsm_.state();
+  return state == FlightState::kLand ||
+         (state == FlightState::kEmergency && loop_.emergency_action == "descend");
+}
+
 void Flight::continueDescent(double t) {
   // a descent that ended above the ground (an estimate whose height is off) goes on at half the
   // landing speed until the legs touch
-  const FlightState state = fsm_.state();
-  const bool descending = state == FlightState::kLand ||
-                          (state == FlightState::kEmergency && loop_.emergency_action == "descend");
-  if (!descending || !active_) return;
+  if (!descending() || !active_) return;
   const double over = t - phase_start_ - active_->duration();
   if (over <= 0) return;
   // once begun it goes on (stopping at each touch would let the vehicle hop)
@@ -518,10 +523,7 @@ void Flight::holdOnGround(const State& est) {
   // integral growing while the ground keeps it from moving, until a propeller strikes the
   // ground. So, landing, the horizontal setpoint is wherever the vehicle is (as a flight
   // controller's land detector switches off horizontal control on ground contact)
-  const FlightState state = fsm_.state();
-  const bool descending = state == FlightState::kLand ||
-                          (state == FlightState::kEmergency && loop_.emergency_action == "descend");
-  if (!descending || !mw_.legsOnGround()) return;
+  if (!descending() || !mw_.legsOnGround()) return;
   setpoint_.position.head<2>() = est.position.head<2>();
   setpoint_.velocity.head<2>().setZero();
   setpoint_.acceleration.head<2>().setZero();

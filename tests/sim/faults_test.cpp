@@ -196,7 +196,7 @@ TEST(Faults, ABiasedPositionEstimateStillLands) {
 // landing on an estimate that jumps (odometry jumps at 3 Hz): with the legs on the ground the
 // horizontal setpoint is where the vehicle is, so that the position loop does not tilt it about
 // a leg towards where the estimate says it should be (its integral growing while the ground
-// holds the vehicle) until a propeller strikes the ground (it did, 43 degrees, before)
+// holds the vehicle) until a propeller strikes the ground
 TEST(Faults, ALandingOnAJumpingEstimateStaysLevel) {
   double worst_tilt = 0;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {

@@ -148,7 +148,7 @@ TEST(VoxelMapView, NoPlanBrakesUnlessTheTrajectoryOnlyCrossesTheOuterMargin) {
     }
     return r.outcome;
   };
-  // 0.4 m from the line: within the inflation (0.4), beyond 0.3
+  // 0.4 m from the line: within the inflation (0.4), beyond 0.35
   const map::VoxelMap outer = columnBeside(4);
   EXPECT_EQ(outcome(outer, 0.35), UpdateOutcome::kKeptInMargin);
   EXPECT_EQ(outcome(outer, 0.45), UpdateOutcome::kEmergencyStop);
