@@ -95,9 +95,11 @@ struct ManagerParams {
   double unknown_clear_m = 0.5;
   /// m: there, a point also counts as blocked when unknown space lies within this distance of
   /// it, so that the whole vehicle stays in space it has seen (unknown space is not inflated as
-  /// obstacles are). Approximated by a cube: unknown voxels within ceil(r / resolution) voxels
-  /// of the point's voxel along every axis. 0: only the point's own voxel
-  double unknown_radius_m = 0.0;
+  /// obstacles are: the side of a pillar the camera never saw is unknown voxels next to free
+  /// ones, and without this a trajectory may pass it closer than the vehicle's radius, 0.19 m).
+  /// Approximated by a cube: unknown voxels within ceil(r / resolution) voxels of the point's
+  /// voxel along every axis. 0: only the point's own voxel
+  double unknown_radius_m = 0.19;
   /// m: a vehicle (or a plan's start) inside the inflated map may move this far within it, to
   /// points no closer to the obstacle than it is (MapView::clearance), so that it can leave
   double start_clear_m = 0.3;

@@ -78,6 +78,9 @@ TEST(VoxelMapView, TheManagerReplansRoundWhatTheMapHolds) {
   ManagerParams p;
   p.local.optimizer.max_velocity = 2.0;
   p.local.optimizer.max_acceleration = 3.0;
+  // this map has seen only the rays to the pillar, at rest: the unknown space beside them,
+  // near the vehicle, would block every way (unknown_radius_m), so the rule keeps to points
+  p.unknown_radius_m = 0;
   TrajectoryManager manager(p);
   manager.setGlobal(trajectory::minimumSnap({{0, 0, 1}, {6, 0, 1}},
                                             trajectory::BoundaryState{{0, 0, 1}, Z, Z}, 2.0, 3.0),
@@ -164,6 +167,58 @@ TEST(VoxelMapView, NoPlanBrakesUnlessTheTrajectoryOnlyCrossesTheOuterMargin) {
   EXPECT_FALSE(bounded.blockedNearer(Eigen::Vector3d(3, 0, 1), 0.3));
   EXPECT_TRUE(bounded.blocked(Eigen::Vector3d(3, 0, 1)));
   EXPECT_TRUE(bounded.blockedNearer(Eigen::Vector3d(3, 0.2, 1), 0.3));
+}
+
+// a pillar seen only from far to its side: occupied voxels on the face the camera saw, 0.55 m
+// from the line y = 0 (beyond the 0.4 m inflation), the rest of it unknown and 0.15 m from the
+// line, the space round it observed free. Flown along the line with the unknown-space rule at
+// its defaults, the trajectory is no longer clear once the pillar is near (1.4 m ahead): unknown space within
+// the vehicle's radius of it counts as blocked, as an occupied voxel's inflation would
+TEST(VoxelMapView, AnUnseenSideOfAPillarIsNotSkirtedCloserThanTheVehicleRadius) {
+  map::VoxelMapParams mp;
+  mp.window_size = Eigen::Vector3d(12.8, 12.8, 6.4);
+  map::VoxelMap m(mp, Eigen::Vector3d(0, 0, 1));
+  for (int x = -10; x < 70; ++x)
+    for (int y = -20; y <= 20; ++y)
+      for (int z = 0; z < 20; ++z) {
+        const bool pillar = x >= 30 && x <= 35 && y >= 1 && y <= 6;
+        const bool seen_face = pillar && x == 30 && y >= 5;
+        m.setState(map::Index(x, y, z), seen_face ? map::Occupancy::kOccupied
+                                        : pillar  ? map::Occupancy::kUnknown
+                                                  : map::Occupancy::kFree);
+      }
+  const VoxelMapView view = voxelMapView(m);
+  const auto fly = [&](const ManagerParams& p) {
+    TrajectoryManager manager(p);
+    manager.setGlobal(trajectory::minimumSnap({{0, 0, 1}, {6, 0, 1}},
+                                              trajectory::BoundaryState{{0, 0, 1}, Z, Z}, 2.0, 3.0),
+                      0.0);
+    EXPECT_LT(manager.firstCollision(0, manager.endTime(), view), 0);  // the map alone: clear
+    double now = 0;
+    while (manager.evaluate(now, 0).x() < 1.6) now += 0.01;  // the pillar 1.4 m ahead
+    const UpdateReport r = manager.update(now, view);
+    // the trajectory flown from here, to the pillar's far end: its least distance to the
+    // pillar's unknown voxels (x 3.0-3.6, y 0.1-0.5 m, between centres)
+    double nearest = 1e9;
+    for (double t = now; manager.evaluate(t, 0).x() < 3.7 && t < manager.endTime(); t += 0.01) {
+      const Eigen::Vector3d q = manager.evaluate(t, 0);
+      const double dx = std::max({3.05 - q.x(), q.x() - 3.55, 0.0});
+      const double dy = std::max({0.15 - q.y(), q.y() - 0.45, 0.0});
+      nearest = std::min(nearest, std::hypot(dx, dy));
+    }
+    return std::make_pair(r.outcome, nearest);
+  };
+  ManagerParams p;
+  p.local.optimizer.max_velocity = 2.0;
+  p.local.optimizer.max_acceleration = 3.0;
+  ManagerParams point_rule = p;
+  point_rule.unknown_radius_m = 0;
+  const auto [skirted, skirted_by] = fly(point_rule);
+  EXPECT_EQ(skirted, UpdateOutcome::kClear);
+  EXPECT_LT(skirted_by, 0.19);
+  const auto [outcome, nearest] = fly(p);
+  ASSERT_EQ(outcome, UpdateOutcome::kReplanned);
+  EXPECT_GE(nearest, 0.19);
 }
 
 }  // namespace
