@@ -172,8 +172,8 @@ TEST(VoxelMapView, NoPlanBrakesUnlessTheTrajectoryOnlyCrossesTheOuterMargin) {
 // a pillar seen only from far to its side: occupied voxels on the face the camera saw, 0.55 m
 // from the line y = 0 (beyond the 0.4 m inflation), the rest of it unknown and 0.15 m from the
 // line, the space round it observed free. Flown along the line with the unknown-space rule at
-// its defaults, the trajectory is no longer clear once the pillar is near (1.4 m ahead): unknown space within
-// the vehicle's radius of it counts as blocked, as an occupied voxel's inflation would
+// its defaults, the trajectory is no longer clear once the pillar is near (1.4 m ahead): unknown
+// space within the vehicle's radius of it counts as blocked, as an occupied voxel's inflation would
 TEST(VoxelMapView, AnUnseenSideOfAPillarIsNotSkirtedCloserThanTheVehicleRadius) {
   map::VoxelMapParams mp;
   mp.window_size = Eigen::Vector3d(12.8, 12.8, 6.4);
@@ -198,7 +198,7 @@ TEST(VoxelMapView, AnUnseenSideOfAPillarIsNotSkirtedCloserThanTheVehicleRadius) 
     while (manager.evaluate(now, 0).x() < 1.6) now += 0.01;  // the pillar 1.4 m ahead
     const UpdateReport r = manager.update(now, view);
     // the trajectory flown from here, to the pillar's far end: its least distance to the
-    // pillar's unknown voxels (x 3.0-3.6, y 0.1-0.5 m, between centres)
+    // centres of the pillar's unknown voxels nearest the line (x 3.05-3.55, y 0.15-0.45 m)
     double nearest = 1e9;
     for (double t = now; manager.evaluate(t, 0).x() < 3.7 && t < manager.endTime(); t += 0.01) {
       const Eigen::Vector3d q = manager.evaluate(t, 0);
