@@ -7,6 +7,11 @@
 // where the slower trajectory collides. In flight the field is the trajectory manager's, rebuilt
 // after each map update over a box round the vehicle (as Fast-Planner's SDF map updates its local
 // range), and points outside it have no distance cost; a plan on its own builds one over its grid.
+// The manager's field holds the map alone, while the plan's grid also blocks unknown space near
+// the vehicle (TrajectoryManager's unknown-space rule): each plan builds a second, small field
+// over the box of the grid's voxels that are blocked where the shared field is free (grown by
+// dist0), and the distance cost takes the nearer of the two, so that the optimizer is pushed off
+// what the plan's collision check rejects. Its time counts in the plan's optimizer_ms.
 
 #include "planner/manager/planner.hpp"
 #include "planner/map/esdf.hpp"
@@ -22,7 +27,8 @@ enum class EsdfInit {
 
 /// An ESDF-based local planner. esdf_ms is the time to build the field over the plan's grid
 /// (once per plan: in flight every plan follows a map change, so it stands for the per-update
-/// ESDF time of the paper's Table I), frontend_ms the A* time (ENI), optimizer_ms the rest.
+/// ESDF time of the paper's Table I), frontend_ms the A* time (ENI), optimizer_ms the rest
+/// (with the small field near the vehicle, in flight).
 class EsdfPlanner final : public Planner {
  public:
   /// Throws std::invalid_argument for out-of-range parameters (LocalPlannerParams::esdf and the
@@ -40,11 +46,18 @@ class EsdfPlanner final : public Planner {
   const map::Esdf& esdf() const { return shared_ ? *shared_ : esdf_; }
 
  private:
+  // builds near_ over the box of the grid's voxels blocked where `field` is free (the manager's
+  // rules near the vehicle), grown by dist0; false when there are none
+  bool buildNearField(const search::Grid3& grid, const GridFrame& frame, const map::Esdf& field);
+
   EsdfInit init_;
   LocalPlannerParams params_;
   search::AStar astar_;
   map::Esdf esdf_;                           // built over the plan's grid when shared_ is null
   std::shared_ptr<const map::Esdf> shared_;  // the caller's field
+  map::Esdf near_;                           // the plan grid's blocked voxels the caller's
+  std::vector<std::uint8_t> near_cells_;     // field lacks (buildNearField())
+  Eigen::AlignedBox3d near_box_;
 };
 
 }  // namespace quadsim::planner::manager

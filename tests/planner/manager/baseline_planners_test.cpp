@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <memory>
+
 #include "planner/manager/esdf_planner.hpp"
 #include "planner/manager/planner.hpp"
 #include "planner/manager/planner_tools.hpp"
@@ -105,6 +108,47 @@ TEST(Baselines, OnlyTheEsdfPlannersSpendTimeOnADistanceField) {
   EsdfPlanner eni(EsdfInit::kCollisionFree, limits(2.0, 3.0));
   eni.plan(grid, kFrame, start, end, std::nullopt);
   EXPECT_EQ(eni.esdf().size(), grid.size());
+}
+
+// in flight the ESDF planners share the manager's field, built from the map alone; the plan's
+// grid blocks more near the vehicle (unknown space, TrajectoryManager's unknown-space rule). Here
+// a shell 0.5-1.5 m round the start, open only in the camera's view ahead (87 x 58 degrees) and
+// narrowed by two voxels, as it is at take-off: at least 17 of the 20 plans succeed and keep off
+// it though the shared field does not hold it (13 when the planners see the shared field only)
+TEST(Baselines, TheEsdfPlannersKeepOffWhatThePlansGridBlocksBeyondTheSharedField) {
+  const trajectory::BoundaryState start{{0, 0, 1}, Z, Z};
+  const trajectory::BoundaryState end{Eigen::Vector3d(6, 0, 1.2), Z, Z};
+  int successes = 0;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    const search::Grid3 trees = forest(8, seed);
+    search::Grid3 grid = trees;
+    const double half_w = 43.5 * M_PI / 180, half_h = 29 * M_PI / 180;
+    const search::Index size = grid.size();
+    for (int z = 0; z < size.z(); ++z)
+      for (int y = 0; y < size.y(); ++y)
+        for (int x = 0; x < size.x(); ++x) {
+          const Eigen::Vector3d d = kFrame.centre(search::Index(x, y, z)) - start.position;
+          const double r = d.norm();
+          if (r <= 0.5 || r > 1.5) continue;
+          // seen: within the view less two voxels (0.2 m) on every side
+          const bool seen = d.x() > 0 && std::atan2(std::abs(d.y()), d.x()) < half_w &&
+                            std::atan2(std::abs(d.z()), d.x()) < half_h &&
+                            d.x() * std::tan(half_w) - std::abs(d.y()) > 0.2 &&
+                            d.x() * std::tan(half_h) - std::abs(d.z()) > 0.2;
+          if (!seen) grid.setBlocked(search::Index(x, y, z), true);
+        }
+    auto field = std::make_shared<map::Esdf>();
+    field->build(trees.data(), trees.size(), kFrame.origin, kFrame.resolution);
+    for (const EsdfInit init : {EsdfInit::kCollisionFree, EsdfInit::kCollisionBased}) {
+      EsdfPlanner planner(init, limits(2.0, 3.0));
+      planner.useDistanceField(field);
+      const LocalPlanResult r = planner.plan(grid, kFrame, start, end, straightSpline(start, end));
+      if (r.status != LocalPlanStatus::kSuccess) continue;
+      ++successes;
+      expectSampledSafe(grid, *r.spline, seed);
+    }
+  }
+  EXPECT_GE(successes, 17);
 }
 
 // a planner of one's own: registered by name, made by the registry, flown by the manager
