@@ -833,9 +833,22 @@ void Flight::recordPlannerReport(double t, const State& st,
       report.plan->status != planner::manager::LocalPlanStatus::kSuccess && manager_.lastProblem())
     s_.on_plan_failure(t, *manager_.lastProblem());
   if (report.outcome != UpdateOutcome::kClear) {
-    result_.planner_events.push_back({t, toString(report.outcome), report.detailText(),
-                                      report.collision_time, st.position,
-                                      report.plan ? report.plan->attempts : 0, update_ms});
+    FlightResult::PlannerEvent e{t,
+                                 toString(report.outcome),
+                                 report.detailText(),
+                                 report.collision_time,
+                                 st.position,
+                                 report.plan ? report.plan->attempts : 0,
+                                 update_ms};
+    if (report.plan && manager_.lastProblem()) {
+      e.planned = true;
+      e.plan_from = manager_.lastProblem()->start.position;
+      e.plan_to = manager_.lastProblem()->end.position;
+      const std::vector<Eigen::Vector3d>& guide = report.plan->guide;
+      for (size_t i = 1; i < guide.size(); ++i)
+        e.guide_length_m += (guide[i] - guide[i - 1]).norm();
+    }
+    result_.planner_events.push_back(std::move(e));
     planned_path_.clear();
     for (double u = t; u < std::min(manager_.endTime(), t + 60.0); u += 0.05)
       planned_path_.push_back(manager_.evaluate(u, 0));

@@ -154,6 +154,11 @@ struct FlightResult {
     Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< vehicle position
     int attempts = 0;                                    ///< back-end attempts of the local plan
     double update_ms = 0;  ///< wall time of the manager's update (check and plans)
+    /// the local plan tried (the last try), if any: where it starts and ends (the joints on
+    /// the trajectory) and the length of its front-end path (0 when none was found)
+    bool planned = false;
+    Eigen::Vector3d plan_from = Eigen::Vector3d::Zero(), plan_to = Eigen::Vector3d::Zero();
+    double guide_length_m = 0;
   };
   std::vector<PlannerEvent> planner_events;
   // autonomous missions: replans (local parts spliced in) and wall times per local plan

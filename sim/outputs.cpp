@@ -154,16 +154,20 @@ void writeEvents(const std::string& path, const FlightResult& r) {
     out << j.dump() << "\n";
   }
   for (const FlightResult::PlannerEvent& e : r.planner_events) {
-    out << nlohmann::json{{"t", e.time},
-                          {"type", "planner"},
-                          {"outcome", e.outcome},
-                          {"detail", e.detail},
-                          {"collision_ahead_t", e.collision_time},
-                          {"position", {e.position.x(), e.position.y(), e.position.z()}},
-                          {"attempts", e.attempts},
-                          {"update_ms", e.update_ms}}
-               .dump()
-        << "\n";
+    nlohmann::json j{{"t", e.time},
+                     {"type", "planner"},
+                     {"outcome", e.outcome},
+                     {"detail", e.detail},
+                     {"collision_ahead_t", e.collision_time},
+                     {"position", {e.position.x(), e.position.y(), e.position.z()}},
+                     {"attempts", e.attempts},
+                     {"update_ms", e.update_ms}};
+    if (e.planned) {
+      j["plan_from"] = {e.plan_from.x(), e.plan_from.y(), e.plan_from.z()};
+      j["plan_to"] = {e.plan_to.x(), e.plan_to.y(), e.plan_to.z()};
+      j["guide_length_m"] = e.guide_length_m;
+    }
+    out << j.dump() << "\n";
   }
   if (r.out_of_bounds_time_s >= 0) {
     const Eigen::Vector3d& p = r.out_of_bounds_position;

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -341,6 +342,23 @@ TEST_F(Cli, TheDemoMissionReplansRoundThePillarsOnItsWay) {
   const std::string summary = readFile(out / "summary.json");
   EXPECT_NE(summary.find("\"collided\": false"), std::string::npos) << summary;
   EXPECT_EQ(summary.find("\"replans\": 0,"), std::string::npos) << summary;
+  // each replan's event says where its local part starts and ends, and its guide's length
+  std::istringstream events(readFile(out / "events.jsonl"));
+  int replans = 0;
+  for (std::string line; std::getline(events, line);) {
+    const nlohmann::json e = nlohmann::json::parse(line);
+    if (e.value("outcome", "") != "replanned") continue;
+    ++replans;
+    ASSERT_TRUE(e.contains("plan_from") && e.contains("plan_to")) << line;
+    double apart2 = 0;
+    for (int i = 0; i < 3; ++i) {
+      const double d = e["plan_to"][i].get<double>() - e["plan_from"][i].get<double>();
+      apart2 += d * d;
+    }
+    EXPECT_GT(apart2, 0.5 * 0.5) << line;
+    EXPECT_GE(e["guide_length_m"].get<double>(), std::sqrt(apart2) - 1e-6) << line;
+  }
+  EXPECT_GT(replans, 0);
 }
 
 // values a user cannot mean: exit 2 with the flag named, before anything runs
