@@ -546,8 +546,10 @@ void VoxelMap::walkRays(const Eigen::Vector3f& cam_v, RayWork& w) const {
     int left = nx + ny + nz;
     size_t px = slot(Index(v.x(), 0, 0)), py = slot(Index(0, v.y(), 0)),
            pz = slot(Index(0, 0, v.z()));
-    // cross the nearest face, the lowest axis on ties (call only with left > 0)
-    auto advance = [&] {
+    // cross the nearest face, the lowest axis on ties (call only with left > 0). The walk's
+    // lambdas are always inlined: left out of line (as GCC 12 chose), their captured state lived
+    // in memory and the walk took a sixth longer
+    auto advance = [&]() __attribute__((always_inline)) {
       if (tx <= ty && tx <= tz) {
         px = (px + dsx) & mask_x;
         tx = --nx == 0 ? kNever : tx + dtx;
@@ -569,7 +571,7 @@ void VoxelMap::walkRays(const Eigen::Vector3f& cam_v, RayWork& w) const {
     // surface voxel; the voxel waits for a ray through its core (this frame or a later one)
     const Eigen::Vector3f dir =
         kCoreOnly ? Eigen::Vector3f(d / std::max(d.norm(), 1e-6f)) : Eigen::Vector3f::Zero();
-    auto grazes = [&](size_t sl) {
+    auto grazes = [&](size_t sl) __attribute__((always_inline)) {
       if constexpr (!kCoreOnly) {
         return false;
       } else {
@@ -579,7 +581,7 @@ void VoxelMap::walkRays(const Eigen::Vector3f& cam_v, RayWork& w) const {
       }
     };
     // marks the voxel free (unless it grazes it) and says whether it was cleared before
-    auto clear = [&](size_t sl) {
+    auto clear = [&](size_t sl) __attribute__((always_inline)) {
       const std::uint64_t bit = std::uint64_t{1} << (sl & 63);
       const bool cleared = free_words[sl >> 6] & bit;
       if (!cleared && !grazes(sl)) {
