@@ -13,7 +13,8 @@
 #   all         the three
 # Each sweep prints its result line as it finishes. With --seeds, every sweep flies that range
 # instead of its own (a quick check that everything runs: --seeds 1-2). Folders already holding
-# runs are resumed, not flown again (a tables folder with its tables.json is kept). On 2 cores: pace about 25 minutes, faults 35, tables 65.
+# runs are resumed, not flown again (a tables folder with its tables.json is kept). On 2 cores:
+# pace about 25 minutes, faults 35, tables 65.
 # Exit status: 2 for bad arguments, else that of the first command that failed.
 set -euo pipefail
 usage() {
@@ -38,8 +39,16 @@ while [ $# -gt 0 ]; do
   shift
 done
 [ ${#groups[@]} -gt 0 ] || usage
-case "$jobs" in '' | *[!0-9]* | 0) echo "$0: --jobs must be a positive whole number (got '$jobs')" >&2; exit 2 ;; esac
-[ -x "$quadsim" ] || { echo "$0: $quadsim not found: build first (bash scripts/build.sh)" >&2; exit 2; }
+case "$jobs" in
+  '' | *[!0-9]* | 0)
+    echo "$0: --jobs must be a positive whole number (got '$jobs')" >&2
+    exit 2
+    ;;
+esac
+if [ ! -x "$quadsim" ]; then
+  echo "$0: $quadsim not found: build first (bash scripts/build.sh)" >&2
+  exit 2
+fi
 fast="--set reference.waypoint_max_speed_mps=3 --set reference.waypoint_max_accel_mps2=4"
 
 # sweep DIR SEEDS [options...]: one sweep, resumed when DIR holds runs already
